@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(frictris VERSION 1.0.0 LANGUAGES C)
+
+# ---------------------------------------------------------------- options
+option(FRICTRIS_WERROR "Treat warnings as errors (CI)" OFF)
+option(FRICTRIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FRICTRIS_TESTS "Build the test suite" ON)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# The warning set of DEVELOPERS.md, and no floating-point contraction:
+# bit-reproducible binary64 arithmetic is part of the spec (MODEL.md R10).
+set(FRICTRIS_C_FLAGS
+    -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wstrict-prototypes
+    -ffp-contract=off)
+if(FRICTRIS_WERROR)
+  list(APPEND FRICTRIS_C_FLAGS -Werror)
+endif()
+if(FRICTRIS_SANITIZE)
+  list(APPEND FRICTRIS_C_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+       -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+add_compile_options(${FRICTRIS_C_FLAGS})
+# POSIX 2008 with XSI (mkstemp, fdopen, realpath, clock_gettime, isatty).
+add_compile_definitions(_XOPEN_SOURCE=700)
+
+find_package(GSL REQUIRED)
+find_library(MATH_LIBRARY m)
+
+# ---------------------------------------------------------------- library
+add_library(frictris_core STATIC
+  src/error.c
+  src/lattice.c
+  src/rng.c
+  src/deposit.c
+  src/loads.c
+  src/tap.c
+  src/scene.c
+  src/map.c)
+target_include_directories(frictris_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(frictris_core PUBLIC GSL::gsl ${MATH_LIBRARY})
+
+# ---------------------------------------------------------------- program
+add_library(frictris_cli STATIC src/cli.c)
+target_link_libraries(frictris_cli PUBLIC frictris_core)
+add_executable(frictris src/main.c)
+target_link_libraries(frictris PRIVATE frictris_cli)
+
+# ---------------------------------------------------------------- tests
+if(FRICTRIS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

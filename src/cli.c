@@ -1,0 +1,633 @@
+/* cli.c - the frictris program: subcommands over the library.
+ *
+ * Data goes to stdout or to files; messages go to stderr.  Output files are
+ * written through a temporary file in the same directory and renamed into
+ * place only when complete, so that a failed run never leaves a truncated
+ * file where a good one stood.  Exit status: 0 success, 1 runtime failure
+ * (an output device that fails, no memory), 2 bad usage or bad input. */
+#include "cli.h"
+
+#include "frictris.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define EXIT_RUNTIME 1
+#define EXIT_INPUT 2
+
+/* Largest map file read (a map of FT_MAX_SITES sites is about 2 bytes a site). */
+#define MAP_MAX_BYTES ((size_t)64 << 20)
+
+static void say(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static void say(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("frictris: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+static int report(const ft_diag *diag)
+{
+    char buf[1200];
+    ft_diag_format(diag, buf, sizeof buf);
+    say("%s", buf);
+    return ft_error_exit_status(diag->code);
+}
+
+/* ------------------------------------------------------------ input */
+
+/* Reads a whole file of at most cap bytes into a NUL-terminated buffer. */
+static int read_file(const char *path, size_t cap, char **out, size_t *len)
+{
+    struct stat st;
+    *out = NULL;
+    if (stat(path, &st) != 0) {
+        say("%s: error: cannot read: %s", path, strerror(errno));
+        return EXIT_INPUT;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        say("%s: error: is a directory, not a file", path);
+        return EXIT_INPUT;
+    }
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        say("%s: error: cannot read: %s", path, strerror(errno));
+        return EXIT_INPUT;
+    }
+    size_t size = 0, alloc = 65536;
+    char *buf = malloc(alloc + 1);
+    int status = 0;
+    while (buf != NULL) {
+        if (size == alloc) {
+            if (alloc > cap) {
+                say("%s: error: file larger than %zu bytes", path, cap);
+                status = EXIT_INPUT;
+                break;
+            }
+            char *bigger = realloc(buf, alloc * 2 + 1);
+            if (bigger == NULL) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = bigger;
+            alloc *= 2;
+        }
+        size_t got = fread(buf + size, 1, alloc - size, f);
+        size += got;
+        if (got == 0) {
+            if (ferror(f)) {
+                say("%s: error: cannot read: %s", path, strerror(errno));
+                status = EXIT_INPUT;
+            }
+            break;
+        }
+    }
+    fclose(f);
+    if (buf == NULL) {
+        say("%s: error: out of memory", path);
+        return EXIT_RUNTIME;
+    }
+    if (status == 0 && size > cap) {
+        say("%s: error: file larger than %zu bytes", path, cap);
+        status = EXIT_INPUT;
+    }
+    if (status != 0) {
+        free(buf);
+        return status;
+    }
+    buf[size] = '\0';
+    *out = buf;
+    *len = size;
+    return 0;
+}
+
+static int load_map(const char *path, ft_config **cfg)
+{
+    char *text = NULL;
+    size_t len = 0;
+    int status = read_file(path, MAP_MAX_BYTES, &text, &len);
+    if (status != 0)
+        return status;
+    ft_diag diag;
+    ft_error err = ft_map_parse(text, len, path, cfg, &diag);
+    free(text);
+    return err == FT_OK ? 0 : report(&diag);
+}
+
+/* ----------------------------------------------------------- output */
+
+/* An output destination: stdout, a device written in place, or a regular
+ * file written through a temporary and renamed on success. */
+typedef struct output {
+    const char *path; /* NULL: stdout */
+    char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
+    char tmp[PATH_MAX + 32];
+    FILE *f;
+} output;
+
+static int output_open(output *o, const char *path)
+{
+    memset(o, 0, sizeof *o);
+    o->path = path;
+    struct stat lst;
+    if (path != NULL && lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
+        realpath(path, o->target) != NULL)
+        path = o->target; /* write through the link: replace what it points to */
+    if (path == NULL || strcmp(path, "-") == 0) {
+        o->path = NULL;
+        o->f = stdout;
+        return 0;
+    }
+    if (path[0] == '\0') {
+        say("error: empty output file name");
+        return EXIT_INPUT;
+    }
+    struct stat st;
+    bool exists = stat(path, &st) == 0;
+    if (exists && S_ISDIR(st.st_mode)) {
+        say("%s: error: is a directory, not a file", path);
+        return EXIT_INPUT;
+    }
+    if (exists && !S_ISREG(st.st_mode)) {
+        /* A device or a pipe: there is nothing to replace atomically. */
+        o->f = fopen(path, "wb");
+    } else {
+        int k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", path);
+        if (k < 0 || (size_t)k >= sizeof o->tmp) {
+            say("%s: error: path too long", path);
+            return EXIT_INPUT;
+        }
+        int fd = mkstemp(o->tmp);
+        if (fd >= 0) {
+            /* mkstemp creates the file 0600; give the result the mode fopen
+             * would (0666 less the umask), or keep the mode of the file it
+             * replaces. */
+            mode_t mask = umask(0);
+            umask(mask);
+            (void)fchmod(fd, exists ? (st.st_mode & 07777) : (0666 & ~mask));
+        }
+        o->f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+        if (fd >= 0 && o->f == NULL) {
+            close(fd);
+            unlink(o->tmp);
+        }
+    }
+    if (o->f == NULL) {
+        say("%s: error: cannot create: %s", path, strerror(errno));
+        o->tmp[0] = '\0';
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* Finishes writing o: flushes and (for a file) closes it.  Returns 0, or
+ * EXIT_RUNTIME after reporting a write error.  Nothing is renamed yet. */
+static int output_finish(output *o)
+{
+    const char *name = o->path ? o->path : "standard output";
+    errno = 0;
+    int bad = fflush(o->f) != 0 || ferror(o->f);
+    int saved = errno;
+    if (o->path != NULL)
+        bad |= fclose(o->f) != 0;
+    o->f = NULL;
+    if (bad)
+        say("%s: error: write failed: %s", name, strerror(saved ? saved : EIO));
+    return bad ? EXIT_RUNTIME : 0;
+}
+
+/* Second step after output_finish: keep = true renames a temporary into
+ * place, false discards it. */
+static int output_commit(output *o, bool keep)
+{
+    if (o->tmp[0] == '\0')
+        return 0;
+    if (!keep) {
+        unlink(o->tmp);
+        return 0;
+    }
+    if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
+        say("%s: error: cannot rename the finished output into place: %s", o->path,
+            strerror(errno));
+        unlink(o->tmp);
+        return EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+/* Closes o.  keep = true: the run finished, so a temporary is renamed into
+ * place; false: it is discarded.  A write error is always reported, and its
+ * temporary discarded. */
+static int output_close(output *o, bool keep)
+{
+    int bad = output_finish(o);
+    int renamed = output_commit(o, keep && bad == 0);
+    return bad ? bad : renamed;
+}
+
+/* ------------------------------------------------------------ scenes */
+
+static void dirname_of(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    if (slash == NULL)
+        snprintf(dir, size, ".");
+    else if (slash == path)
+        snprintf(dir, size, "/");
+    else
+        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+}
+
+static int load_scene(const char *path, ft_scene *scene)
+{
+    ft_scene_default(scene);
+    if (path == NULL)
+        return 0; /* the embedded default scene */
+    char *text = NULL;
+    size_t len = 0;
+    int status = read_file(path, FT_SCENE_MAX_BYTES, &text, &len);
+    if (status != 0)
+        return status;
+    char dir[FT_PATH_MAX];
+    dirname_of(path, dir, sizeof dir);
+    ft_diag diag;
+    ft_error err = ft_scene_parse(scene, text, len, path, dir, &diag);
+    free(text);
+    return err == FT_OK ? 0 : report(&diag);
+}
+
+/* For init = map: reads the map, checks that a width or height the scene
+ * sets agrees with it, and takes the box from it (the map defines the box,
+ * spec/FORMATS.md section 1).  *initial is NULL for the other inits. */
+static int load_initial(ft_scene *scene, ft_config **initial)
+{
+    *initial = NULL;
+    if (scene->init != FT_INIT_MAP)
+        return 0;
+    int status = load_map(scene->init_map, initial);
+    if (status != 0)
+        return status;
+    int32_t w = ft_config_width(*initial), h = ft_config_height(*initial);
+    if (((scene->given & FT_KEY_WIDTH) && scene->width != w) ||
+        ((scene->given & FT_KEY_HEIGHT) && scene->height != h)) {
+        say("%s: error: the map is width %ld x height %ld but the scene sets width %ld, "
+            "height %ld (leave them out to take the map's)", scene->init_map, (long)w,
+            (long)h, (long)scene->width, (long)scene->height);
+        ft_config_free(*initial);
+        *initial = NULL;
+        return EXIT_INPUT;
+    }
+    scene->width = w;
+    scene->height = h;
+    return 0;
+}
+
+/* -------------------------------------------------------------- help */
+
+static const char usage_text[] =
+    "usage: frictris COMMAND [ARGS]\n"
+    "\n"
+    "The friction Tetris model of granular compaction (spec/MODEL.md " FT_SPEC_VERSION ").\n"
+    "\n"
+    "commands:\n"
+    "  run [SCENE] [--set KEY=VALUE]... [--trace FILE] [--final-map FILE]\n"
+    "      [--final-loads FILE]\n"
+    "        Run a scene (default: the embedded default scene) and write its\n"
+    "        trace (CSV, stdout by default) and, if asked, the final map and\n"
+    "        the final configuration's loads.\n"
+    "  scene [SCENE] [--set KEY=VALUE]...\n"
+    "        Print the scene as it will run, every key spelled out.\n"
+    "  check MAP [--set w_c=W] [--set q=Q]\n"
+    "        Check a map file and print its statistics.\n"
+    "  loads MAP [--set w_c=W] [--set q=Q]\n"
+    "        Print the R10 loads of a map as it stands, exactly (\"%a\").\n"
+    "  help, --help     This text.\n"
+    "  version, --version\n"
+    "\n"
+    "scene keys (spec/FORMATS.md): width height w_c p_up q seed taps init\n"
+    "max_grains schedule record\n"
+    "\n"
+    "exit status: 0 success, 1 runtime failure, 2 bad usage or bad input\n";
+
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("frictris: error: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputs("\n(see frictris --help)\n", stderr);
+    va_end(ap);
+    return EXIT_INPUT;
+}
+
+/* ------------------------------------------------------------ options */
+
+typedef struct options {
+    const char *positional;
+    const char *trace, *final_map, *final_loads;
+    const char *sets[256];
+    size_t n_sets;
+} options;
+
+/* Parses argv[first..]: one optional positional argument and the options in
+ * allowed ("set", "trace", "final-map", "final-loads"). */
+static int parse_options(int argc, char **argv, int first, const char *allowed, options *op)
+{
+    memset(op, 0, sizeof *op);
+    for (int i = first; i < argc; i++) {
+        const char *a = argv[i];
+        const char *name = NULL, *value = NULL;
+        if (strncmp(a, "--", 2) == 0 && a[2] != '\0') {
+            name = a + 2;
+            const char *eq = strchr(name, '=');
+            size_t nlen = eq ? (size_t)(eq - name) : strlen(name);
+            static const char *const opts[] = {"set", "trace", "final-map", "final-loads"};
+            const char *matched = NULL;
+            for (size_t k = 0; k < 4; k++)
+                if (strlen(opts[k]) == nlen && strncmp(opts[k], name, nlen) == 0)
+                    matched = opts[k];
+            if (matched == NULL || strstr(allowed, matched) == NULL)
+                return usage_error("unknown option '%s' for this command", a);
+            if (eq != NULL)
+                value = eq + 1;
+            else if (i + 1 < argc)
+                value = argv[++i];
+            else
+                return usage_error("option '--%s' needs a value", matched);
+            if (strcmp(matched, "set") == 0) {
+                if (op->n_sets == sizeof op->sets / sizeof op->sets[0])
+                    return usage_error("too many --set options");
+                op->sets[op->n_sets++] = value;
+            } else if (strcmp(matched, "trace") == 0)
+                op->trace = value;
+            else if (strcmp(matched, "final-map") == 0)
+                op->final_map = value;
+            else
+                op->final_loads = value;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            return usage_error("unknown option '%s'", a);
+        } else if (op->positional == NULL) {
+            op->positional = a;
+        } else {
+            return usage_error("unexpected argument '%s'", a);
+        }
+    }
+    return 0;
+}
+
+static int apply_sets(const options *op, ft_scene *scene, unsigned only)
+{
+    for (size_t i = 0; i < op->n_sets; i++) {
+        ft_diag diag;
+        unsigned before = scene->given;
+        scene->given = 0;
+        ft_error err = ft_scene_set(scene, op->sets[i], &diag);
+        unsigned set_now = scene->given;
+        scene->given |= before;
+        if (err != FT_OK)
+            return report(&diag);
+        if (only != 0 && (set_now & ~only) != 0)
+            return usage_error("--set %s: this command takes only w_c and q", op->sets[i]);
+    }
+    ft_diag diag;
+    ft_diag_clear(&diag);
+    if (ft_scene_validate(scene, &diag) != FT_OK)
+        return report(&diag);
+    return 0;
+}
+
+/* ---------------------------------------------------------- progress */
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ------------------------------------------------------------ run */
+
+static int cmd_run(int argc, char **argv)
+{
+    options op;
+    int status = parse_options(argc, argv, 2, "set trace final-map final-loads", &op);
+    ft_scene scene;
+    if (status == 0)
+        status = load_scene(op.positional, &scene);
+    if (status == 0)
+        status = apply_sets(&op, &scene, 0);
+    if (status != 0)
+        return status;
+
+    ft_config *initial = NULL;
+    status = load_initial(&scene, &initial);
+    if (status != 0)
+        return status;
+
+    output trace, fmap, floads;
+    memset(&fmap, 0, sizeof fmap);
+    memset(&floads, 0, sizeof floads);
+    status = output_open(&trace, op.trace);
+    if (status == 0 && op.final_map != NULL)
+        status = output_open(&fmap, op.final_map);
+    if (status == 0 && op.final_loads != NULL)
+        status = output_open(&floads, op.final_loads);
+    if (status != 0) {
+        if (trace.f != NULL)
+            output_close(&trace, false);
+        if (fmap.f != NULL)
+            output_close(&fmap, false);
+        ft_config_free(initial);
+        return status;
+    }
+
+    ft_sim *sim = NULL;
+    ft_error err = ft_sim_new(&scene, initial, &sim);
+    ft_config_free(initial);
+    bool ok = err == FT_OK;
+    if (!ok) {
+        say("error: %s", ft_error_message(err));
+        status = ft_error_exit_status(err);
+    }
+    bool progress = ok && isatty(STDERR_FILENO) && scene.taps > 0;
+    double start = now_seconds(), last = start;
+    if (ok) {
+        ok = ft_trace_write_header(scene.record, trace.f) == FT_OK;
+        ft_obs obs = ft_sim_observe(sim);
+        ok = ok && ft_trace_write_line(scene.record, &obs, trace.f) == FT_OK;
+    }
+    for (uint64_t t = 1; ok && t <= scene.taps; t++) {
+        ft_sim_tap(sim);
+        ft_obs obs = ft_sim_observe(sim);
+        ok = ft_trace_write_line(scene.record, &obs, trace.f) == FT_OK;
+        if (progress && now_seconds() - last >= 0.5) {
+            last = now_seconds();
+            double el = last - start;
+            fprintf(stderr, "\rfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left ",
+                    (unsigned long long)t, (unsigned long long)scene.taps,
+                    100.0 * (double)t / (double)scene.taps, el,
+                    el * (double)(scene.taps - t) / (double)t);
+        }
+    }
+    if (progress && last > start)
+        fputs("\r\033[K", stderr);
+    if (ok && fmap.f != NULL)
+        ok = ft_map_write(ft_sim_config(sim), fmap.f) == FT_OK;
+    if (ok && floads.f != NULL) {
+        const ft_loads *ld = ft_sim_loads(sim);
+        ok = ft_loads_write(ft_sim_config(sim), ld, floads.f) == FT_OK;
+    }
+    /* A write error shows up in ferror() and is reported by output_finish.
+     * Every output is finished before any is renamed into place, so that a
+     * run that fails anywhere replaces none of the existing files. */
+    int closing = output_finish(&trace);
+    if (fmap.f != NULL)
+        closing |= output_finish(&fmap);
+    if (floads.f != NULL)
+        closing |= output_finish(&floads);
+    bool keep = ok && status == 0 && closing == 0;
+    closing |= output_commit(&trace, keep);
+    closing |= output_commit(&fmap, keep && closing == 0);
+    closing |= output_commit(&floads, keep && closing == 0);
+    ft_sim_free(sim);
+    if (status != 0)
+        return status;
+    return closing != 0 || !ok ? EXIT_RUNTIME : 0;
+}
+
+static int cmd_scene(int argc, char **argv)
+{
+    options op;
+    int status = parse_options(argc, argv, 2, "set", &op);
+    ft_scene scene;
+    if (status == 0)
+        status = load_scene(op.positional, &scene);
+    if (status == 0)
+        status = apply_sets(&op, &scene, 0);
+    if (status != 0)
+        return status;
+    /* The scene that would run: with init = map, the map's box. */
+    ft_config *initial = NULL;
+    status = load_initial(&scene, &initial);
+    ft_config_free(initial);
+    if (status != 0)
+        return status;
+    /* An absolute map path, so that the printed scene runs from anywhere. */
+    char absolute[PATH_MAX];
+    if (scene.init == FT_INIT_MAP && realpath(scene.init_map, absolute) != NULL)
+        snprintf(scene.init_map, sizeof scene.init_map, "%s", absolute);
+    output out;
+    (void)output_open(&out, NULL);
+    (void)ft_scene_write(&scene, out.f);
+    return output_close(&out, true);
+}
+
+/* The common part of check and loads: the map, w_c and q, and the map's
+ * loads as it stands (R10).  On success the caller releases both. */
+static int map_command(int argc, char **argv, ft_config **cfg, ft_scene *scene,
+                       ft_loads *loads)
+{
+    options op;
+    int status = parse_options(argc, argv, 2, "set", &op);
+    if (status != 0)
+        return status;
+    if (op.positional == NULL)
+        return usage_error("%s needs a map file", argv[1]);
+    ft_scene_default(scene);
+    status = apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q);
+    if (status == 0)
+        status = load_map(op.positional, cfg);
+    if (status != 0)
+        return status;
+    ft_error err = ft_loads_init(loads, *cfg);
+    if (err != FT_OK) {
+        ft_config_free(*cfg);
+        say("error: %s", ft_error_message(err));
+        return EXIT_RUNTIME;
+    }
+    ft_loads_compute(*cfg, scene->w_c, scene->q, loads);
+    return 0;
+}
+
+static int cmd_check(int argc, char **argv)
+{
+    ft_config *cfg = NULL;
+    ft_scene scene;
+    ft_loads loads;
+    int status = map_command(argc, argv, &cfg, &scene, &loads);
+    if (status != 0)
+        return status;
+    size_t n = ft_config_grain_count(cfg), sites = ft_config_site_count(cfg);
+    size_t unstable = ft_config_unstable_count(cfg);
+    const ft_totals *t = &loads.totals;
+    output out;
+    (void)output_open(&out, NULL);
+    fprintf(out.f, "width %ld\nheight %ld\nsites %zu\nN %zu\n", (long)ft_config_width(cfg),
+            (long)ft_config_height(cfg), sites, n);
+    fprintf(out.f, "fill %.17g\nrho %.17g\n", (double)n / (double)sites,
+            ft_config_bottom_density(cfg));
+    fprintf(out.f, "relaxed %s\nunstable %zu\n", unstable == 0 ? "yes" : "no", unstable);
+    if (isinf(scene.w_c))
+        fprintf(out.f, "w_c inf\n");
+    else
+        fprintf(out.f, "w_c %.17g\n", scene.w_c);
+    fprintf(out.f, "q %.17g\nfrozen %zu\nR %.17g\nphi %.17g\n", scene.q, t->n_frozen,
+            n ? (t->WL + t->WR) / (double)n : 0.0, n ? (double)t->n_frozen / (double)n : 0.0);
+    fprintf(out.f, "F %.17g\nWL %.17g\nWR %.17g\nU %.17g\n", t->F, t->WL, t->WR, t->U);
+    ft_loads_release(&loads);
+    ft_config_free(cfg);
+    return output_close(&out, true);
+}
+
+static int cmd_loads(int argc, char **argv)
+{
+    ft_config *cfg = NULL;
+    ft_scene scene;
+    ft_loads loads;
+    int status = map_command(argc, argv, &cfg, &scene, &loads);
+    if (status != 0)
+        return status;
+    output out;
+    (void)output_open(&out, NULL);
+    (void)ft_loads_write(cfg, &loads, out.f);
+    ft_loads_release(&loads);
+    ft_config_free(cfg);
+    return output_close(&out, true);
+}
+
+int ft_cli_main(int argc, char **argv)
+{
+    if (argc < 2)
+        return usage_error("no command given");
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        fputs(usage_text, stdout);
+        return fflush(stdout) == 0 ? 0 : EXIT_RUNTIME;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+        printf("frictris %s (spec %s)\n", FT_VERSION, FT_SPEC_VERSION);
+        return fflush(stdout) == 0 ? 0 : EXIT_RUNTIME;
+    }
+    if (strcmp(cmd, "run") == 0)
+        return cmd_run(argc, argv);
+    if (strcmp(cmd, "scene") == 0)
+        return cmd_scene(argc, argv);
+    if (strcmp(cmd, "check") == 0)
+        return cmd_check(argc, argv);
+    if (strcmp(cmd, "loads") == 0)
+        return cmd_loads(argc, argv);
+    return usage_error("unknown command '%s'", cmd);
+}

@@ -1,0 +1,61 @@
+/* deposit.c - falling (R7) and rain deposition (R8). */
+#include "ft_internal.h"
+
+size_t ft_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
+               void *hook_ctx)
+{
+    size_t moves = 0;
+    for (;;) {
+        ft_grain gr = cfg->grains[g];
+        /* R7: the candidates DL, DR, in that order, admissible for g with
+         * its own orientation (g itself does not block its target). */
+        int dl = ft_admissible(cfg, gr.x - 1, gr.y - 1, gr.o, (int64_t)g);
+        int dr = ft_admissible(cfg, gr.x + 1, gr.y - 1, gr.o, (int64_t)g);
+        int32_t dx;
+        if (!dl && !dr)
+            return moves;
+        if (dl && dr)
+            dx = ft_rng_coin(rng) ? -1 : +1; /* one draw, only on a choice */
+        else
+            dx = dl ? -1 : +1;
+        ft_config_move_grain(cfg, g, gr.x + dx, gr.y - 1);
+        moves++;
+        if (hook != NULL)
+            hook(hook_ctx, cfg, "fall", (int64_t)g);
+    }
+}
+
+/* R8's stopping test: some (site of row H-1, orientation) is admissible. */
+static bool top_row_admits(const ft_config *cfg)
+{
+    int32_t y = cfg->H - 1;
+    for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2)
+        if (ft_admissible(cfg, x, y, FT_A, -1) || ft_admissible(cfg, x, y, FT_B, -1))
+            return true;
+    return false;
+}
+
+ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
+                 ft_step_hook hook, void *hook_ctx)
+{
+    int32_t y = cfg->H - 1;
+    uint32_t row = (uint32_t)ft_config_row_sites(cfg, y);
+    for (;;) {
+        /* R8: the two stopping tests come before any draw. */
+        if ((uint64_t)cfg->n == max_grains)
+            return FT_OK;
+        if (!top_row_admits(cfg))
+            return FT_OK;
+        uint32_t k = ft_rng_index(rng, row);           /* first: the site */
+        ft_orient o = ft_rng_coin(rng) ? FT_A : FT_B;  /* then: the orientation */
+        int32_t x = (int32_t)(2 * k) + (y & 1);        /* k-th site, ascending x */
+        if (!ft_admissible(cfg, x, y, o, -1))
+            continue; /* a rejected drop changes nothing */
+        ft_error err = ft_config_place_unchecked(cfg, x, y, o);
+        if (err != FT_OK)
+            return err; /* unreachable: admissible implies an empty site */
+        if (hook != NULL)
+            hook(hook_ctx, cfg, "place", (int64_t)(cfg->n - 1));
+        (void)ft_fall(cfg, cfg->n - 1, rng, hook, hook_ctx);
+    }
+}

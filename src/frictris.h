@@ -1,0 +1,431 @@
+/* frictris.h - the public interface of the frictris library.
+ *
+ * frictris is the reference implementation of the friction Tetris model of
+ * granular compaction (Ludewig, Dorbolo & Vandewalle).  The normative rules
+ * are in spec/MODEL.md (R1..R13) and the file formats in spec/FORMATS.md;
+ * every function below cites the rules it implements.
+ *
+ * Conventions for the whole interface:
+ *  - Positions are lattice points (x, y): y is the row (0 = bottom), x the
+ *    column on the tilted lattice, a site only when x + y is even (R1).
+ *  - Functions that can fail return an ft_error (FT_OK = 0).  Nothing in the
+ *    library calls exit() or abort(), prints, or keeps global state.
+ *  - Objects are created by *_new / *_read functions and released by the
+ *    matching *_free; the caller owns what it created.  NULL is accepted by
+ *    every *_free.
+ *  - Errors in user input carry an ft_diag with file, line and column.
+ */
+#ifndef FRICTRIS_H
+#define FRICTRIS_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FT_VERSION "1.0.0"      /* library version */
+#define FT_SPEC_VERSION "1.0.0" /* version of spec/MODEL.md implemented */
+
+/* ------------------------------------------------------------------ errors */
+
+typedef enum ft_error {
+    FT_OK = 0,
+    FT_ERR_NOMEM,       /* an allocation failed (runtime failure) */
+    FT_ERR_IO,          /* reading or writing a file failed (runtime) */
+    FT_ERR_USAGE,       /* bad command-line usage */
+    FT_ERR_SYNTAX,      /* malformed input text */
+    FT_ERR_RANGE,       /* a value outside its documented range */
+    FT_ERR_SIZE,        /* a box larger than the documented caps */
+    FT_ERR_KEY,         /* unknown or duplicate key */
+    FT_ERR_EXCLUSION,   /* a configuration violates R3 */
+    FT_ERR_NOT_SITE,    /* a grain or a request at a position that is not a site */
+    FT_ERR_OCCUPIED,    /* placing a grain on an occupied site */
+    FT_ERR_EMPTY,       /* no grain where one was required */
+    FT_ERR_INADMISSIBLE /* a placement or move that R4 forbids */
+} ft_error;
+
+/* A static English sentence for an error code; never NULL. */
+const char *ft_error_message(ft_error err);
+
+/* Exit status the program uses for an error: 0 for FT_OK, 1 for runtime
+ * failures (FT_ERR_NOMEM, FT_ERR_IO), 2 for everything caused by the
+ * user's input or usage. */
+int ft_error_exit_status(ft_error err);
+
+/* Where and why an input was refused.  file may be "" (no file, e.g. the
+ * embedded default scene or the command line); line and column are 1-based
+ * and 0 when unknown. */
+typedef struct ft_diag {
+    ft_error code;
+    char file[512];
+    size_t line;
+    size_t column;
+    char text[512]; /* detail: the key, the value, what was expected */
+} ft_diag;
+
+/* Formats "file:line:column: error: text" (parts that are unknown are left
+ * out) into buf (always NUL-terminated when size > 0). */
+void ft_diag_format(const ft_diag *diag, char *buf, size_t size);
+
+/* Resets diag to FT_OK with empty fields. */
+void ft_diag_clear(ft_diag *diag);
+
+/* ------------------------------------------------------ lattice (R1-R5) */
+
+/* Caps on the box (R1 and spec/FORMATS.md): no accepted scene or map can ask
+ * for more memory than these allow (about 40 bytes per site). */
+#define FT_MAX_WIDTH 1048576
+#define FT_MAX_HEIGHT 1048576
+#define FT_MAX_SITES 16777216u
+
+typedef enum ft_orient { FT_A = 0, FT_B = 1 } ft_orient;
+
+/* The four neighbour directions of R1. */
+typedef enum ft_dir { FT_UL = 0, FT_UR = 1, FT_DL = 2, FT_DR = 3 } ft_dir;
+
+/* What a position holds. */
+typedef enum ft_cell {
+    FT_CELL_NOT_SITE = -1, /* outside the box or wrong parity */
+    FT_CELL_EMPTY = 0,
+    FT_CELL_A = 1,
+    FT_CELL_B = 2
+} ft_cell;
+
+/* One grain: its site and orientation. */
+typedef struct ft_grain {
+    int32_t x, y;
+    ft_orient o;
+} ft_grain;
+
+/* A configuration: a box of width L and height H, and its grains.  It keeps
+ * a grain list (grains 0..N-1) and a site map that always agree (R2). */
+typedef struct ft_config ft_config;
+
+/* Checks L and H against R1 and the caps.  Returns FT_OK, FT_ERR_RANGE
+ * (L < 2 or H < 1) or FT_ERR_SIZE (above a cap).  *sites (may be NULL)
+ * receives the number of sites. */
+ft_error ft_box_check(int64_t width, int64_t height, size_t *sites);
+
+/* An empty box.  Errors as ft_box_check, or FT_ERR_NOMEM. */
+ft_error ft_config_new(int32_t width, int32_t height, ft_config **out);
+/* The ground state of R5 (every site full, even rows A, odd rows B). */
+ft_error ft_config_new_ground(int32_t width, int32_t height, ft_config **out);
+/* A deep copy. */
+ft_error ft_config_copy(const ft_config *src, ft_config **out);
+void ft_config_free(ft_config *cfg);
+
+int32_t ft_config_width(const ft_config *cfg);
+int32_t ft_config_height(const ft_config *cfg);
+size_t ft_config_site_count(const ft_config *cfg);
+size_t ft_config_grain_count(const ft_config *cfg);
+/* Sites in row y: L for even rows, L - 1 for odd rows (0 outside 0..H-1). */
+size_t ft_config_row_sites(const ft_config *cfg, int32_t y);
+
+/* 1 if (x, y) is a site of the box (R1), else 0. */
+int ft_config_is_site(const ft_config *cfg, int32_t x, int32_t y);
+/* What (x, y) holds. */
+ft_cell ft_config_cell(const ft_config *cfg, int32_t x, int32_t y);
+/* Grain number i (0 <= i < N); behaviour for other i is undefined. */
+ft_grain ft_config_grain(const ft_config *cfg, size_t i);
+/* The number of the grain on (x, y), or -1 if there is none. */
+int64_t ft_config_grain_at(const ft_config *cfg, int32_t x, int32_t y);
+
+/* R4: 1 if a grain of orientation o may stand on (x, y), ignoring the grain
+ * numbered `self` (pass -1 for a new grain), else 0. */
+int ft_admissible(const ft_config *cfg, int32_t x, int32_t y, ft_orient o,
+                  int64_t self);
+
+/* Places a new grain (it gets number N).  FT_ERR_NOT_SITE, FT_ERR_OCCUPIED,
+ * or FT_ERR_INADMISSIBLE when R4 forbids it; the configuration is unchanged
+ * on error. */
+ft_error ft_config_place(ft_config *cfg, int32_t x, int32_t y, ft_orient o);
+
+/* Places a grain without the R3 check (for readers that check R3 once for
+ * the whole configuration, and for tests that build forbidden states).
+ * FT_ERR_NOT_SITE or FT_ERR_OCCUPIED. */
+ft_error ft_config_place_unchecked(ft_config *cfg, int32_t x, int32_t y,
+                                   ft_orient o);
+
+/* Checks R3 for the whole configuration.  On a violation returns
+ * FT_ERR_EXCLUSION and, if the pointers are non-NULL, the lower grain of the
+ * first offending pair in site order. */
+ft_error ft_config_check_exclusion(const ft_config *cfg, int32_t *x,
+                                   int32_t *y);
+
+/* Renumbers the grains 0..N-1 in site order (y ascending, then x ascending),
+ * as R11(a) does at the start of every tap. */
+void ft_config_renumber(ft_config *cfg);
+
+/* The mirror image x -> 2L-2-x with A <-> B (R1). */
+ft_error ft_config_mirror(const ft_config *cfg, ft_config **out);
+
+/* 1 if the two configurations have the same box and the same grains on the
+ * same sites (grain numbering is ignored). */
+int ft_config_equal(const ft_config *a, const ft_config *b);
+
+/* ------------------------------------------------------ randomness (R6) */
+
+typedef struct ft_rng ft_rng;
+
+/* The stream of R6: gsl_rng_mt19937 seeded with gsl_rng_set(seed).
+ * FT_ERR_RANGE for seed 0 (GSL would silently use 4357), FT_ERR_NOMEM. */
+ft_error ft_rng_new(uint32_t seed, ft_rng **out);
+void ft_rng_free(ft_rng *rng);
+
+/* The next raw 32-bit output of the stream. */
+uint32_t ft_rng_raw(ft_rng *rng);
+/* U() = raw / 2^32, in [0, 1). */
+double ft_rng_uniform(ft_rng *rng);
+/* I(n), 1 <= n <= 2^32 - 1: GSL's gsl_rng_uniform_int, uniform in 0..n-1,
+ * consuming one or more raw outputs (rejection).  n is not checked. */
+uint32_t ft_rng_index(ft_rng *rng, uint32_t n);
+/* coin() = (U() < 0.5), i.e. raw < 2^31. */
+int ft_rng_coin(ft_rng *rng);
+/* Raw outputs consumed so far. */
+uint64_t ft_rng_count(const ft_rng *rng);
+
+/* An optional observer of every raw draw, for draw logs (spec/vectors):
+ * called after each raw output with the primitive that consumed it
+ * ("U", "I", "coin") and the raw value. */
+typedef void (*ft_rng_observer)(void *ctx, const char *primitive,
+                                uint32_t raw);
+void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx);
+
+/* --------------------------------------------------- deposition (R7-R8) */
+
+/* Called after every change a rule makes to a configuration, for tests and
+ * fuzzers that check invariants step by step.  `what` is one of "place",
+ * "fall", "move", "turn", "sweep"; grain is the grain's number (-1 for
+ * "sweep").  May be NULL. */
+typedef void (*ft_step_hook)(void *ctx, const ft_config *cfg,
+                             const char *what, int64_t grain);
+
+/* R7: lets grain number g fall until neither DL nor DR is admissible.
+ * Returns the number of moves made. */
+size_t ft_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
+               void *hook_ctx);
+
+/* R8: rain into cfg (normally empty) until the top row admits no grain or N
+ * reaches max_grains (UINT64_MAX: no cap). */
+ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
+                 ft_step_hook hook, void *hook_ctx);
+
+/* ------------------------------------------------ obstacles and loads (R9-R10) */
+
+typedef enum ft_obstacle_kind {
+    FT_OBS_NONE = 0,
+    FT_OBS_FLOOR,
+    FT_OBS_WALL_LEFT,
+    FT_OBS_WALL_RIGHT,
+    FT_OBS_GRAIN
+} ft_obstacle_kind;
+
+typedef struct ft_obstacle {
+    ft_obstacle_kind kind;
+    int32_t x, y; /* the obstacle grain's site when kind == FT_OBS_GRAIN */
+} ft_obstacle;
+
+/* R9: the obstacle of the grain on (x, y) in direction d (FT_DL or FT_DR).
+ * Requires a grain on (x, y). */
+ft_obstacle ft_obstacle_of(const ft_config *cfg, int32_t x, int32_t y,
+                           ft_dir d);
+
+/* R9: 1 if the grain on (x, y) is stable (neither obstacle is NONE). */
+int ft_grain_stable(const ft_config *cfg, int32_t x, int32_t y);
+/* Number of grains that are not stable (0: the configuration is relaxed). */
+size_t ft_config_unstable_count(const ft_config *cfg);
+
+/* The totals of R10. */
+typedef struct ft_totals {
+    double F;        /* weight on the floor */
+    double WL, WR;   /* weight on the left and right walls */
+    double U;        /* unsupported weight */
+    size_t n_frozen; /* grains with load >= w_c */
+} ft_totals;
+
+/* Loads of every grain, indexed by site (ft_config_site_index()); entries
+ * of empty sites are 0 and not frozen. */
+typedef struct ft_loads {
+    size_t n_sites;
+    double *load;    /* n_sites entries */
+    uint8_t *frozen; /* n_sites entries, 1 = frozen */
+    ft_totals totals;
+} ft_loads;
+
+/* Allocates load and frozen arrays for cfg's box. */
+ft_error ft_loads_init(ft_loads *loads, const ft_config *cfg);
+void ft_loads_release(ft_loads *loads);
+
+/* R10: computes every load of cfg as it stands (relaxed or not) for the
+ * threshold w_c >= 0 (may be +inf) and the axis share q in [0, 1], in the
+ * evaluation order of R10, in IEEE-754 binary64.  loads must have been
+ * initialised for cfg's box. */
+void ft_loads_compute(const ft_config *cfg, double w_c, double q,
+                      ft_loads *loads);
+
+/* The index of site (x, y) in site order (y ascending, then x ascending);
+ * (x, y) must be a site. */
+size_t ft_config_site_index(const ft_config *cfg, int32_t x, int32_t y);
+
+/* The rigorous bound of spec/MODEL.md R10 on |F + WL + WR + U - N| for a
+ * configuration of n grains, in binary64. */
+double ft_conservation_bound(size_t n);
+
+/* ------------------------------------------------------------ scene */
+
+typedef enum ft_init { FT_INIT_RAIN = 0, FT_INIT_GROUND, FT_INIT_MAP } ft_init;
+typedef enum ft_schedule { FT_SCHEDULE_TAP = 0, FT_SCHEDULE_MOVE } ft_schedule;
+
+/* Observables a trace records (R12); t is always recorded. */
+enum {
+    FT_REC_RHO = 1u << 0,
+    FT_REC_MU = 1u << 1,
+    FT_REC_R = 1u << 2,
+    FT_REC_PHI = 1u << 3,
+    FT_REC_N = 1u << 4,
+    FT_REC_ALL = FT_REC_RHO | FT_REC_MU | FT_REC_R | FT_REC_PHI | FT_REC_N
+};
+
+#define FT_NO_CAP UINT64_MAX /* max_grains: no cap */
+#define FT_MAX_TAPS 1000000000000ull
+#define FT_PATH_MAX 4096
+
+/* One run's description (spec/FORMATS.md, "Scene file"). */
+typedef struct ft_scene {
+    int32_t width, height;
+    double w_c; /* >= 0, may be +inf */
+    double p_up, q; /* in [0, 1] */
+    uint32_t seed;  /* in [1, 2^32 - 1] */
+    uint64_t taps;  /* in [0, FT_MAX_TAPS] */
+    ft_init init;
+    char init_map[FT_PATH_MAX]; /* the map's path when init == FT_INIT_MAP */
+    uint64_t max_grains;        /* FT_NO_CAP or a count */
+    ft_schedule schedule;
+    unsigned record;            /* FT_REC_* bits */
+    unsigned given;             /* FT_KEY_* bits of the keys set explicitly;
+                                   ignored by ft_scene_equal */
+} ft_scene;
+
+/* The scene keys, as bits for ft_scene.given. */
+enum {
+    FT_KEY_WIDTH = 1u << 0,
+    FT_KEY_HEIGHT = 1u << 1,
+    FT_KEY_W_C = 1u << 2,
+    FT_KEY_P_UP = 1u << 3,
+    FT_KEY_Q = 1u << 4,
+    FT_KEY_SEED = 1u << 5,
+    FT_KEY_TAPS = 1u << 6,
+    FT_KEY_INIT = 1u << 7,
+    FT_KEY_MAX_GRAINS = 1u << 8,
+    FT_KEY_SCHEDULE = 1u << 9,
+    FT_KEY_RECORD = 1u << 10
+};
+
+/* Largest scene file accepted, and longest line (spec/FORMATS.md). */
+#define FT_SCENE_MAX_BYTES (16u << 20)
+#define FT_SCENE_MAX_LINE 8192u
+
+/* The defaults of spec/MODEL.md: L = H = 40, w_c = 12, p_up = 0.5, q = 0.5,
+ * seed = 1, taps = 1000, init = rain, schedule = tap, no cap, record all. */
+void ft_scene_default(ft_scene *scene);
+
+/* Parses scene text (len bytes, need not be NUL-terminated) over *scene,
+ * which holds the defaults or earlier settings; keys given replace them.
+ * file names the source in diagnostics.  Relative map paths are resolved
+ * against base_dir when it is non-NULL and non-empty.  On error *scene may
+ * be partly updated and diag says where and why. */
+ft_error ft_scene_parse(ft_scene *scene, const char *text, size_t len,
+                        const char *file, const char *base_dir,
+                        ft_diag *diag);
+
+/* Sets one key from "KEY=VALUE" (the --set option).  Relative map paths
+ * are kept as given (relative to the working directory). */
+ft_error ft_scene_set(ft_scene *scene, const char *assignment, ft_diag *diag);
+
+/* Checks the combined constraints (the box against the caps). */
+ft_error ft_scene_validate(const ft_scene *scene, ft_diag *diag);
+
+/* Writes scene as a scene file that ft_scene_parse reads back to an equal
+ * scene.  Returns FT_OK or FT_ERR_IO. */
+ft_error ft_scene_write(const ft_scene *scene, FILE *out);
+
+/* 1 if the two scenes are equal key by key (doubles compared bitwise). */
+int ft_scene_equal(const ft_scene *a, const ft_scene *b);
+
+/* ------------------------------------------------------------- maps */
+
+/* Reads a map (spec/FORMATS.md, "Map file") from len bytes of text.  Checks
+ * every character, the sizes and R3.  file names the source in
+ * diagnostics.  *out is owned by the caller. */
+ft_error ft_map_parse(const char *text, size_t len, const char *file,
+                      ft_config **out, ft_diag *diag);
+
+/* Writes cfg in the map format (trailing spaces omitted). */
+ft_error ft_map_write(const ft_config *cfg, FILE *out);
+
+/* Writes the loads dump of spec/FORMATS.md for cfg and computed loads. */
+ft_error ft_loads_write(const ft_config *cfg, const ft_loads *loads,
+                        FILE *out);
+
+/* ---------------------------------------------- taps and observables */
+
+/* R12: the number of rows of the bottom region, max(1, floor(H / 4)). */
+int32_t ft_region_rows(int32_t height);
+
+/* R12: rho, grains in the bottom region over sites in the region. */
+double ft_config_bottom_density(const ft_config *cfg);
+
+/* One observation of R12. */
+typedef struct ft_obs {
+    uint64_t t;
+    double rho, mu, R, phi;
+    size_t N;
+} ft_obs;
+
+/* A running simulation: the configuration, the random stream, the loads. */
+typedef struct ft_sim ft_sim;
+
+/* Builds the initial packing of scene (rain, ground or the given map; a map
+ * is relaxed by R11(d) first) and computes its observables (t = 0).
+ * initial: the configuration for init = map (copied; may be NULL
+ * otherwise).  FT_ERR_RANGE/SIZE for an invalid scene, FT_ERR_NOMEM. */
+ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial,
+                    ft_sim **out);
+void ft_sim_free(ft_sim *sim);
+
+/* Installs a step hook called after every placement, fall, move, turn and
+ * sweep from now on (tests and fuzzers).  fn may be NULL. */
+void ft_sim_set_hook(ft_sim *sim, ft_step_hook fn, void *ctx);
+
+/* R11: one tap, then the observables of R12 for it. */
+void ft_sim_tap(ft_sim *sim);
+
+/* The observables of the last tap (t = 0 right after ft_sim_new). */
+ft_obs ft_sim_observe(const ft_sim *sim);
+
+const ft_config *ft_sim_config(const ft_sim *sim);
+ft_rng *ft_sim_rng(ft_sim *sim);
+
+/* The loads of the current configuration for the scene's w_c and q
+ * (computed now if the run did not need them). */
+const ft_loads *ft_sim_loads(ft_sim *sim);
+
+/* The number of R10 load passes the run has made so far (R13: it stays 0
+ * for w_c = inf when neither R nor phi is recorded). */
+uint64_t ft_sim_load_passes(const ft_sim *sim);
+
+/* --------------------------------------------------------- trace (R12) */
+
+/* Writes the trace header "t,rho,mu,R,phi,N" restricted to record. */
+ft_error ft_trace_write_header(unsigned record, FILE *out);
+/* Writes one trace line for obs. */
+ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FRICTRIS_H */

@@ -1,0 +1,269 @@
+/* map.c - the map, loads-dump and trace formats (spec/FORMATS.md sections
+ * 2-4).  The map reader checks every character, the sizes and R3, and
+ * reports the first problem as file:line:column. */
+#include "ft_internal.h"
+
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* One line of the text: [start, start + len), and its number. */
+typedef struct text_line {
+    const char *start;
+    size_t len;
+    size_t number;
+} text_line;
+
+/* Reads the next line at *pos; false at the end of the text. */
+static bool next_line(const char *text, size_t len, size_t *pos, size_t *number,
+                      text_line *out)
+{
+    if (*pos >= len)
+        return false;
+    const char *nl = memchr(text + *pos, '\n', len - *pos);
+    size_t ll = nl ? (size_t)(nl - (text + *pos)) : len - *pos;
+    out->start = text + *pos;
+    out->len = ll;
+    out->number = ++*number;
+    *pos += ll + (nl ? 1 : 0);
+    return true;
+}
+
+/* "name N" with N a decimal integer in [lo, hi]. */
+static ft_error header_number(const text_line *ln, const char *name, int64_t lo, int64_t hi,
+                              const char *file, ft_diag *diag, int64_t *out)
+{
+    size_t nlen = strlen(name);
+    if (ln->len <= nlen + 1 || memcmp(ln->start, name, nlen) != 0 || ln->start[nlen] != ' ') {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, 1, "expected '%s N' on line %zu",
+                    name, ln->number);
+        return FT_ERR_SYNTAX;
+    }
+    int64_t v = 0;
+    for (size_t i = nlen + 1; i < ln->len; i++) {
+        char c = ln->start[i];
+        if (c < '0' || c > '9') {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, i + 1,
+                        "expected '%s N' with N a decimal integer, found '%c'", name, c);
+            return FT_ERR_SYNTAX;
+        }
+        if (v <= hi)
+            v = v * 10 + (c - '0');
+    }
+    if (v < lo || v > hi) {
+        /* As for the scene keys: a width or height outside its range is
+         * FT_ERR_RANGE; FT_ERR_SIZE is kept for the box's site cap. */
+        ft_diag_set(diag, FT_ERR_RANGE, file, ln->number, nlen + 2,
+                    "%s %.*s: out of range, must be in [%" PRId64 ", %" PRId64 "]", name,
+                    (int)(ln->len - nlen - 1 > 32 ? 32 : ln->len - nlen - 1),
+                    ln->start + nlen + 1, lo, hi);
+        return FT_ERR_RANGE;
+    }
+    *out = v;
+    return FT_OK;
+}
+
+/* Longest line a map of the largest width may have, trailing spaces aside. */
+#define MAP_MAX_LINE ((size_t)2 * FT_MAX_WIDTH + 64)
+
+static ft_error parse_rows(const char *text, size_t len, size_t *pos, size_t *number,
+                           const char *file, ft_config *cfg, ft_diag *diag)
+{
+    int32_t L = cfg->L, H = cfg->H;
+    size_t width_chars = (size_t)(2 * L - 1);
+    for (int32_t y = H - 1; y >= 0; y--) {
+        text_line ln;
+        if (!next_line(text, len, pos, number, &ln)) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, *number + 1, 0,
+                        "the map ends after %ld of its %ld rows", (long)(H - 1 - y), (long)H);
+            return FT_ERR_SYNTAX;
+        }
+        ft_error err = ft_text_check_line(ln.start, ln.len, file, ln.number, MAP_MAX_LINE, diag);
+        if (err != FT_OK)
+            return err;
+        for (size_t i = width_chars; i < ln.len; i++)
+            if (ln.start[i] != ' ') {
+                ft_diag_set(diag, FT_ERR_SYNTAX, file, ln.number, i + 1,
+                            "row y = %ld is longer than the box's %zu positions", (long)y,
+                            width_chars);
+                return FT_ERR_SYNTAX;
+            }
+        for (int32_t x = 0; x <= 2 * L - 2; x++) {
+            size_t col = (size_t)x + 1;
+            char c = (size_t)x < ln.len ? ln.start[x] : ' ';
+            bool site = ((x + y) & 1) == 0;
+            if (!site) {
+                if (c != ' ') {
+                    ft_diag_set(diag, FT_ERR_NOT_SITE, file, ln.number, col,
+                                "'%c' at (x = %ld, y = %ld), which is not a site "
+                                "(x + y must be even): expected a space",
+                                c, (long)x, (long)y);
+                    return FT_ERR_NOT_SITE;
+                }
+                continue;
+            }
+            if (c == '/' || c == '\\')
+                (void)ft_config_place_unchecked(cfg, x, y, c == '/' ? FT_A : FT_B);
+            else if (c != '.') {
+                if ((size_t)x >= ln.len)
+                    ft_diag_set(diag, FT_ERR_SYNTAX, file, ln.number, col,
+                                "row y = %ld ends early: site x = %ld is missing (each row "
+                                "has %zu positions)", (long)y, (long)x, width_chars);
+                else
+                    ft_diag_set(diag, FT_ERR_SYNTAX, file, ln.number, col,
+                                "'%c' at site (x = %ld, y = %ld): expected '/', '\\' or '.'",
+                                c, (long)x, (long)y);
+                return FT_ERR_SYNTAX;
+            }
+        }
+    }
+    return FT_OK;
+}
+
+ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config **out,
+                      ft_diag *diag)
+{
+    ft_diag_clear(diag);
+    *out = NULL;
+    if (file == NULL)
+        file = "";
+    size_t pos = 0, number = 0;
+    text_line ln;
+    if (!next_line(text, len, &pos, &number, &ln)) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 0,
+                    "empty file: expected a map starting with 'frictris-map 1'");
+        return FT_ERR_SYNTAX;
+    }
+    ft_error err = ft_text_check_line(ln.start, ln.len, file, 1, 64, diag);
+    if (err != FT_OK)
+        return err;
+    if (ln.len != 14 || memcmp(ln.start, "frictris-map 1", 14) != 0) {
+        if (ln.len > 13 && memcmp(ln.start, "frictris-map ", 13) == 0)
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 14,
+                        "map format version '%.*s' is not supported (this reader knows 1)",
+                        (int)(ln.len - 13), ln.start + 13);
+        else
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 1,
+                        "not a frictris map: the first line must be 'frictris-map 1'");
+        return FT_ERR_SYNTAX;
+    }
+    int64_t L = 0, H = 0;
+    for (int h = 0; h < 2; h++) {
+        const char *name = h == 0 ? "width" : "height";
+        if (!next_line(text, len, &pos, &number, &ln)) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, number + 1, 0,
+                        "the map ends before its '%s' line", name);
+            return FT_ERR_SYNTAX;
+        }
+        err = ft_text_check_line(ln.start, ln.len, file, ln.number, 64, diag);
+        if (err == FT_OK)
+            err = h == 0 ? header_number(&ln, "width", 2, FT_MAX_WIDTH, file, diag, &L)
+                         : header_number(&ln, "height", 1, FT_MAX_HEIGHT, file, diag, &H);
+        if (err != FT_OK)
+            return err;
+    }
+    if (ft_box_check(L, H, NULL) != FT_OK) {
+        ft_diag_set(diag, FT_ERR_SIZE, file, 3, 0,
+                    "width %" PRId64 " x height %" PRId64 ": more than the cap of %u sites", L,
+                    H, FT_MAX_SITES);
+        return FT_ERR_SIZE;
+    }
+    ft_config *cfg = NULL;
+    err = ft_config_new((int32_t)L, (int32_t)H, &cfg);
+    if (err != FT_OK) {
+        ft_diag_set(diag, err, file, 0, 0, "%s", ft_error_message(err));
+        return err;
+    }
+    err = parse_rows(text, len, &pos, &number, file, cfg, diag);
+    if (err == FT_OK && pos < len) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, number + 1, 1,
+                    "unexpected text after the %" PRId64 " rows of the map", H);
+        err = FT_ERR_SYNTAX;
+    }
+    int32_t bx = 0, by = 0;
+    if (err == FT_OK && ft_config_check_exclusion(cfg, &bx, &by) != FT_OK) {
+        ft_orient o = cfg->grains[cfg->grain_at[ft_site_index(cfg->L, bx, by)]].o;
+        int32_t ux = bx + (o == FT_A ? 1 : -1);
+        ft_diag_set(diag, FT_ERR_EXCLUSION, file, 3 + (size_t)(H - by), (size_t)bx + 1,
+                    "R3 violated: the %c grains at (x = %ld, y = %ld) and (x = %ld, y = %ld) "
+                    "touch along their axis", o == FT_A ? 'A' : 'B', (long)bx, (long)by,
+                    (long)ux, (long)(by + 1));
+        err = FT_ERR_EXCLUSION;
+    }
+    if (err != FT_OK) {
+        ft_config_free(cfg);
+        return err;
+    }
+    ft_config_renumber(cfg);
+    *out = cfg;
+    return FT_OK;
+}
+
+ft_error ft_map_write(const ft_config *cfg, FILE *out)
+{
+    int bad = fprintf(out, "frictris-map 1\nwidth %ld\nheight %ld\n", (long)cfg->L,
+                      (long)cfg->H) < 0;
+    size_t cap = (size_t)(2 * cfg->L);
+    char *row = malloc(cap + 1);
+    if (row == NULL)
+        return FT_ERR_NOMEM;
+    for (int32_t y = cfg->H - 1; y >= 0; y--) {
+        size_t n = 0;
+        for (int32_t x = 0; x <= 2 * cfg->L - 2; x++) {
+            switch (ft_config_cell(cfg, x, y)) {
+            case FT_CELL_NOT_SITE: row[n++] = ' '; break;
+            case FT_CELL_EMPTY: row[n++] = '.'; break;
+            case FT_CELL_A: row[n++] = '/'; break;
+            case FT_CELL_B: row[n++] = '\\'; break;
+            }
+        }
+        while (n > 0 && row[n - 1] == ' ')
+            n--; /* the writer omits trailing spaces */
+        row[n++] = '\n';
+        bad |= fwrite(row, 1, n, out) != n;
+    }
+    free(row);
+    return bad ? FT_ERR_IO : FT_OK;
+}
+
+ft_error ft_loads_write(const ft_config *cfg, const ft_loads *loads, FILE *out)
+{
+    const ft_totals *t = &loads->totals;
+    int bad = fprintf(out, "N %zu\nF %a\nWL %a\nWR %a\nU %a\n", cfg->n, t->F, t->WL, t->WR,
+                      t->U) < 0;
+    for (int32_t y = 0; y < cfg->H && !bad; y++)
+        for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2) {
+            int32_t g = cfg->grain_at[ft_site_index(cfg->L, x, y)];
+            if (g >= 0)
+                bad |= fprintf(out, "%ld %ld %c %a\n", (long)x, (long)y,
+                               cfg->grains[g].o == FT_A ? 'A' : 'B',
+                               loads->load[ft_site_index(cfg->L, x, y)]) < 0;
+        }
+    return bad ? FT_ERR_IO : FT_OK;
+}
+
+static const char *const column_names[5] = {"rho", "mu", "R", "phi", "N"};
+
+ft_error ft_trace_write_header(unsigned record, FILE *out)
+{
+    int bad = fputc('t', out) == EOF;
+    for (int k = 0; k < 5; k++)
+        if (record & (1u << k))
+            bad |= fprintf(out, ",%s", column_names[k]) < 0;
+    bad |= fputc('\n', out) == EOF;
+    return bad ? FT_ERR_IO : FT_OK;
+}
+
+ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out)
+{
+    /* "%.17g" reads back to the same binary64 (spec/FORMATS.md). */
+    double v[4] = {obs->rho, obs->mu, obs->R, obs->phi};
+    int bad = fprintf(out, "%" PRIu64, obs->t) < 0;
+    for (int k = 0; k < 4; k++)
+        if (record & (1u << k))
+            bad |= fprintf(out, ",%.17g", v[k]) < 0;
+    if (record & FT_REC_N)
+        bad |= fprintf(out, ",%zu", obs->N) < 0;
+    bad |= fputc('\n', out) == EOF;
+    return bad ? FT_ERR_IO : FT_OK;
+}

@@ -1,0 +1,53 @@
+# The test suite: Check unit and property tests, the independent reference
+# files, and program-level tests, all under ctest with labels.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+
+add_library(frictris_testsupport STATIC support.c)
+target_link_libraries(frictris_testsupport PUBLIC frictris_core PkgConfig::CHECK)
+target_compile_definitions(frictris_testsupport PUBLIC
+  FT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# frictris_check_test(NAME LABEL): tests/NAME.c is one Check suite.
+function(frictris_check_test name label)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE frictris_testsupport ${ARGN})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT 300)
+endfunction()
+
+frictris_check_test(test_lattice unit)
+frictris_check_test(test_rng unit)
+frictris_check_test(test_deposit unit)
+frictris_check_test(test_loads unit)
+frictris_check_test(test_tap unit)
+frictris_check_test(test_scene unit)
+frictris_check_test(test_map unit)
+frictris_check_test(test_properties property)
+frictris_check_test(test_cli cli frictris_cli)
+
+# Every file of tests/reference/ (computed by an independent implementation,
+# see tests/reference/PROVENANCE.md) reproduced byte for byte.
+file(GLOB reference_outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/reference
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.csv
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.map
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.loads-*.txt)
+foreach(f IN LISTS reference_outputs)
+  add_test(NAME reference/${f}
+    COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris>
+            -DREF=${CMAKE_CURRENT_SOURCE_DIR}/reference
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference-out -DFILE=${f}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
+  set_tests_properties(reference/${f} PROPERTIES LABELS "reference" TIMEOUT 300)
+endforeach()
+
+# Program-level checks of the issue's "Done when" and of exit statuses.
+add_test(NAME cli/program COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_program.sh
+         $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli/program PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# Every rule R1..R13 of spec/MODEL.md is named by at least one test.
+add_test(NAME spec/rules-have-tests
+  COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/MODEL.md
+          -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/spec_coverage.cmake)
+set_tests_properties(spec/rules-have-tests PROPERTIES LABELS "unit")
