@@ -5,6 +5,7 @@ project(frictris VERSION 1.0.0 LANGUAGES C)
 option(FRICTRIS_WERROR "Treat warnings as errors (CI)" OFF)
 option(FRICTRIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FRICTRIS_TESTS "Build the test suite" ON)
+option(FRICTRIS_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -25,6 +26,15 @@ if(FRICTRIS_SANITIZE)
   list(APPEND FRICTRIS_C_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
        -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(FRICTRIS_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FRICTRIS_FUZZ needs clang (libFuzzer): configure with CC=clang")
+  endif()
+  # Coverage instrumentation everywhere; the fuzz binaries link libFuzzer.
+  list(APPEND FRICTRIS_C_FLAGS -fsanitize=fuzzer-no-link,address,undefined
+       -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(${FRICTRIS_C_FLAGS})
 # POSIX 2008 with XSI (mkstemp, fdopen, realpath, clock_gettime, isatty).
@@ -57,3 +67,4 @@ if(FRICTRIS_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)

@@ -1,7 +1,9 @@
 # A thin front to CMake for the README's commands.  Each target installs any
 # missing Debian packages first (.ci/install-deps), then configures, builds
 # and runs through the presets of CMakePresets.json.
-.PHONY: all deps build demo test sanitize clean
+.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz clean
+
+FUZZ_SECONDS ?= 60
 
 all: build
 
@@ -9,22 +11,47 @@ deps:
 	@.ci/install-deps
 
 build: deps
-	cmake --preset default >/dev/null
-	cmake --build --preset default
+	@cmake --preset default >/dev/null
+	@cmake --build --preset default >/dev/null
 
 # Runs the embedded default scene (spec/MODEL.md defaults) and prints its trace.
 demo: build
 	./build/frictris run
 
-# The whole test suite (unit, property, reference, cli).
+# The whole test suite (unit, property, reference, cli, fuzz replay).
 test: build
 	ctest --preset default
 
-# The whole test suite again under ASan + UBSan.
+# The whole test suite under ASan + UBSan, with gcc and with clang.
 sanitize: deps
 	cmake --preset asan >/dev/null
-	cmake --build --preset asan
+	cmake --build --preset asan >/dev/null
 	ctest --preset asan
 
+sanitize-clang:
+	@.ci/install-deps clang libclang-rt-14-dev
+	cmake --preset asan-clang >/dev/null
+	cmake --build --preset asan-clang >/dev/null
+	ctest --preset asan-clang
+
+# Short runs of the program under valgrind memcheck: no errors, no leaks.
+valgrind: build
+	@.ci/install-deps valgrind
+	.ci/valgrind build/frictris
+
+# gcc --coverage, the whole suite, an lcov/genhtml report of src/ and a
+# one-line summary; fails below coverage/thresholds.
+coverage:
+	@.ci/install-deps lcov
+	coverage/run.sh
+
+# A libFuzzer campaign of FUZZ_SECONDS per target (clang), merging new
+# interesting inputs into fuzz/corpus/.
+fuzz:
+	@.ci/install-deps clang libclang-rt-14-dev
+	cmake --preset fuzz >/dev/null
+	cmake --build --preset fuzz >/dev/null
+	fuzz/campaign.sh build-fuzz $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-asan-clang build-coverage build-fuzz

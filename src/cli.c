@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -26,15 +27,54 @@
 /* Largest map file read (a map of FT_MAX_SITES sites is about 2 bytes a site). */
 #define MAP_MAX_BYTES ((size_t)64 << 20)
 
+/* Writes "frictris: " and the message as one line on stderr.  A control
+ * character (one that came with a file name or a --set argument, e.g. a
+ * newline or a tab) is shown as \xNN, so that every message stays one
+ * line of visible text. */
+static void say_v(const char *fmt, va_list ap)
+{
+    char small[2048];
+    va_list copy;
+    va_copy(copy, ap);
+    int need = vsnprintf(small, sizeof small, fmt, copy);
+    va_end(copy);
+    char *msg = small;
+    if (need >= (int)sizeof small && (msg = malloc((size_t)need + 1)) != NULL)
+        vsnprintf(msg, (size_t)need + 1, fmt, ap);
+    if (msg == NULL)
+        msg = small; /* no memory: the message cut short */
+    fputs("frictris: ", stderr);
+    for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
+        if (*c < 0x20 || *c == 0x7f)
+            fprintf(stderr, "\\x%02x", (unsigned)*c);
+        else
+            fputc(*c, stderr);
+    }
+    fputc('\n', stderr);
+    if (msg != small)
+        free(msg);
+}
+
 static void say(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static void say(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("frictris: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    say_v(fmt, ap);
     va_end(ap);
+}
+
+/* A usage error: one line, "frictris: error: TEXT (see frictris --help)". */
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char *fmt, ...)
+{
+    char text[1200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    say("error: %s (see frictris --help)", text);
+    return EXIT_INPUT;
 }
 
 static int report(const ft_diag *diag)
@@ -47,22 +87,46 @@ static int report(const ft_diag *diag)
 
 /* ------------------------------------------------------------ input */
 
-/* Reads a whole file of at most cap bytes into a NUL-terminated buffer. */
-static int read_file(const char *path, size_t cap, char **out, size_t *len)
+/* Reports that the file at path cannot be read: "PATH: error: WHY", or,
+ * for a file that another names (a scene's init = map:PATH), at the place
+ * that names it: "REF: error: the map PATH: WHY". */
+static void read_failed(const ft_diag *ref, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void read_failed(const ft_diag *ref, const char *path, const char *fmt, ...)
+{
+    char why[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, sizeof why, fmt, ap);
+    va_end(ap);
+    if (ref == NULL || ref->file[0] == '\0') {
+        say("%s: error: %s", path, why);
+        return;
+    }
+    ft_diag diag = *ref;
+    snprintf(diag.text, sizeof diag.text, "the map %.300s: %.200s", path, why);
+    char buf[1200];
+    ft_diag_format(&diag, buf, sizeof buf);
+    say("%s", buf);
+}
+
+/* Reads a whole file of at most cap bytes into a NUL-terminated buffer.
+ * ref (may be NULL): where the file is named, for the messages. */
+static int read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len)
 {
     struct stat st;
     *out = NULL;
     if (stat(path, &st) != 0) {
-        say("%s: error: cannot read: %s", path, strerror(errno));
+        read_failed(ref, path, "cannot read: %s", strerror(errno));
         return EXIT_INPUT;
     }
     if (S_ISDIR(st.st_mode)) {
-        say("%s: error: is a directory, not a file", path);
+        read_failed(ref, path, "is a directory, not a file");
         return EXIT_INPUT;
     }
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
-        say("%s: error: cannot read: %s", path, strerror(errno));
+        read_failed(ref, path, "cannot read: %s", strerror(errno));
         return EXIT_INPUT;
     }
     size_t size = 0, alloc = 65536;
@@ -71,7 +135,7 @@ static int read_file(const char *path, size_t cap, char **out, size_t *len)
     while (buf != NULL) {
         if (size == alloc) {
             if (alloc > cap) {
-                say("%s: error: file larger than %zu bytes", path, cap);
+                read_failed(ref, path, "file larger than %zu bytes", cap);
                 status = EXIT_INPUT;
                 break;
             }
@@ -88,7 +152,7 @@ static int read_file(const char *path, size_t cap, char **out, size_t *len)
         size += got;
         if (got == 0) {
             if (ferror(f)) {
-                say("%s: error: cannot read: %s", path, strerror(errno));
+                read_failed(ref, path, "cannot read: %s", strerror(errno));
                 status = EXIT_INPUT;
             }
             break;
@@ -96,11 +160,11 @@ static int read_file(const char *path, size_t cap, char **out, size_t *len)
     }
     fclose(f);
     if (buf == NULL) {
-        say("%s: error: out of memory", path);
+        read_failed(ref, path, "out of memory");
         return EXIT_RUNTIME;
     }
     if (status == 0 && size > cap) {
-        say("%s: error: file larger than %zu bytes", path, cap);
+        read_failed(ref, path, "file larger than %zu bytes", cap);
         status = EXIT_INPUT;
     }
     if (status != 0) {
@@ -113,11 +177,12 @@ static int read_file(const char *path, size_t cap, char **out, size_t *len)
     return 0;
 }
 
-static int load_map(const char *path, ft_config **cfg)
+/* Reads and parses a map; ref (may be NULL): where the map is named. */
+static int load_map(const char *path, const ft_diag *ref, ft_config **cfg)
 {
     char *text = NULL;
     size_t len = 0;
-    int status = read_file(path, MAP_MAX_BYTES, &text, &len);
+    int status = read_file(path, MAP_MAX_BYTES, ref, &text, &len);
     if (status != 0)
         return status;
     ft_diag diag;
@@ -128,6 +193,55 @@ static int load_map(const char *path, ft_config **cfg)
 
 /* ----------------------------------------------------------- output */
 
+/* Temporaries not yet renamed or removed, so that a run killed by a signal
+ * (Ctrl-C, kill, a closed pipe) removes them instead of leaving *.tmp.*
+ * files behind.  The one piece of global state: it belongs to the process,
+ * like its signal handlers. */
+#define MAX_PENDING 8
+static char pending[MAX_PENDING][PATH_MAX + 32];
+static volatile sig_atomic_t n_pending = 0;
+
+static void remember_temporary(const char *tmp)
+{
+    if (n_pending < MAX_PENDING) {
+        snprintf(pending[n_pending], sizeof pending[0], "%s", tmp);
+        n_pending++;
+    }
+}
+
+static void forget_temporary(const char *tmp)
+{
+    for (int i = 0; i < n_pending; i++)
+        if (strcmp(pending[i], tmp) == 0) {
+            if (i != n_pending - 1)
+                memcpy(pending[i], pending[n_pending - 1], sizeof pending[0]);
+            n_pending--;
+            return;
+        }
+}
+
+static void remove_temporaries_and_die(int sig)
+{
+    for (int i = 0; i < n_pending; i++)
+        (void)unlink(pending[i]); /* async-signal-safe */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void install_signal_cleanup(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = remove_temporaries_and_die;
+        sigemptyset(&sa.sa_mask);
+        (void)sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+static void dirname_of(const char *path, char *dir, size_t size);
+
 /* An output destination: stdout, a device written in place, or a regular
  * file written through a temporary and renamed on success. */
 typedef struct output {
@@ -137,7 +251,9 @@ typedef struct output {
     FILE *f;
 } output;
 
-static int output_open(output *o, const char *path)
+/* Opens o for path (NULL: stdout), given with option (e.g. "--trace", for
+ * messages). */
+static int output_open(output *o, const char *path, const char *option)
 {
     memset(o, 0, sizeof *o);
     o->path = path;
@@ -150,10 +266,9 @@ static int output_open(output *o, const char *path)
         o->f = stdout;
         return 0;
     }
-    if (path[0] == '\0') {
-        say("error: empty output file name");
-        return EXIT_INPUT;
-    }
+    if (path[0] == '\0')
+        return usage_error("option '%s' needs a file name, not an empty string",
+                           option ? option : "output");
     struct stat st;
     bool exists = stat(path, &st) == 0;
     if (exists && S_ISDIR(st.st_mode)) {
@@ -171,6 +286,7 @@ static int output_open(output *o, const char *path)
         }
         int fd = mkstemp(o->tmp);
         if (fd >= 0) {
+            remember_temporary(o->tmp);
             /* mkstemp creates the file 0600; give the result the mode fopen
              * would (0666 less the umask), or keep the mode of the file it
              * replaces. */
@@ -182,10 +298,21 @@ static int output_open(output *o, const char *path)
         if (fd >= 0 && o->f == NULL) {
             close(fd);
             unlink(o->tmp);
+            forget_temporary(o->tmp);
         }
     }
     if (o->f == NULL) {
-        say("%s: error: cannot create: %s", path, strerror(errno));
+        int saved = errno;
+        char dir[PATH_MAX];
+        struct stat dst;
+        dirname_of(path, dir, sizeof dir);
+        if (exists && S_ISREG(st.st_mode))
+            say("%s: error: cannot create a temporary file beside it (to replace it when "
+                "complete): %s", path, strerror(saved));
+        else if (saved == ENOENT && stat(dir, &dst) != 0)
+            say("%s: error: cannot create: the directory %s does not exist", path, dir);
+        else
+            say("%s: error: cannot create: %s", path, strerror(saved));
         o->tmp[0] = '\0';
         return EXIT_INPUT;
     }
@@ -214,17 +341,17 @@ static int output_commit(output *o, bool keep)
 {
     if (o->tmp[0] == '\0')
         return 0;
+    int status = 0;
     if (!keep) {
         unlink(o->tmp);
-        return 0;
-    }
-    if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
+    } else if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
         say("%s: error: cannot rename the finished output into place: %s", o->path,
             strerror(errno));
         unlink(o->tmp);
-        return EXIT_RUNTIME;
+        status = EXIT_RUNTIME;
     }
-    return 0;
+    forget_temporary(o->tmp);
+    return status;
 }
 
 /* Closes o.  keep = true: the run finished, so a temporary is renamed into
@@ -250,20 +377,66 @@ static void dirname_of(const char *path, char *dir, size_t size)
         snprintf(dir, size, "%.*s", (int)(slash - path), path);
 }
 
-static int load_scene(const char *path, ft_scene *scene)
+/* Where the scene's width, height and init were set (file "" if not set):
+ * a FILE:LINE:COLUMN of the scene file or a --set argument, for the
+ * messages about the map of init = map:PATH and the box it defines. */
+typedef struct scene_origin {
+    ft_diag at[3]; /* [0] width, [1] height, [2] init; only the place is used */
+} scene_origin;
+
+/* Finds the line of a scene file that sets key and the column of its value
+ * (the file has been parsed, so its syntax is known to be right and the key
+ * is there at most once). */
+static void locate_key(const char *text, size_t len, const char *key, const char *file,
+                       ft_diag *at)
+{
+    size_t klen = strlen(key), pos = 0, line = 0;
+    while (pos < len) {
+        line++;
+        const char *ln = text + pos;
+        const char *nl = memchr(ln, '\n', len - pos);
+        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
+        pos += ll + 1;
+        size_t i = 0;
+        while (i < ll && ln[i] == ' ')
+            i++;
+        if (ll - i <= klen || memcmp(ln + i, key, klen) != 0)
+            continue;
+        size_t v = i + klen;
+        while (v < ll && ln[v] == ' ')
+            v++;
+        if (v == ll || ln[v] != '=')
+            continue; /* a longer key, e.g. "widthx" */
+        for (v++; v < ll && ln[v] == ' '; v++)
+            ;
+        snprintf(at->file, sizeof at->file, "%s", file);
+        at->line = line;
+        at->column = v + 1;
+        return;
+    }
+}
+
+static int load_scene(const char *path, ft_scene *scene, scene_origin *origin)
 {
     ft_scene_default(scene);
+    memset(origin, 0, sizeof *origin);
     if (path == NULL)
         return 0; /* the embedded default scene */
     char *text = NULL;
     size_t len = 0;
-    int status = read_file(path, FT_SCENE_MAX_BYTES, &text, &len);
+    int status = read_file(path, FT_SCENE_MAX_BYTES, NULL, &text, &len);
     if (status != 0)
         return status;
     char dir[FT_PATH_MAX];
     dirname_of(path, dir, sizeof dir);
     ft_diag diag;
     ft_error err = ft_scene_parse(scene, text, len, path, dir, &diag);
+    if (err == FT_OK && (scene->given & FT_KEY_WIDTH))
+        locate_key(text, len, "width", path, &origin->at[0]);
+    if (err == FT_OK && (scene->given & FT_KEY_HEIGHT))
+        locate_key(text, len, "height", path, &origin->at[1]);
+    if (err == FT_OK && (scene->given & FT_KEY_INIT))
+        locate_key(text, len, "init", path, &origin->at[2]);
     free(text);
     return err == FT_OK ? 0 : report(&diag);
 }
@@ -271,23 +444,29 @@ static int load_scene(const char *path, ft_scene *scene)
 /* For init = map: reads the map, checks that a width or height the scene
  * sets agrees with it, and takes the box from it (the map defines the box,
  * spec/FORMATS.md section 1).  *initial is NULL for the other inits. */
-static int load_initial(ft_scene *scene, ft_config **initial)
+static int load_initial(ft_scene *scene, const scene_origin *origin, ft_config **initial)
 {
     *initial = NULL;
     if (scene->init != FT_INIT_MAP)
         return 0;
-    int status = load_map(scene->init_map, initial);
+    int status = load_map(scene->init_map, &origin->at[2], initial);
     if (status != 0)
         return status;
     int32_t w = ft_config_width(*initial), h = ft_config_height(*initial);
-    if (((scene->given & FT_KEY_WIDTH) && scene->width != w) ||
-        ((scene->given & FT_KEY_HEIGHT) && scene->height != h)) {
-        say("%s: error: the map is width %ld x height %ld but the scene sets width %ld, "
-            "height %ld (leave them out to take the map's)", scene->init_map, (long)w,
-            (long)h, (long)scene->width, (long)scene->height);
+    bool bad_w = (scene->given & FT_KEY_WIDTH) && scene->width != w;
+    bool bad_h = (scene->given & FT_KEY_HEIGHT) && scene->height != h;
+    if (bad_w || bad_h) {
+        /* reported where the scene sets the value that disagrees */
+        ft_diag diag = origin->at[bad_w ? 0 : 1];
+        diag.code = FT_ERR_RANGE;
+        snprintf(diag.text, sizeof diag.text,
+                 "%s = %ld disagrees with the map %.300s, which is width %ld x height %ld "
+                 "(leave width and height out to take the map's)", bad_w ? "width" : "height",
+                 (long)(bad_w ? scene->width : scene->height), scene->init_map, (long)w,
+                 (long)h);
         ft_config_free(*initial);
         *initial = NULL;
-        return EXIT_INPUT;
+        return report(&diag);
     }
     scene->width = w;
     scene->height = h;
@@ -321,18 +500,6 @@ static const char usage_text[] =
     "\n"
     "exit status: 0 success, 1 runtime failure, 2 bad usage or bad input\n";
 
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("frictris: error: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputs("\n(see frictris --help)\n", stderr);
-    va_end(ap);
-    return EXIT_INPUT;
-}
-
 /* ------------------------------------------------------------ options */
 
 typedef struct options {
@@ -359,8 +526,20 @@ static int parse_options(int argc, char **argv, int first, const char *allowed, 
             for (size_t k = 0; k < 4; k++)
                 if (strlen(opts[k]) == nlen && strncmp(opts[k], name, nlen) == 0)
                     matched = opts[k];
-            if (matched == NULL || strstr(allowed, matched) == NULL)
-                return usage_error("unknown option '%s' for this command", a);
+            if (matched == NULL) {
+                /* "--seed=3" for "--set seed=3": a scene key as an option */
+                static const char *const scene_keys[] = {
+                    "width", "height", "w_c", "p_up", "q", "seed", "taps", "init",
+                    "max_grains", "schedule", "record"};
+                for (size_t k = 0; k < sizeof scene_keys / sizeof scene_keys[0]; k++)
+                    if (strlen(scene_keys[k]) == nlen && strncmp(scene_keys[k], name, nlen) == 0)
+                        return usage_error("unknown option '%s': did you mean --set %s=%s?", a,
+                                           scene_keys[k], eq ? eq + 1 : "VALUE");
+                return usage_error("unknown option '%s'", a);
+            }
+            if (strstr(allowed, matched) == NULL)
+                return usage_error("unknown option '%s' for this command: %s takes only --set",
+                                   a, argv[1]);
             if (eq != NULL)
                 value = eq + 1;
             else if (i + 1 < argc)
@@ -382,14 +561,21 @@ static int parse_options(int argc, char **argv, int first, const char *allowed, 
         } else if (op->positional == NULL) {
             op->positional = a;
         } else {
-            return usage_error("unexpected argument '%s'", a);
+            return usage_error("unexpected argument '%s': %s takes one %s file, and '%s' is "
+                               "already given", a, argv[1],
+                               strcmp(argv[1], "check") == 0 || strcmp(argv[1], "loads") == 0
+                                   ? "map" : "scene", op->positional);
         }
     }
     return 0;
 }
 
-static int apply_sets(const options *op, ft_scene *scene, unsigned only)
+/* Applies the --set options in order (only: the keys allowed, 0 for all)
+ * and validates the result.  origin (may be NULL) learns where width,
+ * height and init were set last. */
+static int apply_sets(const options *op, ft_scene *scene, unsigned only, scene_origin *origin)
 {
+    const char *box_set = NULL; /* the last --set of width or height */
     for (size_t i = 0; i < op->n_sets; i++) {
         ft_diag diag;
         unsigned before = scene->given;
@@ -401,11 +587,27 @@ static int apply_sets(const options *op, ft_scene *scene, unsigned only)
             return report(&diag);
         if (only != 0 && (set_now & ~only) != 0)
             return usage_error("--set %s: this command takes only w_c and q", op->sets[i]);
+        static const unsigned bits[3] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT};
+        for (int k = 0; k < 3; k++)
+            if (set_now & bits[k]) {
+                if (k < 2)
+                    box_set = op->sets[i];
+                if (origin != NULL) {
+                    ft_diag_clear(&origin->at[k]);
+                    snprintf(origin->at[k].file, sizeof origin->at[k].file, "--set %s",
+                             op->sets[i]);
+                }
+            }
     }
     ft_diag diag;
     ft_diag_clear(&diag);
-    if (ft_scene_validate(scene, &diag) != FT_OK)
+    if (ft_scene_validate(scene, &diag) != FT_OK) {
+        /* The file's own box was valid: the --set that changed it last made
+         * it too large. */
+        if (box_set != NULL)
+            snprintf(diag.file, sizeof diag.file, "--set %s", box_set);
         return report(&diag);
+    }
     return 0;
 }
 
@@ -425,26 +627,27 @@ static int cmd_run(int argc, char **argv)
     options op;
     int status = parse_options(argc, argv, 2, "set trace final-map final-loads", &op);
     ft_scene scene;
+    scene_origin origin;
     if (status == 0)
-        status = load_scene(op.positional, &scene);
+        status = load_scene(op.positional, &scene, &origin);
     if (status == 0)
-        status = apply_sets(&op, &scene, 0);
+        status = apply_sets(&op, &scene, 0, &origin);
     if (status != 0)
         return status;
 
     ft_config *initial = NULL;
-    status = load_initial(&scene, &initial);
+    status = load_initial(&scene, &origin, &initial);
     if (status != 0)
         return status;
 
     output trace, fmap, floads;
     memset(&fmap, 0, sizeof fmap);
     memset(&floads, 0, sizeof floads);
-    status = output_open(&trace, op.trace);
+    status = output_open(&trace, op.trace, "--trace");
     if (status == 0 && op.final_map != NULL)
-        status = output_open(&fmap, op.final_map);
+        status = output_open(&fmap, op.final_map, "--final-map");
     if (status == 0 && op.final_loads != NULL)
-        status = output_open(&floads, op.final_loads);
+        status = output_open(&floads, op.final_loads, "--final-loads");
     if (status != 0) {
         if (trace.f != NULL)
             output_close(&trace, false);
@@ -513,15 +716,16 @@ static int cmd_scene(int argc, char **argv)
     options op;
     int status = parse_options(argc, argv, 2, "set", &op);
     ft_scene scene;
+    scene_origin origin;
     if (status == 0)
-        status = load_scene(op.positional, &scene);
+        status = load_scene(op.positional, &scene, &origin);
     if (status == 0)
-        status = apply_sets(&op, &scene, 0);
+        status = apply_sets(&op, &scene, 0, &origin);
     if (status != 0)
         return status;
     /* The scene that would run: with init = map, the map's box. */
     ft_config *initial = NULL;
-    status = load_initial(&scene, &initial);
+    status = load_initial(&scene, &origin, &initial);
     ft_config_free(initial);
     if (status != 0)
         return status;
@@ -530,7 +734,7 @@ static int cmd_scene(int argc, char **argv)
     if (scene.init == FT_INIT_MAP && realpath(scene.init_map, absolute) != NULL)
         snprintf(scene.init_map, sizeof scene.init_map, "%s", absolute);
     output out;
-    (void)output_open(&out, NULL);
+    (void)output_open(&out, NULL, NULL);
     (void)ft_scene_write(&scene, out.f);
     return output_close(&out, true);
 }
@@ -547,9 +751,9 @@ static int map_command(int argc, char **argv, ft_config **cfg, ft_scene *scene,
     if (op.positional == NULL)
         return usage_error("%s needs a map file", argv[1]);
     ft_scene_default(scene);
-    status = apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q);
+    status = apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q, NULL);
     if (status == 0)
-        status = load_map(op.positional, cfg);
+        status = load_map(op.positional, NULL, cfg);
     if (status != 0)
         return status;
     ft_error err = ft_loads_init(loads, *cfg);
@@ -574,7 +778,7 @@ static int cmd_check(int argc, char **argv)
     size_t unstable = ft_config_unstable_count(cfg);
     const ft_totals *t = &loads.totals;
     output out;
-    (void)output_open(&out, NULL);
+    (void)output_open(&out, NULL, NULL);
     fprintf(out.f, "width %ld\nheight %ld\nsites %zu\nN %zu\n", (long)ft_config_width(cfg),
             (long)ft_config_height(cfg), sites, n);
     fprintf(out.f, "fill %.17g\nrho %.17g\n", (double)n / (double)sites,
@@ -601,7 +805,7 @@ static int cmd_loads(int argc, char **argv)
     if (status != 0)
         return status;
     output out;
-    (void)output_open(&out, NULL);
+    (void)output_open(&out, NULL, NULL);
     (void)ft_loads_write(cfg, &loads, out.f);
     ft_loads_release(&loads);
     ft_config_free(cfg);
@@ -610,16 +814,21 @@ static int cmd_loads(int argc, char **argv)
 
 int ft_cli_main(int argc, char **argv)
 {
+    install_signal_cleanup();
     if (argc < 2)
         return usage_error("no command given");
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
-        fputs(usage_text, stdout);
-        return fflush(stdout) == 0 ? 0 : EXIT_RUNTIME;
+        output out; /* stdout, so that a write error is reported */
+        (void)output_open(&out, NULL, NULL);
+        fputs(usage_text, out.f);
+        return output_close(&out, true);
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
-        printf("frictris %s (spec %s)\n", FT_VERSION, FT_SPEC_VERSION);
-        return fflush(stdout) == 0 ? 0 : EXIT_RUNTIME;
+        output out;
+        (void)output_open(&out, NULL, NULL);
+        fprintf(out.f, "frictris %s (spec %s)\n", FT_VERSION, FT_SPEC_VERSION);
+        return output_close(&out, true);
     }
     if (strcmp(cmd, "run") == 0)
         return cmd_run(argc, argv);

@@ -51,9 +51,9 @@ ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
         int32_t x = (int32_t)(2 * k) + (y & 1);        /* k-th site, ascending x */
         if (!ft_admissible(cfg, x, y, o, -1))
             continue; /* a rejected drop changes nothing */
-        ft_error err = ft_config_place_unchecked(cfg, x, y, o);
-        if (err != FT_OK)
-            return err; /* unreachable: admissible implies an empty site */
+        /* admissible() has checked that (x, y) is an empty site, the only
+         * conditions under which placing can fail. */
+        (void)ft_config_place_unchecked(cfg, x, y, o);
         if (hook != NULL)
             hook(hook_ctx, cfg, "place", (int64_t)(cfg->n - 1));
         (void)ft_fall(cfg, cfg->n - 1, rng, hook, hook_ctx);

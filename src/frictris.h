@@ -149,6 +149,13 @@ ft_error ft_config_place(ft_config *cfg, int32_t x, int32_t y, ft_orient o);
 ft_error ft_config_place_unchecked(ft_config *cfg, int32_t x, int32_t y,
                                    ft_orient o);
 
+/* Checks the invariants of R1-R3: every grain on a site, one grain per site,
+ * the grain list and the site map in agreement, and R3.  Returns FT_OK, or
+ * FT_ERR_NOT_SITE, FT_ERR_OCCUPIED or FT_ERR_EXCLUSION with *why (if why is
+ * non-NULL) set to a static sentence naming the rule broken.  For tests,
+ * fuzzers and anyone building configurations by hand. */
+ft_error ft_config_check(const ft_config *cfg, const char **why);
+
 /* Checks R3 for the whole configuration.  On a violation returns
  * FT_ERR_EXCLUSION and, if the pointers are non-NULL, the lower grain of the
  * first offending pair in site order. */
@@ -394,6 +401,11 @@ typedef struct ft_sim ft_sim;
  * otherwise).  FT_ERR_RANGE/SIZE for an invalid scene, FT_ERR_NOMEM. */
 ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial,
                     ft_sim **out);
+/* As ft_sim_new, with a step hook (see ft_step_hook) installed from the
+ * start, so that the initial packing's placements and falls are seen too.
+ * hook may be NULL. */
+ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
+                           ft_step_hook hook, void *hook_ctx, ft_sim **out);
 void ft_sim_free(ft_sim *sim);
 
 /* Installs a step hook called after every placement, fall, move, turn and

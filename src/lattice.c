@@ -266,3 +266,42 @@ int ft_config_equal(const ft_config *a, const ft_config *b)
     }
     return 1;
 }
+
+ft_error ft_config_check(const ft_config *cfg, const char **why)
+{
+    const char *dummy;
+    if (why == NULL)
+        why = &dummy;
+    size_t occupied = 0;
+    for (size_t s = 0; s < cfg->n_sites; s++) {
+        int32_t g = cfg->grain_at[s];
+        if (g < 0)
+            continue;
+        occupied++;
+        if ((size_t)g >= cfg->n) {
+            *why = "R2: the site map names a grain number beyond N";
+            return FT_ERR_OCCUPIED;
+        }
+    }
+    if (occupied != cfg->n) {
+        *why = "R2: the number of occupied sites differs from N (an overlap or a lost grain)";
+        return FT_ERR_OCCUPIED;
+    }
+    for (size_t i = 0; i < cfg->n; i++) {
+        ft_grain g = cfg->grains[i];
+        if (!ft_is_site(cfg->L, cfg->H, g.x, g.y) || (g.o != FT_A && g.o != FT_B)) {
+            *why = "R1: a grain stands on a position that is not a site";
+            return FT_ERR_NOT_SITE;
+        }
+        if (cfg->grain_at[ft_site_index(cfg->L, g.x, g.y)] != (int32_t)i) {
+            *why = "R2: the grain list and the site map disagree (an overlap)";
+            return FT_ERR_OCCUPIED;
+        }
+    }
+    if (ft_config_check_exclusion(cfg, NULL, NULL) != FT_OK) {
+        *why = "R3: two grains of one orientation touch along their axis";
+        return FT_ERR_EXCLUSION;
+    }
+    *why = NULL;
+    return FT_OK;
+}

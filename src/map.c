@@ -29,14 +29,28 @@ static bool next_line(const char *text, size_t len, size_t *pos, size_t *number,
     return true;
 }
 
+/* At most max bytes of s[0..len) for a message: the length to print and
+ * the "..." that tells the reader the text was cut. */
+static int echo_len(size_t len, size_t max) { return (int)(len > max ? max : len); }
+static const char *echo_more(size_t len, size_t max) { return len > max ? "..." : ""; }
+
 /* "name N" with N a decimal integer in [lo, hi]. */
 static ft_error header_number(const text_line *ln, const char *name, int64_t lo, int64_t hi,
                               const char *file, ft_diag *diag, int64_t *out)
 {
     size_t nlen = strlen(name);
+    if (ln->len >= nlen && memcmp(ln->start, name, nlen) == 0 &&
+        (ln->len == nlen || (ln->len == nlen + 1 && ln->start[nlen] == ' '))) {
+        /* "width" or "width ": the number is missing where it should be */
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, ln->len + 1,
+                    "missing the number after '%s': expected '%s N' (one space, then "
+                    "decimal digits)", name, name);
+        return FT_ERR_SYNTAX;
+    }
     if (ln->len <= nlen + 1 || memcmp(ln->start, name, nlen) != 0 || ln->start[nlen] != ' ') {
-        ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, 1, "expected '%s N' on line %zu",
-                    name, ln->number);
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, 1,
+                    "expected '%s N' (one space, then decimal digits), found '%.*s%s'", name,
+                    echo_len(ln->len, 32), ln->start, echo_more(ln->len, 32));
         return FT_ERR_SYNTAX;
     }
     int64_t v = 0;
@@ -53,18 +67,20 @@ static ft_error header_number(const text_line *ln, const char *name, int64_t lo,
     if (v < lo || v > hi) {
         /* As for the scene keys: a width or height outside its range is
          * FT_ERR_RANGE; FT_ERR_SIZE is kept for the box's site cap. */
+        size_t digits = ln->len - nlen - 1;
         ft_diag_set(diag, FT_ERR_RANGE, file, ln->number, nlen + 2,
-                    "%s %.*s: out of range, must be in [%" PRId64 ", %" PRId64 "]", name,
-                    (int)(ln->len - nlen - 1 > 32 ? 32 : ln->len - nlen - 1),
-                    ln->start + nlen + 1, lo, hi);
+                    "%s %.*s%s: out of range, must be in [%" PRId64 ", %" PRId64 "]", name,
+                    echo_len(digits, 32), ln->start + nlen + 1, echo_more(digits, 32), lo, hi);
         return FT_ERR_RANGE;
     }
     *out = v;
     return FT_OK;
 }
 
-/* Longest line a map of the largest width may have, trailing spaces aside. */
-#define MAP_MAX_LINE ((size_t)2 * FT_MAX_WIDTH + 64)
+/* Map lines have no length limit of their own (the file's size is capped by
+ * its reader): a row may carry any number of trailing spaces, and a line too
+ * long for its place is refused for what it holds, not for its length. */
+#define MAP_NO_LINE_LIMIT SIZE_MAX
 
 static ft_error parse_rows(const char *text, size_t len, size_t *pos, size_t *number,
                            const char *file, ft_config *cfg, ft_diag *diag)
@@ -78,14 +94,16 @@ static ft_error parse_rows(const char *text, size_t len, size_t *pos, size_t *nu
                         "the map ends after %ld of its %ld rows", (long)(H - 1 - y), (long)H);
             return FT_ERR_SYNTAX;
         }
-        ft_error err = ft_text_check_line(ln.start, ln.len, file, ln.number, MAP_MAX_LINE, diag);
+        ft_error err =
+            ft_text_check_line(ln.start, ln.len, file, ln.number, MAP_NO_LINE_LIMIT, diag);
         if (err != FT_OK)
             return err;
         for (size_t i = width_chars; i < ln.len; i++)
             if (ln.start[i] != ' ') {
                 ft_diag_set(diag, FT_ERR_SYNTAX, file, ln.number, i + 1,
-                            "row y = %ld is longer than the box's %zu positions", (long)y,
-                            width_chars);
+                            "row y = %ld is longer than the box's %zu positions (x = 0..%zu): "
+                            "'%c' at x = %zu, where only trailing spaces may follow", (long)y,
+                            width_chars, width_chars - 1, ln.start[i], i);
                 return FT_ERR_SYNTAX;
             }
         for (int32_t x = 0; x <= 2 * L - 2; x++) {
@@ -134,14 +152,14 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
                     "empty file: expected a map starting with 'frictris-map 1'");
         return FT_ERR_SYNTAX;
     }
-    ft_error err = ft_text_check_line(ln.start, ln.len, file, 1, 64, diag);
+    ft_error err = ft_text_check_line(ln.start, ln.len, file, 1, MAP_NO_LINE_LIMIT, diag);
     if (err != FT_OK)
         return err;
     if (ln.len != 14 || memcmp(ln.start, "frictris-map 1", 14) != 0) {
         if (ln.len > 13 && memcmp(ln.start, "frictris-map ", 13) == 0)
             ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 14,
-                        "map format version '%.*s' is not supported (this reader knows 1)",
-                        (int)(ln.len - 13), ln.start + 13);
+                        "map format version '%.*s%s' is not supported (this reader knows 1)",
+                        echo_len(ln.len - 13, 16), ln.start + 13, echo_more(ln.len - 13, 16));
         else
             ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 1,
                         "not a frictris map: the first line must be 'frictris-map 1'");
@@ -155,7 +173,7 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
                         "the map ends before its '%s' line", name);
             return FT_ERR_SYNTAX;
         }
-        err = ft_text_check_line(ln.start, ln.len, file, ln.number, 64, diag);
+        err = ft_text_check_line(ln.start, ln.len, file, ln.number, MAP_NO_LINE_LIMIT, diag);
         if (err == FT_OK)
             err = h == 0 ? header_number(&ln, "width", 2, FT_MAX_WIDTH, file, diag, &L)
                          : header_number(&ln, "height", 1, FT_MAX_HEIGHT, file, diag, &H);
@@ -163,9 +181,13 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
             return err;
     }
     if (ft_box_check(L, H, NULL) != FT_OK) {
-        ft_diag_set(diag, FT_ERR_SIZE, file, 3, 0,
-                    "width %" PRId64 " x height %" PRId64 ": more than the cap of %u sites", L,
-                    H, FT_MAX_SITES);
+        /* Both are in range here (at most 2^20), so the count cannot
+         * overflow; reported at the height, which completes the box. */
+        uint64_t sites =
+            (uint64_t)((H + 1) / 2) * (uint64_t)L + (uint64_t)(H / 2) * (uint64_t)(L - 1);
+        ft_diag_set(diag, FT_ERR_SIZE, file, 3, 8,
+                    "width %" PRId64 " x height %" PRId64 ": the box has %" PRIu64
+                    " sites, more than the cap of %u (MODEL.md R1)", L, H, sites, FT_MAX_SITES);
         return FT_ERR_SIZE;
     }
     ft_config *cfg = NULL;
@@ -177,7 +199,9 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
     err = parse_rows(text, len, &pos, &number, file, cfg, diag);
     if (err == FT_OK && pos < len) {
         ft_diag_set(diag, FT_ERR_SYNTAX, file, number + 1, 1,
-                    "unexpected text after the %" PRId64 " rows of the map", H);
+                    "%s after the %" PRId64 " rows of the map (height %" PRId64
+                    "): nothing may follow the last row",
+                    text[pos] == '\n' ? "an empty line" : "unexpected text", H, H);
         err = FT_ERR_SYNTAX;
     }
     int32_t bx = 0, by = 0;

@@ -43,6 +43,9 @@ static bool is_hex(char c)
     return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
 }
 
+/* For a '#' right after a value: it starts a comment only after a space. */
+#define COMMENT_HINT "a comment needs a space before its '#'"
+
 /* Common refusals for a value that is not a plain number. */
 static ft_error refuse_special(const char *key, const char *v, where w)
 {
@@ -93,8 +96,8 @@ static ft_error parse_uint(const char *key, const char *v, uint64_t lo, uint64_t
     }
     if (v[i] != '\0') {
         ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column + i,
-                 "%s = %s: unexpected '%c' after the number (expected an integer)",
-                 key, v, v[i]);
+                 "%s = %s: unexpected '%c' after the number (expected an integer%s)",
+                 key, v, v[i], v[i] == '#' ? "; " COMMENT_HINT : "");
         return FT_ERR_SYNTAX;
     }
     if (overflow || n < lo || n > hi) {
@@ -175,7 +178,8 @@ static ft_error parse_real(const char *key, const char *v, double lo, double hi,
     }
     if (v[len] != '\0') {
         ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column + len,
-                 "%s = %s: unexpected '%c' after the number", key, v, v[len]);
+                 "%s = %s: unexpected '%c' after the number%s", key, v, v[len],
+                 v[len] == '#' ? " (" COMMENT_HINT ")" : "");
         return FT_ERR_SYNTAX;
     }
     errno = 0;
@@ -303,6 +307,15 @@ static ft_error p_init(ft_scene *sc, const char *key, const char *v, const char 
         if (path[0] == '\0') {
             ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column + 4,
                      "%s = %s: missing path after 'map:'", key, v);
+            return FT_ERR_SYNTAX;
+        }
+        size_t plen = strlen(path);
+        if (path[plen - 1] == ' ' || strstr(path, " #") != NULL) {
+            /* Only --set can get here (a file's line syntax trims trailing
+             * spaces and starts a comment at " #"); such a path could not
+             * be written back to a scene file. */
+            ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column + 4,
+                        "%s: a map path cannot end with a space or contain \" #\"", key);
             return FT_ERR_SYNTAX;
         }
         int k;
@@ -468,7 +481,7 @@ ft_error ft_text_check_line(const char *text, size_t len, const char *file, size
 /* Parses one "key = value" line (already checked to be printable ASCII). */
 static ft_error parse_line(ft_scene *sc, const char *ln, size_t len, const char *file,
                            size_t line, const char *base_dir, unsigned *seen,
-                           size_t *first_line, ft_diag *diag)
+                           size_t *first_line, size_t *value_column, ft_diag *diag)
 {
     size_t i = 0;
     while (i < len && ln[i] == ' ')
@@ -527,6 +540,7 @@ static ft_error parse_line(ft_scene *sc, const char *ln, size_t len, const char 
         return err;
     *seen |= keys[k].bit;
     first_line[k] = line;
+    value_column[k] = v + 1;
     sc->given |= keys[k].bit;
     return FT_OK;
 }
@@ -543,7 +557,7 @@ ft_error ft_scene_parse(ft_scene *scene, const char *text, size_t len, const cha
         return FT_ERR_SIZE;
     }
     unsigned seen = 0;
-    size_t first_line[N_KEYS] = {0};
+    size_t first_line[N_KEYS] = {0}, value_column[N_KEYS] = {0};
     size_t pos = 0, line = 0;
     while (pos < len) {
         line++;
@@ -552,14 +566,22 @@ ft_error ft_scene_parse(ft_scene *scene, const char *text, size_t len, const cha
         ft_error err = ft_text_check_line(text + pos, ll, file, line, FT_SCENE_MAX_LINE, diag);
         if (err == FT_OK)
             err = parse_line(scene, text + pos, ll, file, line, base_dir, &seen, first_line,
-                             diag);
+                             value_column, diag);
         if (err != FT_OK)
             return err;
         pos += ll + (nl ? 1 : 0);
     }
     ft_error err = ft_scene_validate(scene, diag);
-    if (err != FT_OK && diag != NULL)
+    if (err != FT_OK && diag != NULL) {
+        /* Only the box can be wrong here (every value was checked on its
+         * line): report it at the value of width or height, whichever this
+         * file sets last, since that line completes the box. */
+        int kw = find_key("width", 5), kh = find_key("height", 6);
+        int k = first_line[kw] > first_line[kh] ? kw : kh;
         snprintf(diag->file, sizeof diag->file, "%s", file);
+        diag->line = first_line[k];
+        diag->column = first_line[k] ? value_column[k] : 0;
+    }
     return err;
 }
 
@@ -579,7 +601,17 @@ ft_error ft_scene_set(ft_scene *scene, const char *assignment, ft_diag *diag)
                  FT_SCENE_MAX_LINE);
         return FT_ERR_USAGE;
     }
-    int k = find_key(assignment, (size_t)(eq - assignment));
+    size_t klen = (size_t)(eq - assignment), vlen = strlen(eq + 1);
+    if (assignment[0] == ' ' || assignment[klen - 1] == ' ' || eq[1] == ' ' ||
+        (vlen > 0 && eq[vlen] == ' ')) {
+        /* The file's line syntax allows spaces around '=', the key and the
+         * value; an argument has no such syntax: one word, KEY=VALUE. */
+        ft_diag_set(diag, FT_ERR_USAGE, label, 0, 0,
+                    "spaces around the key or the value are not allowed: write --set "
+                    "KEY=VALUE as one argument, no space before or after '='");
+        return FT_ERR_USAGE;
+    }
+    int k = find_key(assignment, klen);
     if (k < 0) {
         ft_diag_set(diag, FT_ERR_KEY, label, 0, 0, "unknown key '%.*s' (known keys: %s)",
                  (int)(eq - assignment > 64 ? 64 : eq - assignment), assignment, known_keys);
@@ -612,11 +644,19 @@ ft_error ft_scene_validate(const ft_scene *scene, ft_diag *diag)
                  (long)scene->width, (long)scene->height);
         return err;
     }
-    if (err != FT_OK) {
+    if (err != FT_OK && (scene->width > FT_MAX_WIDTH || scene->height > FT_MAX_HEIGHT)) {
         ft_diag_set(diag, err, "", 0, 0,
-                 "width %ld x height %ld: more than the cap of %u sites (width <= %d, height <= %d)",
-                 (long)scene->width, (long)scene->height, FT_MAX_SITES, FT_MAX_WIDTH,
-                 FT_MAX_HEIGHT);
+                 "width %ld x height %ld: width must be at most %d and height at most %d",
+                 (long)scene->width, (long)scene->height, FT_MAX_WIDTH, FT_MAX_HEIGHT);
+        return err;
+    }
+    if (err != FT_OK) {
+        /* both at most 2^20 here: the count cannot overflow */
+        uint64_t L = (uint64_t)scene->width, H = (uint64_t)scene->height;
+        ft_diag_set(diag, err, "", 0, 0,
+                 "width %ld x height %ld: the box has %llu sites, more than the cap of %u "
+                 "(MODEL.md R1)", (long)scene->width, (long)scene->height,
+                 (unsigned long long)((H + 1) / 2 * L + H / 2 * (L - 1)), FT_MAX_SITES);
         return err;
     }
     if (scene->seed == 0 || !(scene->w_c >= 0.0) || !(scene->p_up >= 0.0 && scene->p_up <= 1.0) ||

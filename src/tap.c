@@ -98,6 +98,12 @@ static void observe(ft_sim *sim, uint64_t t, double mu)
 
 ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial, ft_sim **out)
 {
+    return ft_sim_new_hooked(scene, initial, NULL, NULL, out);
+}
+
+ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
+                           ft_step_hook hook, void *hook_ctx, ft_sim **out)
+{
     *out = NULL;
     ft_error err = ft_scene_validate(scene, NULL);
     if (err != FT_OK)
@@ -108,6 +114,8 @@ ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial, ft_sim **ou
     if (sim == NULL)
         return FT_ERR_NOMEM;
     sim->scene = *scene;
+    sim->hook = hook;
+    sim->hook_ctx = hook_ctx;
     err = ft_rng_new(scene->seed, &sim->rng);
     if (err == FT_OK) {
         switch (scene->init) {
@@ -132,13 +140,17 @@ ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial, ft_sim **ou
         return err;
     }
     if (scene->init == FT_INIT_RAIN)
-        err = ft_rain(sim->cfg, scene->max_grains, sim->rng, NULL, NULL); /* R8 */
+        err = ft_rain(sim->cfg, scene->max_grains, sim->rng, hook, hook_ctx); /* R8 */
     else if (scene->init == FT_INIT_MAP)
         (void)relax(sim); /* a map is relaxed before it is the initial packing */
+    if (err != FT_OK) {
+        ft_sim_free(sim);
+        return err;
+    }
     ft_config_renumber(sim->cfg);
     observe(sim, 0, 0.0); /* R12: t = 0, mu = 0 */
     *out = sim;
-    return err;
+    return FT_OK;
 }
 
 void ft_sim_free(ft_sim *sim)

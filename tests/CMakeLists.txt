@@ -51,3 +51,13 @@ add_test(NAME spec/rules-have-tests
   COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/MODEL.md
           -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/spec_coverage.cmake)
 set_tests_properties(spec/rules-have-tests PROPERTIES LABELS "unit")
+
+# Error paths, with allocation failures injected through link-time wrappers.
+frictris_check_test(test_errors unit frictris_cli)
+target_link_options(test_errors PRIVATE
+  -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=gsl_rng_alloc)
+
+# The catalogue of bad inputs: exact exit status and stderr for each
+# (tests/bad-inputs/CATALOGUE).
+add_test(NAME cli/bad-inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/bad-inputs)
+set_tests_properties(cli/bad-inputs PROPERTIES LABELS "cli" TIMEOUT 300)

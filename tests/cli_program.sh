@@ -220,6 +220,24 @@ else
     fail "symbolic link output: link kept? $([ -L "$tmp/link.csv" ] && echo yes || echo no)"
 fi
 
+# a run killed mid-way (SIGTERM, SIGINT) leaves no temporary behind and
+# does not touch the trace it was replacing
+for sig in TERM INT; do
+    echo keep >"$tmp/killed.csv"
+    "$F" run --set width=200 --set height=200 --set taps=100000 --trace "$tmp/killed.csv" \
+        --final-map "$tmp/killed.map" 2>/dev/null &
+    pid=$!
+    sleep 1
+    kill -s "$sig" "$pid"
+    wait "$pid" 2>/dev/null
+    left=$(find "$tmp" -name 'killed.*.tmp.*' | wc -l | tr -d ' ')
+    if [ "$left" = 0 ] && [ "$(cat "$tmp/killed.csv")" = keep ] && [ ! -e "$tmp/killed.map" ]; then
+        ok "SIG$sig mid-run: no temporary left, the old trace untouched"
+    else
+        fail "SIG$sig mid-run: $left temporaries left, trace '$(head -c 20 "$tmp/killed.csv")'"
+    fi
+done
+
 # --- help and version ---------------------------------------------------
 "$F" --help >"$tmp/help.out" 2>&1
 expect_status 0 $? "--help"

@@ -103,30 +103,8 @@ ft_config *ts_random_relaxed(ts_rand *r, int32_t L, int32_t H)
 
 const char *ts_invariant_violation(const ft_config *cfg)
 {
-    size_t occupied = 0;
-    for (size_t s = 0; s < cfg->n_sites; s++) {
-        int32_t g = cfg->grain_at[s];
-        if (g < 0)
-            continue;
-        occupied++;
-        if ((size_t)g >= cfg->n)
-            return "R2: site map names a grain number beyond N";
-        ft_grain gr = cfg->grains[g];
-        if (!ft_is_site(cfg->L, cfg->H, gr.x, gr.y) || ft_site_index(cfg->L, gr.x, gr.y) != s)
-            return "R2: site map and grain list disagree";
-    }
-    if (occupied != cfg->n)
-        return "R2: number of occupied sites differs from N (overlap or lost grain)";
-    for (size_t i = 0; i < cfg->n; i++) {
-        ft_grain g = cfg->grains[i];
-        if (!ft_is_site(cfg->L, cfg->H, g.x, g.y))
-            return "R1: a grain stands on a position that is not a site";
-        if (cfg->grain_at[ft_site_index(cfg->L, g.x, g.y)] != (int32_t)i)
-            return "R2: grain list and site map disagree (overlap)";
-    }
-    if (ft_config_check_exclusion(cfg, NULL, NULL) != FT_OK)
-        return "R3: two grains of one orientation touch along their axis";
-    return NULL;
+    const char *why = NULL;
+    return ft_config_check(cfg, &why) == FT_OK ? NULL : why;
 }
 
 void ts_check_hook(void *ctx, const ft_config *cfg, const char *what, int64_t grain)

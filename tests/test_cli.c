@@ -311,6 +311,8 @@ START_TEST(formats6_unknown_options_and_arguments)
         cli_result r = run_cli(argv);
         ck_assert_msg(r.status == 2, "case %zu: status %d", k, r.status);
         ck_assert_msg(strstr(r.err, cases[k].needle) != NULL, "case %zu: stderr:\n%s", k, r.err);
+        ck_assert_msg(count_lines(r.err) == 1 && r.err[strlen(r.err) - 1] == '\n',
+                      "case %zu: stderr is not one line:\n%s", k, r.err);
         ck_assert_msg(r.out[0] == '\0', "case %zu: stdout not empty", k);
         cli_free(&r);
     }

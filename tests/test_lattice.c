@@ -4,6 +4,8 @@
  * below says how. */
 #include "support.h"
 
+#include <string.h>
+
 START_TEST(R1_site_counts_and_rows)
 {
     /* ceil(H/2) L + floor(H/2) (L-1). */
@@ -255,6 +257,37 @@ START_TEST(R2_copy_and_equal)
 }
 END_TEST
 
+START_TEST(R2_config_check_finds_each_broken_invariant)
+{
+    /* Corrupt the layout on purpose (tests see ft_internal.h) and check that
+     * every kind of inconsistency is named. */
+    const char *why = NULL;
+    ft_config *c = ts_rows(3, 3, ". / /", " . \\", "/ / /");
+    ck_assert_int_eq(ft_config_check(c, &why), FT_OK);
+    ck_assert_ptr_null(why);
+    c->grains[0].x = 1; /* (1, 0) is not a site */
+    ck_assert_int_eq(ft_config_check(c, &why), FT_ERR_NOT_SITE);
+    ck_assert_ptr_nonnull(strstr(why, "R1"));
+    ft_config_free(c);
+    c = ts_rows(3, 3, ". / /", " . \\", "/ / /");
+    c->grains[1] = c->grains[0]; /* two list entries on one site: an overlap */
+    ck_assert_int_eq(ft_config_check(c, &why), FT_ERR_OCCUPIED);
+    ck_assert_ptr_nonnull(strstr(why, "overlap"));
+    ft_config_free(c);
+    c = ts_rows(3, 3, ". / /", " . \\", "/ / /");
+    c->grain_at[ft_site_index(3, 1, 1)] = 0; /* a site claims a grain that stands elsewhere */
+    ck_assert_int_eq(ft_config_check(c, &why), FT_ERR_OCCUPIED);
+    c->grain_at[ft_site_index(3, 1, 1)] = 99;
+    ck_assert_int_eq(ft_config_check(c, &why), FT_ERR_OCCUPIED);
+    ck_assert_ptr_nonnull(strstr(why, "beyond N"));
+    ft_config_free(c);
+    c = ts_rows(3, 3, ". / /", " . \\", "/ / /");
+    ft_config_turn_grain(c, (size_t)ft_config_grain_at(c, 3, 1), FT_A); /* A at (3,1) under A (4,2) */
+    ck_assert_int_eq(ft_config_check(c, NULL), FT_ERR_EXCLUSION);
+    ft_config_free(c);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("lattice (R1-R5)");
@@ -265,6 +298,7 @@ int main(void)
     tcase_add_test(tc, R1_mirror_is_an_involution_and_keeps_R3);
     tcase_add_test(tc, R2_one_grain_per_site);
     tcase_add_test(tc, R2_copy_and_equal);
+    tcase_add_test(tc, R2_config_check_finds_each_broken_invariant);
     tcase_add_test(tc, R3_exclusion_along_the_axis);
     tcase_add_test(tc, R4_admissible_hand_maps);
     tcase_add_test(tc, R4_admissible_ignores_the_grain_itself);

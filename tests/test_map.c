@@ -150,6 +150,34 @@ START_TEST(formats2_read_trailing_spaces_optional)
 }
 END_TEST
 
+START_TEST(formats2_long_lines)
+{
+    /* Map lines have no length limit of their own: 3 MiB of trailing spaces
+     * are trailing spaces (accepted), and a long row or header line is
+     * refused for what it holds. */
+    size_t n = (size_t)3 << 20;
+    const char *head = HDR(3, 1) "/ . .";
+    size_t hl = strlen(head);
+    char *t = malloc(hl + n + 2);
+    ck_assert_ptr_nonnull(t);
+    memcpy(t, head, hl);
+    memset(t + hl, ' ', n);
+    t[hl + n] = '\n';
+    t[hl + n + 1] = '\0';
+    ft_config *cfg = parse_ok(t, hl + n + 1);
+    ck_assert_uint_eq(ft_config_grain_count(cfg), 1);
+    ft_config_free(cfg);
+    memset(t + hl, '.', n); /* a row far too long: its first extra position */
+    refused_len(t, hl + n + 1, FT_ERR_SYNTAX, 4, 6, "'.' at x = 5", __LINE__);
+    /* a header line of 3 MiB: the version echoed, cut short */
+    memcpy(t, "frictris-map 1", 14);
+    memset(t + 14, '1', n);
+    t[14 + n] = '\n';
+    refused_len(t, 15 + n, FT_ERR_SYNTAX, 1, 14, "version '1111111111111111...'", __LINE__);
+    free(t);
+}
+END_TEST
+
 START_TEST(formats2_read_smallest_box)
 {
     /* L = 2, H = 1: two sites, x = 0 and x = 2 */
@@ -279,10 +307,12 @@ START_TEST(formats2_refuse_header)
     REFUSED("frictris-map 1", FT_ERR_SYNTAX, 2, 0, "before its 'width' line");
     REFUSED("frictris-map 1\n", FT_ERR_SYNTAX, 2, 0, "before its 'width' line");
     REFUSED("frictris-map 1\nwidth 3\n", FT_ERR_SYNTAX, 3, 0, "before its 'height' line");
-    REFUSED("frictris-map 1\nheight 3\nwidth 3\n", FT_ERR_SYNTAX, 2, 1, "expected 'width N'");
+    REFUSED("frictris-map 1\nheight 3\nwidth 3\n", FT_ERR_SYNTAX, 2, 1,
+            "expected 'width N' (one space, then decimal digits), found 'height 3'");
     REFUSED("frictris-map 1\nwidth 3\nwidth 3\n", FT_ERR_SYNTAX, 3, 1, "expected 'height N'");
-    REFUSED("frictris-map 1\nwidth\n", FT_ERR_SYNTAX, 2, 1, "expected 'width N'");
-    REFUSED("frictris-map 1\nwidth \n", FT_ERR_SYNTAX, 2, 1, "expected 'width N'");
+    /* a missing number is reported where it should be */
+    REFUSED("frictris-map 1\nwidth\n", FT_ERR_SYNTAX, 2, 6, "missing the number after 'width'");
+    REFUSED("frictris-map 1\nwidth \n", FT_ERR_SYNTAX, 2, 7, "expected 'width N'");
     REFUSED("frictris-map 1\nwidth=3\n", FT_ERR_SYNTAX, 2, 1, "expected 'width N'");
     REFUSED("frictris-map 1\n width 3\n", FT_ERR_SYNTAX, 2, 1, "expected 'width N'");
 }
@@ -306,9 +336,11 @@ START_TEST(formats2_refuse_header_numbers)
     REFUSED("frictris-map 1\nwidth 99999999999999999999\nheight 1\n", FT_ERR_RANGE, 2, 7,
             "out of range");
     REFUSED("frictris-map 1\nwidth 3\nheight 1048577\n", FT_ERR_RANGE, 3, 8, "1048576");
-    REFUSED("frictris-map 1\nwidth 1048576\nheight 1048576\n", FT_ERR_SIZE, 3, 0, "16777216");
-    REFUSED("frictris-map 1\nwidth 1048576\nheight 17\n", FT_ERR_SIZE, 3, 0, "16777216");
-    REFUSED("frictris-map 1\nwidth 4096\nheight 4097\n", FT_ERR_SIZE, 3, 0, "16777216");
+    /* over the site cap: reported at the height, which completes the box */
+    REFUSED("frictris-map 1\nwidth 1048576\nheight 1048576\n", FT_ERR_SIZE, 3, 8, "16777216");
+    REFUSED("frictris-map 1\nwidth 1048576\nheight 17\n", FT_ERR_SIZE, 3, 8, "16777216");
+    REFUSED("frictris-map 1\nwidth 4096\nheight 4097\n", FT_ERR_SIZE, 3, 8,
+            "the box has 16779264 sites, more than the cap of 16777216");
 }
 END_TEST
 
@@ -321,7 +353,7 @@ START_TEST(formats2_refuse_row_count)
     REFUSED(HDR(3, 3) ". / /\n . \\", FT_ERR_SYNTAX, 6, 0, "after 2 of its 3 rows");
     /* nothing may follow the last row except its LF */
     REFUSED(WORKED "/ / /\n", FT_ERR_SYNTAX, 7, 1, "after the 3 rows");
-    REFUSED(WORKED "\n", FT_ERR_SYNTAX, 7, 1, "after the 3 rows");
+    REFUSED(WORKED "\n", FT_ERR_SYNTAX, 7, 1, "an empty line after the 3 rows");
     REFUSED(WORKED " ", FT_ERR_SYNTAX, 7, 1, "after the 3 rows");
     REFUSED(WORKED "# comment\n", FT_ERR_SYNTAX, 7, 1, "after the 3 rows");
 }
@@ -569,6 +601,7 @@ int main(void)
     tcase_add_test(tc, formats2_refuse_header_numbers);
     tcase_add_test(tc, formats2_refuse_row_count);
     tcase_add_test(tc, formats2_refuse_row_length);
+    tcase_add_test(tc, formats2_long_lines);
     tcase_add_test(tc, formats2_refuse_characters);
     tcase_add_test(tc, R3_map_refuses_exclusion_violations);
     tcase_add_test(tc, formats0_map_refuse_bytes);

@@ -483,12 +483,23 @@ START_TEST(formats1_refuse_box_above_site_cap)
     ck_assert_int_eq(diag.code, FT_ERR_SIZE);
     ck_assert_str_eq(diag.file, "t.scene");
     ck_assert_ptr_nonnull(strstr(diag.text, "16777216"));
+    /* at the value of the key set last (its line completes the box) */
+    ck_assert_uint_eq(diag.line, 2);
+    ck_assert_uint_eq(diag.column, 10);
+    ck_assert_ptr_nonnull(strstr(diag.text, "the box has 1099511103488 sites"));
     /* just above the cap: 9 * 1048576 + 8 * 1048575 sites */
     t = "width = 1048576\nheight = 17\n";
     ck_assert_int_eq(parse_base(&sc, t, strlen(t), NULL, &diag), FT_ERR_SIZE);
     /* width alone (H = 40 by default) is too large as well */
     t = "width = 1048576\n";
     ck_assert_int_eq(parse_base(&sc, t, strlen(t), NULL, &diag), FT_ERR_SIZE);
+    ck_assert_uint_eq(diag.line, 1);
+    ck_assert_uint_eq(diag.column, 9);
+    /* height set before width: the width line completes the box */
+    t = "height = 17\n\n  width   =   1048576 # too wide for 17 rows\n";
+    ck_assert_int_eq(parse_base(&sc, t, strlen(t), NULL, &diag), FT_ERR_SIZE);
+    ck_assert_uint_eq(diag.line, 3);
+    ck_assert_uint_eq(diag.column, 15);
     /* 4096 x 4096 = 2048 * 8191 = 16775168 sites fits, 4096 x 4097 does not */
     t = "width = 4096\nheight = 4096\n";
     ck_assert_int_eq(parse_base(&sc, t, strlen(t), NULL, &diag), FT_OK);
@@ -681,6 +692,16 @@ START_TEST(formats1_set_refusals)
     ck_assert_int_eq(ft_scene_set(&sc, "width=5\t", &diag), FT_ERR_SYNTAX);
     ck_assert_int_eq(ft_scene_set(&sc, "record=rho,rho", &diag), FT_ERR_SYNTAX);
     ck_assert_int_eq(ft_scene_set(&sc, "init=map:", &diag), FT_ERR_SYNTAX);
+    /* KEY=VALUE is one word: no spaces around the key or the value */
+    static const char *const spaced[] = {"w_c= 4", "w_c =4", " w_c=4", "w_c=4 ", "record= rho"};
+    for (size_t k = 0; k < sizeof spaced / sizeof spaced[0]; k++) {
+        ck_assert_int_eq(ft_scene_set(&sc, spaced[k], &diag), FT_ERR_USAGE);
+        ck_assert_ptr_nonnull(strstr(diag.text, "spaces around the key or the value"));
+    }
+    ck_assert_int_eq(ft_scene_set(&sc, "record=rho, mu", &diag), FT_OK); /* inside: fine */
+    ck_assert_uint_eq(sc.record, FT_REC_RHO | FT_REC_MU);
+    sc.record = FT_REC_ALL;
+    sc.given = 0;
     /* nothing refused changed the scene */
     ft_scene def;
     ft_scene_default(&def);
