@@ -52,13 +52,19 @@ add_library(frictris_core STATIC
   src/loads.c
   src/tap.c
   src/scene.c
-  src/map.c)
+  src/map.c
+  src/drawlog.c
+  src/vectors.c
+  src/verify.c)
 target_include_directories(frictris_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(frictris_core PUBLIC GSL::gsl ${MATH_LIBRARY})
 
 # ---------------------------------------------------------------- program
 add_library(frictris_cli STATIC src/cli.c)
 target_link_libraries(frictris_cli PUBLIC frictris_core)
+# frictris verify's default folder of vectors: this source tree's.
+target_compile_definitions(frictris_cli PRIVATE
+  FT_VECTORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/spec/vectors")
 add_executable(frictris src/main.c)
 target_link_libraries(frictris PRIVATE frictris_cli)
 

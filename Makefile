@@ -1,7 +1,7 @@
 # A thin front to CMake for the README's commands.  Each target installs any
 # missing Debian packages first (.ci/install-deps), then configures, builds
 # and runs through the presets of CMakePresets.json.
-.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz clean
+.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations clean
 
 FUZZ_SECONDS ?= 60
 
@@ -52,6 +52,15 @@ fuzz:
 	cmake --preset fuzz >/dev/null
 	cmake --build --preset fuzz >/dev/null
 	fuzz/campaign.sh build-fuzz $(FUZZ_SECONDS)
+
+# Rewrites spec/vectors/ and its SHA256SUMS from the reference path: only for
+# a deliberate change of behaviour (say why in the commit message).
+vectors: build
+	cmake -DFRICTRIS=$(CURDIR)/build/frictris -DVECTORS=$(CURDIR)/spec/vectors -DMODE=update -P tests/vectors.cmake
+
+# Does each of ~20 single-rule changes make the vectors fail?  (~3 minutes)
+mutations: deps
+	tests/mutations.sh
 
 clean:
 	rm -rf build build-asan build-asan-clang build-coverage build-fuzz

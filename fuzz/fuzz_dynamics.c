@@ -38,7 +38,8 @@ static char *run(const ft_scene *sc, const ft_config *initial, char **map)
 {
     watch w = {SIZE_MAX, NULL};
     ft_sim *sim = NULL;
-    FUZZ_ASSERT(ft_sim_new_hooked(sc, initial, on_step, &w, &sim) == FT_OK, "sim");
+    ft_sim_options opt = {on_step, &w, NULL, NULL};
+    FUZZ_ASSERT(ft_sim_new_with(sc, initial, &opt, &sim) == FT_OK, "sim");
     const ft_config *c = ft_sim_config(sim);
     FUZZ_ASSERT(ft_config_unstable_count(c) == 0, "initial packing not relaxed");
     w.expected_n = ft_config_grain_count(c);

@@ -482,16 +482,22 @@ static const char usage_text[] =
     "\n"
     "commands:\n"
     "  run [SCENE] [--set KEY=VALUE]... [--trace FILE] [--final-map FILE]\n"
-    "      [--final-loads FILE]\n"
+    "      [--final-loads FILE] [--draws FILE]\n"
     "        Run a scene (default: the embedded default scene) and write its\n"
     "        trace (CSV, stdout by default) and, if asked, the final map and\n"
-    "        the final configuration's loads.\n"
+    "        the final configuration's loads, and a log of every draw.\n"
     "  scene [SCENE] [--set KEY=VALUE]...\n"
     "        Print the scene as it will run, every key spelled out.\n"
     "  check MAP [--set w_c=W] [--set q=Q]\n"
     "        Check a map file and print its statistics.\n"
     "  loads MAP [--set w_c=W] [--set q=Q]\n"
     "        Print the R10 loads of a map as it stands, exactly (\"%a\").\n"
+    "  verify VECTOR [--trace F] [--map F] [--loads F] [--draws F] [--vectors DIR]\n"
+    "        Compare another implementation's outputs with a test vector of\n"
+    "        spec/vectors/ (e.g. trajectories/tap-wc12): PASS, or the first\n"
+    "        divergence and the rule that governs it (exit 1).\n"
+    "  vectors DIR\n"
+    "        Write every test vector into DIR (what spec/vectors/ holds).\n"
     "  help, --help     This text.\n"
     "  version, --version\n"
     "\n"
@@ -504,13 +510,44 @@ static const char usage_text[] =
 
 typedef struct options {
     const char *positional;
-    const char *trace, *final_map, *final_loads;
+    const char *trace, *final_map, *final_loads, *draws; /* run's outputs */
+    const char *map, *loads, *vectors;                   /* verify's inputs */
     const char *sets[256];
     size_t n_sets;
 } options;
 
-/* Parses argv[first..]: one optional positional argument and the options in
- * allowed ("set", "trace", "final-map", "final-loads"). */
+/* The options that take a value, and where parse_options stores it. */
+static const char *const option_names[] = {"set",   "trace", "final-map", "final-loads",
+                                           "draws", "map",   "loads",     "vectors"};
+#define N_OPTIONS (sizeof option_names / sizeof option_names[0])
+
+static const char **option_slot(options *op, size_t k)
+{
+    const char **slots[N_OPTIONS] = {NULL,       &op->trace, &op->final_map, &op->final_loads,
+                                     &op->draws, &op->map,   &op->loads,     &op->vectors};
+    return slots[k];
+}
+
+/* "set" -> "set"; "set trace" -> "set, --trace": the options a command takes,
+ * for messages. */
+static const char *allowed_list(const char *allowed)
+{
+    static char buf[160];
+    size_t n = 0;
+    for (const char *p = allowed; *p && n + 4 < sizeof buf; p++) {
+        if (*p == ' ') {
+            memcpy(buf + n, ", --", 4);
+            n += 4;
+        } else {
+            buf[n++] = *p;
+        }
+    }
+    buf[n] = '\0';
+    return buf;
+}
+
+/* Parses argv[first..]: one optional positional argument and the options
+ * named in allowed (space-separated words of option_names). */
 static int parse_options(int argc, char **argv, int first, const char *allowed, options *op)
 {
     memset(op, 0, sizeof *op);
@@ -521,11 +558,13 @@ static int parse_options(int argc, char **argv, int first, const char *allowed, 
             name = a + 2;
             const char *eq = strchr(name, '=');
             size_t nlen = eq ? (size_t)(eq - name) : strlen(name);
-            static const char *const opts[] = {"set", "trace", "final-map", "final-loads"};
             const char *matched = NULL;
-            for (size_t k = 0; k < 4; k++)
-                if (strlen(opts[k]) == nlen && strncmp(opts[k], name, nlen) == 0)
-                    matched = opts[k];
+            size_t slot = 0;
+            for (size_t k = 0; k < N_OPTIONS; k++)
+                if (strlen(option_names[k]) == nlen && strncmp(option_names[k], name, nlen) == 0) {
+                    matched = option_names[k];
+                    slot = k;
+                }
             if (matched == NULL) {
                 /* "--seed=3" for "--set seed=3": a scene key as an option */
                 static const char *const scene_keys[] = {
@@ -537,25 +576,26 @@ static int parse_options(int argc, char **argv, int first, const char *allowed, 
                                            scene_keys[k], eq ? eq + 1 : "VALUE");
                 return usage_error("unknown option '%s'", a);
             }
-            if (strstr(allowed, matched) == NULL)
-                return usage_error("unknown option '%s' for this command: %s takes only --set",
-                                   a, argv[1]);
+            char word[32];
+            snprintf(word, sizeof word, " %s ", matched);
+            char padded[128];
+            snprintf(padded, sizeof padded, " %s ", allowed);
+            if (strstr(padded, word) == NULL)
+                return usage_error("unknown option '%s' for this command: %s takes --%s", a,
+                                   argv[1], allowed_list(allowed));
             if (eq != NULL)
                 value = eq + 1;
             else if (i + 1 < argc)
                 value = argv[++i];
             else
                 return usage_error("option '--%s' needs a value", matched);
-            if (strcmp(matched, "set") == 0) {
+            if (slot == 0) {
                 if (op->n_sets == sizeof op->sets / sizeof op->sets[0])
                     return usage_error("too many --set options");
                 op->sets[op->n_sets++] = value;
-            } else if (strcmp(matched, "trace") == 0)
-                op->trace = value;
-            else if (strcmp(matched, "final-map") == 0)
-                op->final_map = value;
-            else
-                op->final_loads = value;
+            } else {
+                *option_slot(op, slot) = value;
+            }
         } else if (a[0] == '-' && a[1] != '\0') {
             return usage_error("unknown option '%s'", a);
         } else if (op->positional == NULL) {
@@ -625,7 +665,7 @@ static double now_seconds(void)
 static int cmd_run(int argc, char **argv)
 {
     options op;
-    int status = parse_options(argc, argv, 2, "set trace final-map final-loads", &op);
+    int status = parse_options(argc, argv, 2, "set trace final-map final-loads draws", &op);
     ft_scene scene;
     scene_origin origin;
     if (status == 0)
@@ -640,25 +680,38 @@ static int cmd_run(int argc, char **argv)
     if (status != 0)
         return status;
 
-    output trace, fmap, floads;
-    memset(&fmap, 0, sizeof fmap);
-    memset(&floads, 0, sizeof floads);
-    status = output_open(&trace, op.trace, "--trace");
-    if (status == 0 && op.final_map != NULL)
-        status = output_open(&fmap, op.final_map, "--final-map");
-    if (status == 0 && op.final_loads != NULL)
-        status = output_open(&floads, op.final_loads, "--final-loads");
+    /* The outputs: the trace (stdout unless --trace), and those asked for. */
+    enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
+    output outs[N_OUT];
+    memset(outs, 0, sizeof outs);
+    const char *paths[N_OUT] = {op.trace, op.final_map, op.final_loads, op.draws};
+    static const char *const labels[N_OUT] = {"--trace", "--final-map", "--final-loads", "--draws"};
+    status = output_open(&outs[OUT_TRACE], op.trace, labels[OUT_TRACE]);
+    for (int k = 1; k < N_OUT && status == 0; k++)
+        if (paths[k] != NULL)
+            status = output_open(&outs[k], paths[k], labels[k]);
     if (status != 0) {
-        if (trace.f != NULL)
-            output_close(&trace, false);
-        if (fmap.f != NULL)
-            output_close(&fmap, false);
+        for (int k = 0; k < N_OUT; k++)
+            if (outs[k].f != NULL)
+                output_close(&outs[k], false);
         ft_config_free(initial);
         return status;
     }
+    FILE *trace = outs[OUT_TRACE].f;
 
+    ft_drawlog *log = NULL;
+    ft_sim_options sim_options = {NULL, NULL, NULL, NULL};
+    ft_error err = FT_OK;
+    if (outs[OUT_DRAWS].f != NULL) {
+        log = ft_drawlog_new(outs[OUT_DRAWS].f, &scene);
+        if (log == NULL)
+            err = FT_ERR_NOMEM;
+        else
+            sim_options = ft_drawlog_options(log);
+    }
     ft_sim *sim = NULL;
-    ft_error err = ft_sim_new(&scene, initial, &sim);
+    if (err == FT_OK)
+        err = ft_sim_new_with(&scene, initial, &sim_options, &sim);
     ft_config_free(initial);
     bool ok = err == FT_OK;
     if (!ok) {
@@ -668,14 +721,14 @@ static int cmd_run(int argc, char **argv)
     bool progress = ok && isatty(STDERR_FILENO) && scene.taps > 0;
     double start = now_seconds(), last = start;
     if (ok) {
-        ok = ft_trace_write_header(scene.record, trace.f) == FT_OK;
+        ok = ft_trace_write_header(scene.record, trace) == FT_OK;
         ft_obs obs = ft_sim_observe(sim);
-        ok = ok && ft_trace_write_line(scene.record, &obs, trace.f) == FT_OK;
+        ok = ok && ft_trace_write_line(scene.record, &obs, trace) == FT_OK;
     }
     for (uint64_t t = 1; ok && t <= scene.taps; t++) {
         ft_sim_tap(sim);
         ft_obs obs = ft_sim_observe(sim);
-        ok = ft_trace_write_line(scene.record, &obs, trace.f) == FT_OK;
+        ok = ft_trace_write_line(scene.record, &obs, trace) == FT_OK;
         if (progress && now_seconds() - last >= 0.5) {
             last = now_seconds();
             double el = last - start;
@@ -687,28 +740,116 @@ static int cmd_run(int argc, char **argv)
     }
     if (progress && last > start)
         fputs("\r\033[K", stderr);
-    if (ok && fmap.f != NULL)
-        ok = ft_map_write(ft_sim_config(sim), fmap.f) == FT_OK;
-    if (ok && floads.f != NULL) {
+    if (ok && outs[OUT_MAP].f != NULL)
+        ok = ft_map_write(ft_sim_config(sim), outs[OUT_MAP].f) == FT_OK;
+    if (ok && outs[OUT_LOADS].f != NULL) {
         const ft_loads *ld = ft_sim_loads(sim);
-        ok = ft_loads_write(ft_sim_config(sim), ld, floads.f) == FT_OK;
+        ok = ft_loads_write(ft_sim_config(sim), ld, outs[OUT_LOADS].f) == FT_OK;
     }
     /* A write error shows up in ferror() and is reported by output_finish.
      * Every output is finished before any is renamed into place, so that a
      * run that fails anywhere replaces none of the existing files. */
-    int closing = output_finish(&trace);
-    if (fmap.f != NULL)
-        closing |= output_finish(&fmap);
-    if (floads.f != NULL)
-        closing |= output_finish(&floads);
+    int closing = 0;
+    for (int k = 0; k < N_OUT; k++)
+        if (outs[k].f != NULL)
+            closing |= output_finish(&outs[k]);
     bool keep = ok && status == 0 && closing == 0;
-    closing |= output_commit(&trace, keep);
-    closing |= output_commit(&fmap, keep && closing == 0);
-    closing |= output_commit(&floads, keep && closing == 0);
+    for (int k = 0; k < N_OUT; k++)
+        closing |= output_commit(&outs[k], keep && closing == 0);
     ft_sim_free(sim);
+    ft_drawlog_free(log);
     if (status != 0)
         return status;
     return closing != 0 || !ok ? EXIT_RUNTIME : 0;
+}
+
+/* ---------------------------------------------------- vectors, verify */
+
+static int cmd_vectors(int argc, char **argv)
+{
+    if (argc != 3 || argv[2][0] == '-')
+        return usage_error("usage: frictris vectors DIR");
+    ft_diag diag;
+    ft_error err = ft_vectors_generate(argv[2], &diag);
+    if (err != FT_OK)
+        return report(&diag);
+    return 0;
+}
+
+#ifndef FT_VECTORS_DIR
+#define FT_VECTORS_DIR "spec/vectors"
+#endif
+
+static int cmd_verify(int argc, char **argv)
+{
+    options op;
+    int status = parse_options(argc, argv, 2, "trace map loads draws vectors", &op);
+    if (status != 0)
+        return status;
+    if (op.positional == NULL)
+        return usage_error("verify needs a vector's name, e.g. trajectories/tap-wc12, "
+                           "loads/worked-example.wc3-q0.5 or rain/L10-H10-seed1-maxnone");
+    const char *dir = op.vectors ? op.vectors : FT_VECTORS_DIR;
+    const char *name = op.positional;
+    enum { TRAJ, LOADS, RAIN } kind = TRAJ;
+    if (strncmp(name, "trajectories/", 13) == 0)
+        name += 13;
+    else if (strncmp(name, "loads/", 6) == 0) {
+        kind = LOADS;
+        name += 6;
+    } else if (strncmp(name, "rain/", 5) == 0) {
+        kind = RAIN;
+        name += 5;
+    }
+    if (name[0] == '\0' || strchr(name, '/') != NULL)
+        return usage_error("'%s' is not a vector's name", op.positional);
+    bool any = op.trace || op.map || op.loads || op.draws;
+    if (!any || (kind == LOADS && (op.trace || op.map || op.draws)) ||
+        (kind == RAIN && (op.trace || op.loads || op.draws)) || (kind == TRAJ && op.loads))
+        return usage_error("verify %s takes %s", op.positional,
+                           kind == TRAJ ? "--trace, --map and/or --draws"
+                           : kind == LOADS ? "--loads" : "--map");
+    char path[PATH_MAX + 64];
+    struct { const char *actual, *ext, *what; } checks[4] = {
+        {op.trace, "csv", "trace"}, {op.map, "map", "map"}, {op.loads, "loads", "loads"},
+        {op.draws, "draws", "draws"}};
+    const char *sub = kind == TRAJ ? "trajectories" : kind == LOADS ? "loads" : "rain";
+    /* The vector must exist, whatever is compared. */
+    snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name,
+             kind == TRAJ ? "csv" : kind == LOADS ? "loads" : "map");
+    if (access(path, R_OK) != 0)
+        return usage_error("no vector '%s' in %s (see %s/index.json)", op.positional, dir, dir);
+    int failed = 0;
+    for (int k = 0; k < 4; k++) {
+        if (checks[k].actual == NULL)
+            continue;
+        snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name, checks[k].ext);
+        ft_verdict v;
+        ft_diag diag;
+        ft_diag_clear(&diag);
+        ft_error err;
+        if (access(path, R_OK) != 0)
+            return usage_error("vector '%s' has no %s (%s)", op.positional, checks[k].what, path);
+        switch (k) {
+        case 0: err = ft_verify_trace(path, checks[k].actual, &v, &diag); break;
+        case 1:
+            err = ft_verify_map(path, checks[k].actual,
+                                kind == RAIN ? "the rain (R8, with R6's draws and R7's falls)"
+                                             : "the final configuration after the last tap (R11: "
+                                               "excitation (c), relaxation (d) with R7's falls)",
+                                &v, &diag);
+            break;
+        case 2: err = ft_verify_loads(path, checks[k].actual, &v, &diag); break;
+        default: err = ft_verify_draws(path, checks[k].actual, &v, &diag); break;
+        }
+        if (err != FT_OK)
+            return report(&diag);
+        ft_verdict_print(&v, checks[k].what, stdout);
+        failed |= !v.pass;
+    }
+    if (fflush(stdout) != 0)
+        return EXIT_RUNTIME;
+    return failed ? EXIT_RUNTIME : 0;
 }
 
 static int cmd_scene(int argc, char **argv)
@@ -838,5 +979,9 @@ int ft_cli_main(int argc, char **argv)
         return cmd_check(argc, argv);
     if (strcmp(cmd, "loads") == 0)
         return cmd_loads(argc, argv);
+    if (strcmp(cmd, "vectors") == 0)
+        return cmd_vectors(argc, argv);
+    if (strcmp(cmd, "verify") == 0)
+        return cmd_verify(argc, argv);
     return usage_error("unknown command '%s'", cmd);
 }

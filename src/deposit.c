@@ -14,8 +14,11 @@ size_t ft_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
         int32_t dx;
         if (!dl && !dr)
             return moves;
-        if (dl && dr)
+        if (dl && dr) {
+            ft_draw_purpose p = ft_rng_purpose(rng);
+            ft_rng_set_purpose(rng, "fall", p.tap, p.step, (int64_t)g, 0);
             dx = ft_rng_coin(rng) ? -1 : +1; /* one draw, only on a choice */
+        }
         else
             dx = dl ? -1 : +1;
         ft_config_move_grain(cfg, g, gr.x + dx, gr.y - 1);
@@ -40,14 +43,18 @@ ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
 {
     int32_t y = cfg->H - 1;
     uint32_t row = (uint32_t)ft_config_row_sites(cfg, y);
+    uint64_t drop = 0;
     for (;;) {
         /* R8: the two stopping tests come before any draw. */
         if ((uint64_t)cfg->n == max_grains)
             return FT_OK;
         if (!top_row_admits(cfg))
             return FT_OK;
+        ft_rng_set_purpose(rng, "rain-site", 0, drop, (int64_t)cfg->n, 0);
         uint32_t k = ft_rng_index(rng, row);           /* first: the site */
+        ft_rng_set_purpose(rng, "rain-orientation", 0, drop, (int64_t)cfg->n, 0);
         ft_orient o = ft_rng_coin(rng) ? FT_A : FT_B;  /* then: the orientation */
+        drop++;
         int32_t x = (int32_t)(2 * k) + (y & 1);        /* k-th site, ascending x */
         if (!ft_admissible(cfg, x, y, o, -1))
             continue; /* a rejected drop changes nothing */

@@ -194,12 +194,37 @@ int ft_rng_coin(ft_rng *rng);
 /* Raw outputs consumed so far. */
 uint64_t ft_rng_count(const ft_rng *rng);
 
-/* An optional observer of every raw draw, for draw logs (spec/vectors):
- * called after each raw output with the primitive that consumed it
- * ("U", "I", "coin") and the raw value. */
-typedef void (*ft_rng_observer)(void *ctx, const char *primitive,
-                                uint32_t raw);
+/* What a draw is for, set by the rules just before they draw (spec/MODEL.md
+ * names each draw; draw logs print these).  Setting it costs a few stores
+ * and changes nothing else. */
+typedef struct ft_draw_purpose {
+    const char *what; /* "rain-site", "rain-orientation", "fall", "pick",
+                         "u1", "u2", "u3", or "" */
+    uint64_t tap;     /* 0 during the initial packing */
+    uint64_t step;    /* rain: the drop; excitation: the step; else 0 */
+    int64_t grain;    /* the grain concerned, or -1 */
+    int frozen;       /* u1, u2, u3: the picked grain is frozen (draws unused) */
+} ft_draw_purpose;
+
+/* One raw output as an observer sees it. */
+typedef struct ft_draw {
+    uint64_t index;        /* 0-based position in the stream */
+    uint32_t raw;
+    const char *primitive; /* "U", "I", "coin" or "raw" */
+    uint32_t n;            /* for "I": its n */
+    ft_draw_purpose purpose;
+} ft_draw;
+
+/* An optional observer of every raw output, for draw logs: called after
+ * each one, with the primitive that consumed it and the purpose in force. */
+typedef void (*ft_rng_observer)(void *ctx, const ft_draw *draw);
 void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx);
+
+/* Sets the purpose of the draws that follow (see ft_draw_purpose). */
+void ft_rng_set_purpose(ft_rng *rng, const char *what, uint64_t tap, uint64_t step,
+                        int64_t grain, int frozen);
+/* The purpose in force. */
+ft_draw_purpose ft_rng_purpose(const ft_rng *rng);
 
 /* --------------------------------------------------- deposition (R7-R8) */
 
@@ -401,11 +426,18 @@ typedef struct ft_sim ft_sim;
  * otherwise).  FT_ERR_RANGE/SIZE for an invalid scene, FT_ERR_NOMEM. */
 ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial,
                     ft_sim **out);
-/* As ft_sim_new, with a step hook (see ft_step_hook) installed from the
- * start, so that the initial packing's placements and falls are seen too.
- * hook may be NULL. */
-ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
-                           ft_step_hook hook, void *hook_ctx, ft_sim **out);
+/* Observers installed from the start of a run, so that they see the initial
+ * packing's draws and steps too.  Any field may be NULL. */
+typedef struct ft_sim_options {
+    ft_step_hook hook;        /* after every placement, fall, move, turn, sweep */
+    void *hook_ctx;
+    ft_rng_observer observer; /* after every raw output of the stream */
+    void *observer_ctx;
+} ft_sim_options;
+
+/* As ft_sim_new, with options (may be NULL). */
+ft_error ft_sim_new_with(const ft_scene *scene, const ft_config *initial,
+                         const ft_sim_options *options, ft_sim **out);
 void ft_sim_free(ft_sim *sim);
 
 /* Installs a step hook called after every placement, fall, move, turn and
@@ -428,6 +460,50 @@ const ft_loads *ft_sim_loads(ft_sim *sim);
 /* The number of R10 load passes the run has made so far (R13: it stays 0
  * for w_c = inf when neither R nor phi is recorded). */
 uint64_t ft_sim_load_passes(const ft_sim *sim);
+
+/* ------------------------------------------------------ draw logs (R6) */
+
+/* A draw log (spec/FORMATS.md section 7): one line per raw output naming
+ * what it decided, and one per change to the configuration. */
+typedef struct ft_drawlog ft_drawlog;
+
+/* A log writing to out (not owned) for a run of scene; writes the header.
+ * Install it with ft_drawlog_options().  NULL on allocation failure. */
+ft_drawlog *ft_drawlog_new(FILE *out, const ft_scene *scene);
+void ft_drawlog_free(ft_drawlog *log);
+/* Options that route a run's draws and steps to log. */
+ft_sim_options ft_drawlog_options(ft_drawlog *log);
+
+/* ------------------------------------------ vectors and verification */
+
+/* Writes every test vector of spec/vectors/ (spec/vectors/README.md) into
+ * dir, creating it and its subfolders; SHA256SUMS and README.md are not
+ * written here.  FT_ERR_IO with diag on a file that cannot be written. */
+ft_error ft_vectors_generate(const char *dir, ft_diag *diag);
+
+/* The outcome of comparing an output with a vector's. */
+typedef struct ft_verdict {
+    int pass;            /* 1: identical */
+    char file[512];      /* the compared (actual) file */
+    size_t line;         /* its line of the first divergence, 0 if none */
+    char where[160];     /* "t = 6, column mu", "site (x = 4, y = 2)", ... */
+    char expected[640], actual[640];
+    char rule[320];      /* the rules that govern the step that diverged */
+    char note[64];       /* "format only" when every value agrees */
+} ft_verdict;
+
+/* Each compares the actual file with the expected one (a vector's) in the
+ * format named and fills v.  FT_OK whether or not they agree; an error only
+ * when a file cannot be read (FT_ERR_USAGE, with diag) or memory runs out.
+ * rule (maps only) names what produced the configuration. */
+ft_error ft_verify_trace(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag);
+ft_error ft_verify_map(const char *expected, const char *actual, const char *rule,
+                       ft_verdict *v, ft_diag *diag);
+ft_error ft_verify_loads(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag);
+ft_error ft_verify_draws(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag);
+/* "PASS what FILE", or "FAIL what FILE:LINE: ..." with expected, actual and
+ * the governing rule on three more lines. */
+void ft_verdict_print(const ft_verdict *v, const char *what, FILE *out);
 
 /* --------------------------------------------------------- trace (R12) */
 

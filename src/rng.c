@@ -17,6 +17,7 @@ struct ft_rng {
     uint64_t count;
     ft_rng_observer observer;
     void *observer_ctx;
+    ft_draw_purpose purpose;
 };
 
 ft_error ft_rng_new(uint32_t seed, ft_rng **out)
@@ -54,22 +55,34 @@ void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx)
 
 uint64_t ft_rng_count(const ft_rng *rng) { return rng->count; }
 
-static uint32_t next_raw(ft_rng *rng, const char *primitive)
+void ft_rng_set_purpose(ft_rng *rng, const char *what, uint64_t tap, uint64_t step,
+                        int64_t grain, int frozen)
+{
+    rng->purpose = (ft_draw_purpose){what, tap, step, grain, frozen};
+}
+
+ft_draw_purpose ft_rng_purpose(const ft_rng *rng) { return rng->purpose; }
+
+static uint32_t next_raw(ft_rng *rng, const char *primitive, uint32_t n)
 {
     /* mt19937 yields 32 bits (min 0, max 2^32 - 1) in an unsigned long. */
     uint32_t raw = (uint32_t)gsl_rng_get(rng->gsl);
+    if (rng->observer != NULL) {
+        ft_draw d = {rng->count, raw, primitive, n, rng->purpose};
+        if (d.purpose.what == NULL)
+            d.purpose.what = "";
+        rng->observer(rng->observer_ctx, &d);
+    }
     rng->count++;
-    if (rng->observer != NULL)
-        rng->observer(rng->observer_ctx, primitive, raw);
     return raw;
 }
 
-uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, "raw"); }
+uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, "raw", 0); }
 
 double ft_rng_uniform(ft_rng *rng)
 {
     /* R6: U() = raw / 2^32, exact in binary64 (gsl_rng_uniform). */
-    return (double)next_raw(rng, "U") / 4294967296.0;
+    return (double)next_raw(rng, "U", 0) / 4294967296.0;
 }
 
 uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
@@ -79,7 +92,7 @@ uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
     uint32_t scale = UINT32_MAX / n;
     uint32_t k;
     do {
-        k = next_raw(rng, "I") / scale;
+        k = next_raw(rng, "I", n) / scale;
     } while (k >= n);
     return k;
 }
@@ -87,5 +100,5 @@ uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
 int ft_rng_coin(ft_rng *rng)
 {
     /* R6: coin() = (U() < 0.5), which is raw < 2^31. */
-    return ((double)next_raw(rng, "coin") / 4294967296.0) < 0.5;
+    return ((double)next_raw(rng, "coin", 0) / 4294967296.0) < 0.5;
 }

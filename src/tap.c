@@ -43,12 +43,13 @@ static const ft_loads *current_loads(ft_sim *sim)
 
 /* R11(d): sweeps in site order until one moves no grain.  Returns 1 if any
  * grain fell. */
-static int relax(ft_sim *sim)
+static int relax(ft_sim *sim, uint64_t t)
 {
     ft_config *cfg = sim->cfg;
     int any = 0;
-    for (;;) {
+    for (uint64_t sweep = 0;; sweep++) {
         size_t moves = 0;
+        ft_rng_set_purpose(sim->rng, "fall", t, sweep, -1, 0);
         for (int32_t y = 0; y < cfg->H; y++) {
             for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2) {
                 int32_t g = cfg->grain_at[ft_site_index(cfg->L, x, y)];
@@ -98,12 +99,15 @@ static void observe(ft_sim *sim, uint64_t t, double mu)
 
 ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial, ft_sim **out)
 {
-    return ft_sim_new_hooked(scene, initial, NULL, NULL, out);
+    return ft_sim_new_with(scene, initial, NULL, out);
 }
 
-ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
-                           ft_step_hook hook, void *hook_ctx, ft_sim **out)
+ft_error ft_sim_new_with(const ft_scene *scene, const ft_config *initial,
+                         const ft_sim_options *options, ft_sim **out)
 {
+    ft_sim_options none = {NULL, NULL, NULL, NULL};
+    if (options == NULL)
+        options = &none;
     *out = NULL;
     ft_error err = ft_scene_validate(scene, NULL);
     if (err != FT_OK)
@@ -114,9 +118,11 @@ ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
     if (sim == NULL)
         return FT_ERR_NOMEM;
     sim->scene = *scene;
-    sim->hook = hook;
-    sim->hook_ctx = hook_ctx;
+    sim->hook = options->hook;
+    sim->hook_ctx = options->hook_ctx;
     err = ft_rng_new(scene->seed, &sim->rng);
+    if (err == FT_OK && options->observer != NULL)
+        ft_rng_set_observer(sim->rng, options->observer, options->observer_ctx);
     if (err == FT_OK) {
         switch (scene->init) {
         case FT_INIT_RAIN: err = ft_config_new(scene->width, scene->height, &sim->cfg); break;
@@ -140,9 +146,9 @@ ft_error ft_sim_new_hooked(const ft_scene *scene, const ft_config *initial,
         return err;
     }
     if (scene->init == FT_INIT_RAIN)
-        err = ft_rain(sim->cfg, scene->max_grains, sim->rng, hook, hook_ctx); /* R8 */
+        err = ft_rain(sim->cfg, scene->max_grains, sim->rng, sim->hook, sim->hook_ctx); /* R8 */
     else if (scene->init == FT_INIT_MAP)
-        (void)relax(sim); /* a map is relaxed before it is the initial packing */
+        (void)relax(sim, 0); /* a map is relaxed before it is the initial packing */
     if (err != FT_OK) {
         ft_sim_free(sim);
         return err;
@@ -183,7 +189,9 @@ static int free_neighbours(const ft_config *cfg, int32_t x, int32_t y)
     return free_count;
 }
 
-/* Is grain i frozen now?  (R11(b)) */
+/* Is grain i frozen now?  (R11(b))  For schedule = move, the loads of the
+ * configuration as it stands: recomputed after a step that changed it, and
+ * only then (current_loads() recomputes only stale loads). */
 static bool is_frozen(ft_sim *sim, size_t i)
 {
     if (isinf(sim->scene.w_c))
@@ -219,11 +227,18 @@ void ft_sim_tap(ft_sim *sim)
 
     /* (c) excitation: N steps of four draws each. */
     for (size_t step = 0; step < n; step++) {
+        ft_rng_set_purpose(sim->rng, "pick", t, step, -1, 0);
         size_t i = ft_rng_index(sim->rng, (uint32_t)n);
+        /* Frozen is read when the grain is drawn; the three uniforms are
+         * drawn whether or not it is (R11(c)). */
+        bool frozen = is_frozen(sim, i);
+        ft_rng_set_purpose(sim->rng, "u1", t, step, (int64_t)i, frozen);
         double u1 = ft_rng_uniform(sim->rng);
+        ft_rng_set_purpose(sim->rng, "u2", t, step, (int64_t)i, frozen);
         double u2 = ft_rng_uniform(sim->rng);
+        ft_rng_set_purpose(sim->rng, "u3", t, step, (int64_t)i, frozen);
         double u3 = ft_rng_uniform(sim->rng);
-        if (is_frozen(sim, i))
+        if (frozen)
             continue;
         ft_grain g = cfg->grains[i];
         int32_t tx = g.x + (u2 < 0.5 ? -1 : +1);
@@ -243,16 +258,15 @@ void ft_sim_tap(ft_sim *sim)
             sim_hook(sim, "turn", (int64_t)i);
         }
         if (changed) {
+            /* schedule = move: the loads are stale now; is_frozen()
+             * recomputes them, once, when the next grain is drawn. */
             sim->moved[i] = 1;
             sim->loads_valid = false;
-            /* schedule = move: recompute once per changing step. */
-            if (sc->schedule == FT_SCHEDULE_MOVE && !isinf(sc->w_c))
-                (void)current_loads(sim);
         }
     }
 
     /* (d) relaxation. */
-    (void)relax(sim);
+    (void)relax(sim, t);
 
     /* R12: mu over the grains that started the tap in the bottom region. */
     size_t mobile = 0;

@@ -25,6 +25,7 @@ frictris_check_test(test_scene unit)
 frictris_check_test(test_map unit)
 frictris_check_test(test_properties property)
 frictris_check_test(test_cli cli frictris_cli)
+frictris_check_test(test_verify vectors)
 
 # Every file of tests/reference/ (computed by an independent implementation,
 # see tests/reference/PROVENANCE.md) reproduced byte for byte.
@@ -61,3 +62,13 @@ target_link_options(test_errors PRIVATE
 # (tests/bad-inputs/CATALOGUE).
 add_test(NAME cli/bad-inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/bad-inputs)
 set_tests_properties(cli/bad-inputs PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# The test vectors of spec/vectors/: regenerated and compared byte for byte.
+add_test(NAME vectors/regenerate
+  COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris> -DVECTORS=${PROJECT_SOURCE_DIR}/spec/vectors
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/vectors-out -DMODE=check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/vectors.cmake)
+set_tests_properties(vectors/regenerate PROPERTIES LABELS "vectors" TIMEOUT 300)
+add_test(NAME vectors/verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
+         $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors)
+set_tests_properties(vectors/verify PROPERTIES LABELS "vectors" TIMEOUT 300)

@@ -15,6 +15,7 @@
 
 #include <gsl/gsl_rng.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void *__real_malloc(size_t n);
@@ -111,6 +112,56 @@ static long exhaust(operation op, void *ctx, const char *name)
     }
 }
 
+/* As exhaust(), for operations with thousands of allocations: every k up
+ * to 40, then every 97th. */
+static long exhaust_sampled(operation op, void *ctx, const char *name)
+{
+    for (long k = 0;; k = k < 40 ? k + 1 : k + 97) {
+        long before = live;
+        countdown = k;
+        counting = 1;
+        ft_error err = op(ctx);
+        counting = 0;
+        int injected = countdown == -1;
+        countdown = -1;
+        if (err == FT_OK && !injected)
+            return k;
+        ck_assert_msg(injected && err == FT_ERR_NOMEM, "%s: allocation %ld: error %d", name, k, err);
+        ck_assert_msg(live == before, "%s: allocation %ld failed and %ld blocks leaked", name, k,
+                      live - before);
+    }
+}
+
+static ft_error op_vectors(void *ctx)
+{
+    ft_diag d;
+    return ft_vectors_generate((const char *)ctx, &d);
+}
+
+static ft_error op_drawlog(void *ctx)
+{
+    (void)ctx;
+    ft_scene sc;
+    ft_scene_default(&sc);
+    sc.width = 4;
+    sc.height = 4;
+    sc.taps = 2;
+    FILE *f = fopen("/dev/null", "w");
+    ft_drawlog *log = ft_drawlog_new(f, &sc);
+    ft_error err = log == NULL ? FT_ERR_NOMEM : FT_OK;
+    ft_sim *sim = NULL;
+    if (err == FT_OK) {
+        ft_sim_options opt = ft_drawlog_options(log);
+        err = ft_sim_new_with(&sc, NULL, &opt, &sim);
+    }
+    if (err == FT_OK)
+        ft_sim_tap(sim);
+    ft_sim_free(sim);
+    ft_drawlog_free(log);
+    fclose(f);
+    return err;
+}
+
 static ft_error op_config(void *ctx)
 {
     (void)ctx;
@@ -201,6 +252,13 @@ START_TEST(R1_allocation_failures_in_the_library)
     sc.scene.init = FT_INIT_MAP;
     ck_assert_int_gt(exhaust(op_sim, &sc, "sim (map)"), 5);
     ft_config_free(m);
+    ck_assert_int_gt(exhaust(op_drawlog, NULL, "draw log"), 5);
+    char dir[] = "/tmp/frictris-nomem-vectors.XXXXXX";
+    ck_assert_ptr_nonnull(mkdtemp(dir));
+    ck_assert_int_gt(exhaust_sampled(op_vectors, dir, "vectors"), 100);
+    char cmd[96];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ck_assert_int_eq(system(cmd), 0);
 }
 END_TEST
 

@@ -127,17 +127,16 @@ START_TEST(R6_index_is_gsl_uniform_int)
 }
 END_TEST
 
-/* Observer that records the raw values it sees. */
+/* Observer that records what it sees. */
 typedef struct seen {
-    uint32_t raw[8];
+    ft_draw d[8];
     int n;
 } seen;
-static void record_raw(void *ctx, const char *primitive, uint32_t raw)
+static void record_raw(void *ctx, const ft_draw *d)
 {
-    (void)primitive;
     seen *s = ctx;
     if (s->n < 8)
-        s->raw[s->n] = raw;
+        s->d[s->n] = *d;
     s->n++;
 }
 
@@ -195,14 +194,25 @@ START_TEST(R6_observer_sees_every_raw)
 {
     ft_rng *rng = NULL;
     ck_assert_int_eq(ft_rng_new(5489, &rng), FT_OK);
-    seen s = {{0}, 0};
+    seen s = {.n = 0};
     ft_rng_set_observer(rng, record_raw, &s);
     (void)ft_rng_uniform(rng);
+    ft_rng_set_purpose(rng, "fall", 3, 0, 17, 0);
     (void)ft_rng_coin(rng);
     (void)ft_rng_index(rng, 7);
     ck_assert_int_eq(s.n, (int)ft_rng_count(rng));
-    ck_assert_uint_eq(s.raw[0], 3499211612u);
-    ck_assert_uint_eq(s.raw[1], 581869302u);
+    ck_assert_uint_eq(s.d[0].raw, 3499211612u);
+    ck_assert_uint_eq(s.d[0].index, 0);
+    ck_assert_str_eq(s.d[0].primitive, "U");
+    ck_assert_str_eq(s.d[0].purpose.what, ""); /* none set yet */
+    ck_assert_uint_eq(s.d[1].raw, 581869302u);
+    ck_assert_uint_eq(s.d[1].index, 1);
+    ck_assert_str_eq(s.d[1].primitive, "coin");
+    ck_assert_str_eq(s.d[1].purpose.what, "fall");
+    ck_assert_int_eq(s.d[1].purpose.grain, 17);
+    ck_assert_uint_eq(s.d[1].purpose.tap, 3);
+    ck_assert_str_eq(s.d[2].primitive, "I");
+    ck_assert_uint_eq(s.d[2].n, 7);
     ft_rng_free(rng);
 }
 END_TEST

@@ -156,64 +156,95 @@ START_TEST(R11c_p_up_one_moves_up_zero_moves_down)
 }
 END_TEST
 
-/* Counts excitation steps that changed their grain (a move and a turn of one
- * step count once; steps are told apart by the stream's draw count), and
- * whether the current tap moved anything at all or had falls. */
-typedef struct changing_steps {
+/* R11(b) checked from the outside: at every draw of u1 (right after a grain
+ * is picked) the frozen flag the run uses is compared with one computed from
+ * scratch on the configuration as it stands (schedule = move) or as it stood
+ * at the start of the tap (schedule = tap). */
+typedef struct frozen_check {
     ft_sim *sim;
-    uint64_t last_count;
-    size_t steps;
-    int changed, fell;
-} changing_steps;
+    ft_scene scene;
+    ft_config *start; /* the configuration at the start of the current tap */
+    size_t checked, frozen_seen, mismatches;
+    uint64_t tap;
+} frozen_check;
 
-static void count_changes(void *ctx, const ft_config *cfg, const char *what, int64_t grain)
+static void check_frozen(void *ctx, const ft_draw *d)
+{
+    frozen_check *c = ctx;
+    if (strcmp(d->purpose.what, "u1") != 0 || d->purpose.tap == 0)
+        return;
+    const ft_config *now = ft_sim_config(c->sim);
+    /* which configuration R11(b) reads */
+    const ft_config *ref = c->scene.schedule == FT_SCHEDULE_MOVE ? now : c->start;
+    ft_grain g = ft_config_grain(now, (size_t)d->purpose.grain);
+    if (c->scene.schedule == FT_SCHEDULE_TAP) /* the grain as it stood at the start */
+        g = ft_config_grain(ref, (size_t)d->purpose.grain);
+    ft_loads ld;
+    ck_assert_int_eq(ft_loads_init(&ld, ref), FT_OK);
+    ft_loads_compute(ref, c->scene.w_c, c->scene.q, &ld);
+    int expect = ld.frozen[ft_config_site_index(ref, g.x, g.y)];
+    ft_loads_release(&ld);
+    c->checked++;
+    c->frozen_seen += (size_t)expect;
+    c->mismatches += expect != d->purpose.frozen;
+}
+
+START_TEST(R11b_frozen_flags_per_schedule)
+{
+    for (int sched = 0; sched <= 1; sched++) {
+        ft_scene sc = scene_of(9, 9, 4.0, 11);
+        sc.schedule = sched ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
+        frozen_check c = {.scene = sc};
+        ft_sim_options opt = {NULL, NULL, check_frozen, &c};
+        ck_assert_int_eq(ft_sim_new_with(&sc, NULL, &opt, &c.sim), FT_OK);
+        for (int t = 0; t < 15; t++) {
+            ck_assert_int_eq(ft_config_copy(ft_sim_config(c.sim), &c.start), FT_OK);
+            ft_config_renumber(c.start); /* R11(a), as the tap will number them */
+            ft_sim_tap(c.sim);
+            ft_config_free(c.start);
+        }
+        ck_assert_uint_gt(c.checked, 500);
+        ck_assert_uint_gt(c.frozen_seen, 50);            /* both kinds occur */
+        ck_assert_uint_lt(c.frozen_seen, c.checked - 50);
+        ck_assert_msg(c.mismatches == 0, "schedule %d: %zu of %zu frozen flags differ", sched,
+                      c.mismatches, c.checked);
+        ft_sim_free(c.sim);
+    }
+}
+END_TEST
+
+static void note_change(void *ctx, const ft_config *cfg, const char *what, int64_t grain)
 {
     (void)cfg;
     (void)grain;
-    changing_steps *c = ctx;
-    if (strcmp(what, "fall") == 0)
-        c->fell = c->changed = 1;
-    if (strcmp(what, "move") != 0 && strcmp(what, "turn") != 0)
-        return;
-    c->changed = 1;
-    uint64_t now = ft_rng_count(ft_sim_rng(c->sim));
-    if (now != c->last_count)
-        c->steps++;
-    c->last_count = now;
+    if (strcmp(what, "sweep") != 0)
+        *(int *)ctx = 1; /* a move, turn or fall */
 }
 
-START_TEST(R11b_move_schedule_recomputes_once_per_changing_step)
+START_TEST(R13_loads_only_for_stale_configurations)
 {
-    /* Loads are computed once per configuration that needs them (R13):
-     * schedule = tap: once per tap that changed the pile (for R, phi at its
-     * end, reused as the next tap's start-of-tap loads); schedule = move:
-     * once per changing excitation step, and once more at the end of a tap
-     * whose relaxation moved grains. */
-    for (int sched = 0; sched <= 1; sched++) {
-        ft_scene sc = scene_of(10, 10, 6.0, 11);
-        sc.schedule = sched ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
-        ft_sim *sim = NULL;
-        ck_assert_int_eq(ft_sim_new(&sc, NULL, &sim), FT_OK);
-        changing_steps c = {.sim = sim};
-        ft_sim_set_hook(sim, count_changes, &c);
-        ck_assert_uint_eq(ft_sim_load_passes(sim), 1); /* t = 0: R and phi recorded */
-        uint64_t expect = 1;
-        size_t changed_taps = 0;
-        for (int t = 0; t < 30; t++) {
-            c.changed = c.fell = 0;
-            size_t steps_before = c.steps;
-            ft_sim_tap(sim);
-            changed_taps += (size_t)c.changed;
-            if (sched)
-                expect += (c.steps - steps_before) + (uint64_t)c.fell;
-            else
-                expect += (uint64_t)c.changed;
-            ck_assert_uint_eq(ft_sim_load_passes(sim), expect);
-        }
-        ck_assert_uint_gt(c.steps, 0);
-        ck_assert_uint_lt(changed_taps, 30); /* some taps change nothing here */
-        ft_sim_free(sim);
+    /* Loads are computed once per configuration that needs them: with
+     * schedule = tap, once per tap that changed the pile (for R and phi at
+     * its end, reused as the next tap's start-of-tap loads), never for a tap
+     * in which nothing moved. */
+    ft_scene sc = scene_of(10, 10, 6.0, 11);
+    ft_sim *sim = NULL;
+    int changed = 0;
+    ft_sim_options opt = {note_change, &changed, NULL, NULL};
+    ck_assert_int_eq(ft_sim_new_with(&sc, NULL, &opt, &sim), FT_OK);
+    ck_assert_uint_eq(ft_sim_load_passes(sim), 1); /* t = 0: R and phi recorded */
+    uint64_t expect = 1;
+    size_t still = 0;
+    for (int t = 0; t < 30; t++) {
+        changed = 0;
+        ft_sim_tap(sim);
+        expect += (uint64_t)changed;
+        still += !changed;
+        ck_assert_uint_eq(ft_sim_load_passes(sim), expect);
     }
+    ck_assert_uint_gt(still, 0);       /* some taps change nothing here */
+    ck_assert_uint_lt(still, 30);      /* and some do */
+    ft_sim_free(sim);
 }
 END_TEST
 
@@ -314,7 +345,8 @@ int main(void)
     tcase_add_test(tc, R11c_frozen_grains_still_draw_four);
     tcase_add_test(tc, R11c_empty_box_draws_nothing);
     tcase_add_test(tc, R11c_p_up_one_moves_up_zero_moves_down);
-    tcase_add_test(tc, R11b_move_schedule_recomputes_once_per_changing_step);
+    tcase_add_test(tc, R11b_frozen_flags_per_schedule);
+    tcase_add_test(tc, R13_loads_only_for_stale_configurations);
     tcase_add_test(tc, R11d_map_initial_packing_is_relaxed);
     tcase_add_test(tc, R12_region_rho_and_ground);
     tcase_add_test(tc, R12_R_and_phi_from_the_loads);

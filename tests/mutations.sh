@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# mutations.sh - do the test vectors pin the rules?  Each mutation below
+# changes one rule of spec/MODEL.md in a copy of the sources; the copy is
+# built and spec/vectors is regenerated and compared (tests/vectors.cmake).
+# Every mutation must make the comparison fail.  Prints one line per
+# mutation and exits 1 if any survived.
+#
+# Usage: tests/mutations.sh [ID...]   (default: all; `make mutations`)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d "${TMPDIR:-/tmp}/frictris-mutations.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+# One mutation a line: id @@ rule @@ file @@ exact text @@ replacement.
+# The first occurrence is replaced; \n in the text stands for a line break.
+read -r -d '' mutations <<'LIST' || true
+fall-order @@ R7: DL on tails, DR on heads @@ src/deposit.c @@ dx = ft_rng_coin(rng) ? -1 : +1; @@ dx = ft_rng_coin(rng) ? +1 : -1;
+fall-coin-always @@ R7: a coin even with one open direction @@ src/deposit.c @@         if (dl && dr) { @@         if (dl || dr) {
+rain-draw-order @@ R8: the orientation drawn before the site @@ src/deposit.c @@         uint32_t k = ft_rng_index(rng, row); @@         (void)ft_rng_coin(rng); uint32_t k = ft_rng_index(rng, row);
+rain-no-stop-test @@ R8: the saturation test after the draws @@ src/deposit.c @@         if (!top_row_admits(cfg))\n            return FT_OK; @@         if (!top_row_admits(cfg) && ft_rng_coin(rng) >= 0)\n            return FT_OK;
+tie @@ R10: a load equal to w_c is not frozen @@ src/loads.c @@ bool frozen = load >= w_c; @@ bool frozen = load > w_c;
+rows-ascending @@ R10: rows evaluated from the bottom @@ src/loads.c @@     for (int32_t y = cfg->H - 1; y >= 0; y--) { @@     for (int32_t y = 0; y < cfg->H; y++) {
+b-ascending @@ R10: B grains left to right @@ src/loads.c @@         for (int32_t x = last; x >= first; x -= 2) { @@         for (int32_t x = first; x <= last; x += 2) {
+floor-order @@ R10: FLOOR twice, the rest before s @@ src/loads.c @@         receive(cfg, loads, a, share);        /* a first (matters for FLOOR twice) */\n        receive(cfg, loads, b, load - share); @@         receive(cfg, loads, b, load - share);\n        receive(cfg, loads, a, share);
+axis @@ R10: the axis share to the other obstacle @@ src/loads.c @@     ft_obstacle a = ft_obstacle_of(cfg, x, y, o == FT_A ? FT_DL : FT_DR); @@     ft_obstacle a = ft_obstacle_of(cfg, x, y, o == FT_A ? FT_DR : FT_DL);
+walls-always @@ R10: walls effective for slipping grains too @@ src/loads.c @@     case FT_OBS_WALL_RIGHT: return frozen; @@     case FT_OBS_WALL_RIGHT: return true;
+lower-candidate @@ R9: the upper blocker preferred @@ src/loads.c @@     if (blocks(cfg, lx, ly, o, x, y)) @@     if (0 && blocks(cfg, lx, ly, o, x, y))
+turn-two-free @@ R11(c): 2 free neighbours suffice to turn @@ src/tap.c @@ free_neighbours(cfg, g.x, g.y) >= 3 @@ free_neighbours(cfg, g.x, g.y) >= 2
+outside-not-free @@ R11(c): outside the box blocks a turn @@ src/tap.c @@ (c == FT_CELL_EMPTY || c == FT_CELL_NOT_SITE) @@ (c == FT_CELL_EMPTY)
+frozen-skips-draws @@ R11(c): no uniforms for a frozen grain @@ src/tap.c @@         ft_rng_set_purpose(sim->rng, "u1", t, step, (int64_t)i, frozen); @@         if (frozen) continue;
+move-stale-loads @@ R11(b): schedule = move reads the start-of-tap loads @@ src/tap.c @@     return current_loads(sim)->frozen[ @@     return sim->loads.frozen[
+no-renumber @@ R11(a): grains keep their old numbers @@ src/tap.c @@     ft_config_renumber(cfg);\n    size_t n = cfg->n; @@     size_t n = cfg->n;
+mu-no-relax @@ R12: falls do not count for mu @@ src/tap.c @@                 if (m > 0 && sim->moved != NULL) @@                 if (0 && m > 0)
+region-third @@ R12: the bottom third, not the quarter @@ src/tap.c @@ return height / 4 > 1 ? height / 4 : 1; @@ return height / 3 > 1 ? height / 3 : 1;
+map-not-relaxed @@ init = map: the map not relaxed first @@ src/tap.c @@         (void)relax(sim, 0); @@         (void)0;
+uniform-int @@ R6: I(n) without rejection @@ src/rng.c @@     } while (k >= n); @@     } while (0); k %= n;
+LIST
+
+cp -r "$root/src" "$root/tests" "$root/fuzz" "$root/spec" "$root/CMakeLists.txt" "$work/"
+survived=0
+caught=0
+while IFS= read -r line; do
+    [ -n "$line" ] || continue
+    id=${line%% @@ *}; rest=${line#* @@ }
+    rule=${rest%% @@ *}; rest=${rest#* @@ }
+    file=${rest%% @@ *}; rest=${rest#* @@ }
+    text=${rest%% @@ *}; repl=${rest#* @@ }
+    if [ $# -gt 0 ] && [[ " $* " != *" $id "* ]]; then continue; fi
+    rm -rf "$work/src" && cp -r "$root/src" "$work/src"
+    if ! t=$(printf '%b' "$text") r=$(printf '%b' "$repl") \
+        perl -0pi -e 's/\Q$ENV{t}\E/$ENV{r}/ or die "no match\n"' "$work/$file" 2>/dev/null; then
+        echo "ERROR    $id: the text to mutate is no longer in $file"
+        survived=$((survived + 1))
+        continue
+    fi
+    if ! cmake -S "$work" -B "$work/build" -DFRICTRIS_TESTS=OFF >/dev/null 2>&1 ||
+       ! cmake --build "$work/build" --target frictris -j2 >/dev/null 2>&1; then
+        echo "ERROR    $id: the mutant does not build"
+        survived=$((survived + 1))
+        continue
+    fi
+    if cmake -DFRICTRIS="$work/build/frictris" -DVECTORS="$root/spec/vectors" -DOUT="$work/out" \
+        -DMODE=check -P "$root/tests/vectors.cmake" >"$work/log" 2>&1; then
+        echo "SURVIVED $id ($rule)"
+        survived=$((survived + 1))
+    else
+        n=$( (grep -m 1 -o '[0-9]* vector problems' "$work/log" ||
+              grep -m 1 -o 'frictris vectors failed ([^)]*)' "$work/log" || echo "failed") |
+            sed 's/ problems/ files differ/; s/frictris vectors failed/the generator crashed or failed: status/')
+        first=$( (grep -m 1 -E '^ *(differs|generated|committed|SHA256SUMS|not in):' "$work/log" || true) | sed 's/^ *//')
+        echo "caught   $id ($rule): $n${first:+, first $first}"
+        caught=$((caught + 1))
+    fi
+done <<<"$mutations"
+echo "mutations: $caught caught, $survived survived or broken"
+[ "$survived" -eq 0 ]
