@@ -114,6 +114,22 @@ static void pass(ft_verdict *v, const char *file)
     snprintf(v->file, sizeof v->file, "%s", file);
 }
 
+/* Reads the expected and the actual file as lines, and starts v as a pass. */
+static ft_error read_pair(const char *expected, const char *actual, lines *e, lines *a,
+                          ft_verdict *v, ft_diag *diag)
+{
+    ft_error err = read_lines(expected, e, diag);
+    if (err != FT_OK)
+        return err;
+    err = read_lines(actual, a, diag);
+    if (err != FT_OK) {
+        lines_free(e);
+        return err;
+    }
+    pass(v, actual);
+    return FT_OK;
+}
+
 /* Splits s at commas in place (at most max fields). */
 static size_t split(char *s, char sep, char **field, size_t max)
 {
@@ -170,15 +186,9 @@ static const char *column_rule(const char *col, uint64_t t)
 ft_error ft_verify_trace(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag)
 {
     lines e, a;
-    ft_error err = read_lines(expected, &e, diag);
+    ft_error err = read_pair(expected, actual, &e, &a, v, diag);
     if (err != FT_OK)
         return err;
-    err = read_lines(actual, &a, diag);
-    if (err != FT_OK) {
-        lines_free(&e);
-        return err;
-    }
-    pass(v, actual);
     char where[128];
     if (a.n == 0 || strcmp(e.line[0], a.line[0]) != 0) {
         verdict(v, actual, 1, "the header", e.line[0], a.n ? a.line[0] : "(empty file)",
@@ -337,15 +347,9 @@ static const char *loads_rule(const char *key)
 ft_error ft_verify_loads(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag)
 {
     lines e, a;
-    ft_error err = read_lines(expected, &e, diag);
+    ft_error err = read_pair(expected, actual, &e, &a, v, diag);
     if (err != FT_OK)
         return err;
-    err = read_lines(actual, &a, diag);
-    if (err != FT_OK) {
-        lines_free(&e);
-        return err;
-    }
-    pass(v, actual);
     char where[128];
     size_t text_diff = 0;
     for (size_t i = 0; i < e.n && v->pass; i++) {
@@ -412,15 +416,9 @@ static const char *draw_rule(const char *line)
 ft_error ft_verify_draws(const char *expected, const char *actual, ft_verdict *v, ft_diag *diag)
 {
     lines e, a;
-    ft_error err = read_lines(expected, &e, diag);
+    ft_error err = read_pair(expected, actual, &e, &a, v, diag);
     if (err != FT_OK)
         return err;
-    err = read_lines(actual, &a, diag);
-    if (err != FT_OK) {
-        lines_free(&e);
-        return err;
-    }
-    pass(v, actual);
     /* Only D and E lines count; comments are free. */
     size_t i = 0, j = 0, records = 0;
     for (;;) {

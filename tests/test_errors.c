@@ -14,6 +14,7 @@
 #include "cli.h"
 
 #include <gsl/gsl_rng.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,12 +89,14 @@ gsl_rng *__wrap_gsl_rng_alloc(const gsl_rng_type *t)
     return __real_gsl_rng_alloc(t);
 }
 
-/* Runs op with the k-th allocation failing, for every k until op succeeds;
- * returns the number of failures injected.  op returns an ft_error. */
+/* Runs op with the k-th allocation failing until op succeeds, for every k
+ * up to `every` and then every 97th (operations with thousands of
+ * allocations); returns the last k.  Each failure must be reported as
+ * FT_ERR_NOMEM and leave no block behind. */
 typedef ft_error (*operation)(void *ctx);
-static long exhaust(operation op, void *ctx, const char *name)
+static long exhaust_from(operation op, void *ctx, const char *name, long every)
 {
-    for (long k = 0;; k++) {
+    for (long k = 0;; k = k < every ? k + 1 : k + 97) {
         long before = live;
         countdown = k;
         counting = 1;
@@ -112,24 +115,9 @@ static long exhaust(operation op, void *ctx, const char *name)
     }
 }
 
-/* As exhaust(), for operations with thousands of allocations: every k up
- * to 40, then every 97th. */
-static long exhaust_sampled(operation op, void *ctx, const char *name)
+static long exhaust(operation op, void *ctx, const char *name)
 {
-    for (long k = 0;; k = k < 40 ? k + 1 : k + 97) {
-        long before = live;
-        countdown = k;
-        counting = 1;
-        ft_error err = op(ctx);
-        counting = 0;
-        int injected = countdown == -1;
-        countdown = -1;
-        if (err == FT_OK && !injected)
-            return k;
-        ck_assert_msg(injected && err == FT_ERR_NOMEM, "%s: allocation %ld: error %d", name, k, err);
-        ck_assert_msg(live == before, "%s: allocation %ld failed and %ld blocks leaked", name, k,
-                      live - before);
-    }
+    return exhaust_from(op, ctx, name, LONG_MAX);
 }
 
 static ft_error op_vectors(void *ctx)
@@ -255,7 +243,7 @@ START_TEST(R1_allocation_failures_in_the_library)
     ck_assert_int_gt(exhaust(op_drawlog, NULL, "draw log"), 5);
     char dir[] = "/tmp/frictris-nomem-vectors.XXXXXX";
     ck_assert_ptr_nonnull(mkdtemp(dir));
-    ck_assert_int_gt(exhaust_sampled(op_vectors, dir, "vectors"), 100);
+    ck_assert_int_gt(exhaust_from(op_vectors, dir, "vectors", 40), 100);
     char cmd[96];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     ck_assert_int_eq(system(cmd), 0);
