@@ -41,6 +41,7 @@ add_compile_options(${FRICTRIS_C_FLAGS})
 add_compile_definitions(_XOPEN_SOURCE=700)
 
 find_package(GSL REQUIRED)
+find_package(PNG REQUIRED)
 find_library(MATH_LIBRARY m)
 
 # ---------------------------------------------------------------- library
@@ -55,12 +56,14 @@ add_library(frictris_core STATIC
   src/map.c
   src/drawlog.c
   src/vectors.c
-  src/verify.c)
+  src/verify.c
+  src/fit.c
+  src/render.c)
 target_include_directories(frictris_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(frictris_core PUBLIC GSL::gsl ${MATH_LIBRARY})
+target_link_libraries(frictris_core PUBLIC GSL::gsl PNG::PNG ${MATH_LIBRARY})
 
 # ---------------------------------------------------------------- program
-add_library(frictris_cli STATIC src/cli.c)
+add_library(frictris_cli STATIC src/cli.c src/cli_util.c src/cli_render.c)
 target_link_libraries(frictris_cli PUBLIC frictris_core)
 # frictris verify's default folder of vectors: this source tree's.
 target_compile_definitions(frictris_cli PRIVATE

@@ -7,7 +7,7 @@
  * (an output device that fails, no memory), 2 bad usage or bad input. */
 #include "cli.h"
 
-#include "frictris.h"
+#include "cli_util.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -20,458 +20,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-#define EXIT_RUNTIME 1
-#define EXIT_INPUT 2
-
-/* Largest map file read (a map of FT_MAX_SITES sites is about 2 bytes a site). */
-#define MAP_MAX_BYTES ((size_t)64 << 20)
-
-/* Writes "frictris: " and the message as one line on stderr.  A control
- * character (one that came with a file name or a --set argument, e.g. a
- * newline or a tab) is shown as \xNN, so that every message stays one
- * line of visible text. */
-static void say_v(const char *fmt, va_list ap)
-{
-    char small[2048];
-    va_list copy;
-    va_copy(copy, ap);
-    int need = vsnprintf(small, sizeof small, fmt, copy);
-    va_end(copy);
-    char *msg = small;
-    if (need >= (int)sizeof small && (msg = malloc((size_t)need + 1)) != NULL)
-        vsnprintf(msg, (size_t)need + 1, fmt, ap);
-    if (msg == NULL)
-        msg = small; /* no memory: the message cut short */
-    fputs("frictris: ", stderr);
-    for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
-        if (*c < 0x20 || *c == 0x7f)
-            fprintf(stderr, "\\x%02x", (unsigned)*c);
-        else
-            fputc(*c, stderr);
-    }
-    fputc('\n', stderr);
-    if (msg != small)
-        free(msg);
-}
-
-static void say(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static void say(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    say_v(fmt, ap);
-    va_end(ap);
-}
-
-/* A usage error: one line, "frictris: error: TEXT (see frictris --help)". */
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static int usage_error(const char *fmt, ...)
-{
-    char text[1200];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
-    say("error: %s (see frictris --help)", text);
-    return EXIT_INPUT;
-}
-
-static int report(const ft_diag *diag)
-{
-    char buf[1200];
-    ft_diag_format(diag, buf, sizeof buf);
-    say("%s", buf);
-    return ft_error_exit_status(diag->code);
-}
-
-/* ------------------------------------------------------------ input */
-
-/* Reports that the file at path cannot be read: "PATH: error: WHY", or,
- * for a file that another names (a scene's init = map:PATH), at the place
- * that names it: "REF: error: the map PATH: WHY". */
-static void read_failed(const ft_diag *ref, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void read_failed(const ft_diag *ref, const char *path, const char *fmt, ...)
-{
-    char why[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(why, sizeof why, fmt, ap);
-    va_end(ap);
-    if (ref == NULL || ref->file[0] == '\0') {
-        say("%s: error: %s", path, why);
-        return;
-    }
-    ft_diag diag = *ref;
-    snprintf(diag.text, sizeof diag.text, "the map %.300s: %.200s", path, why);
-    char buf[1200];
-    ft_diag_format(&diag, buf, sizeof buf);
-    say("%s", buf);
-}
-
-/* Reads a whole file of at most cap bytes into a NUL-terminated buffer.
- * ref (may be NULL): where the file is named, for the messages. */
-static int read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len)
-{
-    struct stat st;
-    *out = NULL;
-    if (stat(path, &st) != 0) {
-        read_failed(ref, path, "cannot read: %s", strerror(errno));
-        return EXIT_INPUT;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        read_failed(ref, path, "is a directory, not a file");
-        return EXIT_INPUT;
-    }
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        read_failed(ref, path, "cannot read: %s", strerror(errno));
-        return EXIT_INPUT;
-    }
-    size_t size = 0, alloc = 65536;
-    char *buf = malloc(alloc + 1);
-    int status = 0;
-    while (buf != NULL) {
-        if (size == alloc) {
-            if (alloc > cap) {
-                read_failed(ref, path, "file larger than %zu bytes", cap);
-                status = EXIT_INPUT;
-                break;
-            }
-            char *bigger = realloc(buf, alloc * 2 + 1);
-            if (bigger == NULL) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = bigger;
-            alloc *= 2;
-        }
-        size_t got = fread(buf + size, 1, alloc - size, f);
-        size += got;
-        if (got == 0) {
-            if (ferror(f)) {
-                read_failed(ref, path, "cannot read: %s", strerror(errno));
-                status = EXIT_INPUT;
-            }
-            break;
-        }
-    }
-    fclose(f);
-    if (buf == NULL) {
-        read_failed(ref, path, "out of memory");
-        return EXIT_RUNTIME;
-    }
-    if (status == 0 && size > cap) {
-        read_failed(ref, path, "file larger than %zu bytes", cap);
-        status = EXIT_INPUT;
-    }
-    if (status != 0) {
-        free(buf);
-        return status;
-    }
-    buf[size] = '\0';
-    *out = buf;
-    *len = size;
-    return 0;
-}
-
-/* Reads and parses a map; ref (may be NULL): where the map is named. */
-static int load_map(const char *path, const ft_diag *ref, ft_config **cfg)
-{
-    char *text = NULL;
-    size_t len = 0;
-    int status = read_file(path, MAP_MAX_BYTES, ref, &text, &len);
-    if (status != 0)
-        return status;
-    ft_diag diag;
-    ft_error err = ft_map_parse(text, len, path, cfg, &diag);
-    free(text);
-    return err == FT_OK ? 0 : report(&diag);
-}
-
-/* ----------------------------------------------------------- output */
-
-/* Temporaries not yet renamed or removed, so that a run killed by a signal
- * (Ctrl-C, kill, a closed pipe) removes them instead of leaving *.tmp.*
- * files behind.  The one piece of global state: it belongs to the process,
- * like its signal handlers. */
-#define MAX_PENDING 8
-static char pending[MAX_PENDING][PATH_MAX + 32];
-static volatile sig_atomic_t n_pending = 0;
-
-static void remember_temporary(const char *tmp)
-{
-    if (n_pending < MAX_PENDING) {
-        snprintf(pending[n_pending], sizeof pending[0], "%s", tmp);
-        n_pending++;
-    }
-}
-
-static void forget_temporary(const char *tmp)
-{
-    for (int i = 0; i < n_pending; i++)
-        if (strcmp(pending[i], tmp) == 0) {
-            if (i != n_pending - 1)
-                memcpy(pending[i], pending[n_pending - 1], sizeof pending[0]);
-            n_pending--;
-            return;
-        }
-}
-
-static void remove_temporaries_and_die(int sig)
-{
-    for (int i = 0; i < n_pending; i++)
-        (void)unlink(pending[i]); /* async-signal-safe */
-    signal(sig, SIG_DFL);
-    raise(sig);
-}
-
-static void install_signal_cleanup(void)
-{
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
-    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = remove_temporaries_and_die;
-        sigemptyset(&sa.sa_mask);
-        (void)sigaction(sigs[i], &sa, NULL);
-    }
-}
-
-static void dirname_of(const char *path, char *dir, size_t size);
-
-/* An output destination: stdout, a device written in place, or a regular
- * file written through a temporary and renamed on success. */
-typedef struct output {
-    const char *path; /* NULL: stdout */
-    char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
-    char tmp[PATH_MAX + 32];
-    FILE *f;
-} output;
-
-/* Opens o for path (NULL: stdout), given with option (e.g. "--trace", for
- * messages). */
-static int output_open(output *o, const char *path, const char *option)
-{
-    memset(o, 0, sizeof *o);
-    o->path = path;
-    struct stat lst;
-    if (path != NULL && lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
-        realpath(path, o->target) != NULL)
-        path = o->target; /* write through the link: replace what it points to */
-    if (path == NULL || strcmp(path, "-") == 0) {
-        o->path = NULL;
-        o->f = stdout;
-        return 0;
-    }
-    if (path[0] == '\0')
-        return usage_error("option '%s' needs a file name, not an empty string",
-                           option ? option : "output");
-    struct stat st;
-    bool exists = stat(path, &st) == 0;
-    if (exists && S_ISDIR(st.st_mode)) {
-        say("%s: error: is a directory, not a file", path);
-        return EXIT_INPUT;
-    }
-    if (exists && !S_ISREG(st.st_mode)) {
-        /* A device or a pipe: there is nothing to replace atomically. */
-        o->f = fopen(path, "wb");
-    } else {
-        int k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", path);
-        if (k < 0 || (size_t)k >= sizeof o->tmp) {
-            say("%s: error: path too long", path);
-            return EXIT_INPUT;
-        }
-        int fd = mkstemp(o->tmp);
-        if (fd >= 0) {
-            remember_temporary(o->tmp);
-            /* mkstemp creates the file 0600; give the result the mode fopen
-             * would (0666 less the umask), or keep the mode of the file it
-             * replaces. */
-            mode_t mask = umask(0);
-            umask(mask);
-            (void)fchmod(fd, exists ? (st.st_mode & 07777) : (0666 & ~mask));
-        }
-        o->f = fd >= 0 ? fdopen(fd, "wb") : NULL;
-        if (fd >= 0 && o->f == NULL) {
-            close(fd);
-            unlink(o->tmp);
-            forget_temporary(o->tmp);
-        }
-    }
-    if (o->f == NULL) {
-        int saved = errno;
-        char dir[PATH_MAX];
-        struct stat dst;
-        dirname_of(path, dir, sizeof dir);
-        if (exists && S_ISREG(st.st_mode))
-            say("%s: error: cannot create a temporary file beside it (to replace it when "
-                "complete): %s", path, strerror(saved));
-        else if (saved == ENOENT && stat(dir, &dst) != 0)
-            say("%s: error: cannot create: the directory %s does not exist", path, dir);
-        else
-            say("%s: error: cannot create: %s", path, strerror(saved));
-        o->tmp[0] = '\0';
-        return EXIT_INPUT;
-    }
-    return 0;
-}
-
-/* Finishes writing o: flushes and (for a file) closes it.  Returns 0, or
- * EXIT_RUNTIME after reporting a write error.  Nothing is renamed yet. */
-static int output_finish(output *o)
-{
-    const char *name = o->path ? o->path : "standard output";
-    errno = 0;
-    int bad = fflush(o->f) != 0 || ferror(o->f);
-    int saved = errno;
-    if (o->path != NULL)
-        bad |= fclose(o->f) != 0;
-    o->f = NULL;
-    if (bad)
-        say("%s: error: write failed: %s", name, strerror(saved ? saved : EIO));
-    return bad ? EXIT_RUNTIME : 0;
-}
-
-/* Second step after output_finish: keep = true renames a temporary into
- * place, false discards it. */
-static int output_commit(output *o, bool keep)
-{
-    if (o->tmp[0] == '\0')
-        return 0;
-    int status = 0;
-    if (!keep) {
-        unlink(o->tmp);
-    } else if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
-        say("%s: error: cannot rename the finished output into place: %s", o->path,
-            strerror(errno));
-        unlink(o->tmp);
-        status = EXIT_RUNTIME;
-    }
-    forget_temporary(o->tmp);
-    return status;
-}
-
-/* Closes o.  keep = true: the run finished, so a temporary is renamed into
- * place; false: it is discarded.  A write error is always reported, and its
- * temporary discarded. */
-static int output_close(output *o, bool keep)
-{
-    int bad = output_finish(o);
-    int renamed = output_commit(o, keep && bad == 0);
-    return bad ? bad : renamed;
-}
-
-/* ------------------------------------------------------------ scenes */
-
-static void dirname_of(const char *path, char *dir, size_t size)
-{
-    const char *slash = strrchr(path, '/');
-    if (slash == NULL)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
-}
-
-/* Where the scene's width, height and init were set (file "" if not set):
- * a FILE:LINE:COLUMN of the scene file or a --set argument, for the
- * messages about the map of init = map:PATH and the box it defines. */
-typedef struct scene_origin {
-    ft_diag at[3]; /* [0] width, [1] height, [2] init; only the place is used */
-} scene_origin;
-
-/* Finds the line of a scene file that sets key and the column of its value
- * (the file has been parsed, so its syntax is known to be right and the key
- * is there at most once). */
-static void locate_key(const char *text, size_t len, const char *key, const char *file,
-                       ft_diag *at)
-{
-    size_t klen = strlen(key), pos = 0, line = 0;
-    while (pos < len) {
-        line++;
-        const char *ln = text + pos;
-        const char *nl = memchr(ln, '\n', len - pos);
-        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
-        pos += ll + 1;
-        size_t i = 0;
-        while (i < ll && ln[i] == ' ')
-            i++;
-        if (ll - i <= klen || memcmp(ln + i, key, klen) != 0)
-            continue;
-        size_t v = i + klen;
-        while (v < ll && ln[v] == ' ')
-            v++;
-        if (v == ll || ln[v] != '=')
-            continue; /* a longer key, e.g. "widthx" */
-        for (v++; v < ll && ln[v] == ' '; v++)
-            ;
-        snprintf(at->file, sizeof at->file, "%s", file);
-        at->line = line;
-        at->column = v + 1;
-        return;
-    }
-}
-
-static int load_scene(const char *path, ft_scene *scene, scene_origin *origin)
-{
-    ft_scene_default(scene);
-    memset(origin, 0, sizeof *origin);
-    if (path == NULL)
-        return 0; /* the embedded default scene */
-    char *text = NULL;
-    size_t len = 0;
-    int status = read_file(path, FT_SCENE_MAX_BYTES, NULL, &text, &len);
-    if (status != 0)
-        return status;
-    char dir[FT_PATH_MAX];
-    dirname_of(path, dir, sizeof dir);
-    ft_diag diag;
-    ft_error err = ft_scene_parse(scene, text, len, path, dir, &diag);
-    if (err == FT_OK && (scene->given & FT_KEY_WIDTH))
-        locate_key(text, len, "width", path, &origin->at[0]);
-    if (err == FT_OK && (scene->given & FT_KEY_HEIGHT))
-        locate_key(text, len, "height", path, &origin->at[1]);
-    if (err == FT_OK && (scene->given & FT_KEY_INIT))
-        locate_key(text, len, "init", path, &origin->at[2]);
-    free(text);
-    return err == FT_OK ? 0 : report(&diag);
-}
-
-/* For init = map: reads the map, checks that a width or height the scene
- * sets agrees with it, and takes the box from it (the map defines the box,
- * spec/FORMATS.md section 1).  *initial is NULL for the other inits. */
-static int load_initial(ft_scene *scene, const scene_origin *origin, ft_config **initial)
-{
-    *initial = NULL;
-    if (scene->init != FT_INIT_MAP)
-        return 0;
-    int status = load_map(scene->init_map, &origin->at[2], initial);
-    if (status != 0)
-        return status;
-    int32_t w = ft_config_width(*initial), h = ft_config_height(*initial);
-    bool bad_w = (scene->given & FT_KEY_WIDTH) && scene->width != w;
-    bool bad_h = (scene->given & FT_KEY_HEIGHT) && scene->height != h;
-    if (bad_w || bad_h) {
-        /* reported where the scene sets the value that disagrees */
-        ft_diag diag = origin->at[bad_w ? 0 : 1];
-        diag.code = FT_ERR_RANGE;
-        snprintf(diag.text, sizeof diag.text,
-                 "%s = %ld disagrees with the map %.300s, which is width %ld x height %ld "
-                 "(leave width and height out to take the map's)", bad_w ? "width" : "height",
-                 (long)(bad_w ? scene->width : scene->height), scene->init_map, (long)w,
-                 (long)h);
-        ft_config_free(*initial);
-        *initial = NULL;
-        return report(&diag);
-    }
-    scene->width = w;
-    scene->height = h;
-    return 0;
-}
 
 /* -------------------------------------------------------------- help */
 
@@ -506,194 +54,40 @@ static const char usage_text[] =
     "\n"
     "exit status: 0 success, 1 runtime failure, 2 bad usage or bad input\n";
 
-/* ------------------------------------------------------------ options */
-
-typedef struct options {
-    const char *positional;
-    const char *trace, *final_map, *final_loads, *draws; /* run's outputs */
-    const char *map, *loads, *vectors;                   /* verify's inputs */
-    const char *sets[256];
-    size_t n_sets;
-} options;
-
-/* The options that take a value, and where parse_options stores it. */
-static const char *const option_names[] = {"set",   "trace", "final-map", "final-loads",
-                                           "draws", "map",   "loads",     "vectors"};
-#define N_OPTIONS (sizeof option_names / sizeof option_names[0])
-
-static const char **option_slot(options *op, size_t k)
-{
-    const char **slots[N_OPTIONS] = {NULL,       &op->trace, &op->final_map, &op->final_loads,
-                                     &op->draws, &op->map,   &op->loads,     &op->vectors};
-    return slots[k];
-}
-
-/* "set" -> "set"; "set trace" -> "set, --trace": the options a command takes,
- * for messages. */
-static const char *allowed_list(const char *allowed)
-{
-    static char buf[160];
-    size_t n = 0;
-    for (const char *p = allowed; *p && n + 4 < sizeof buf; p++) {
-        if (*p == ' ') {
-            memcpy(buf + n, ", --", 4);
-            n += 4;
-        } else {
-            buf[n++] = *p;
-        }
-    }
-    buf[n] = '\0';
-    return buf;
-}
-
-/* Parses argv[first..]: one optional positional argument and the options
- * named in allowed (space-separated words of option_names). */
-static int parse_options(int argc, char **argv, int first, const char *allowed, options *op)
-{
-    memset(op, 0, sizeof *op);
-    for (int i = first; i < argc; i++) {
-        const char *a = argv[i];
-        const char *name = NULL, *value = NULL;
-        if (strncmp(a, "--", 2) == 0 && a[2] != '\0') {
-            name = a + 2;
-            const char *eq = strchr(name, '=');
-            size_t nlen = eq ? (size_t)(eq - name) : strlen(name);
-            const char *matched = NULL;
-            size_t slot = 0;
-            for (size_t k = 0; k < N_OPTIONS; k++)
-                if (strlen(option_names[k]) == nlen && strncmp(option_names[k], name, nlen) == 0) {
-                    matched = option_names[k];
-                    slot = k;
-                }
-            if (matched == NULL) {
-                /* "--seed=3" for "--set seed=3": a scene key as an option */
-                static const char *const scene_keys[] = {
-                    "width", "height", "w_c", "p_up", "q", "seed", "taps", "init",
-                    "max_grains", "schedule", "record"};
-                for (size_t k = 0; k < sizeof scene_keys / sizeof scene_keys[0]; k++)
-                    if (strlen(scene_keys[k]) == nlen && strncmp(scene_keys[k], name, nlen) == 0)
-                        return usage_error("unknown option '%s': did you mean --set %s=%s?", a,
-                                           scene_keys[k], eq ? eq + 1 : "VALUE");
-                return usage_error("unknown option '%s'", a);
-            }
-            char word[32];
-            snprintf(word, sizeof word, " %s ", matched);
-            char padded[128];
-            snprintf(padded, sizeof padded, " %s ", allowed);
-            if (strstr(padded, word) == NULL)
-                return usage_error("unknown option '%s' for this command: %s takes --%s", a,
-                                   argv[1], allowed_list(allowed));
-            if (eq != NULL)
-                value = eq + 1;
-            else if (i + 1 < argc)
-                value = argv[++i];
-            else
-                return usage_error("option '--%s' needs a value", matched);
-            if (slot == 0) {
-                if (op->n_sets == sizeof op->sets / sizeof op->sets[0])
-                    return usage_error("too many --set options");
-                op->sets[op->n_sets++] = value;
-            } else {
-                *option_slot(op, slot) = value;
-            }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            return usage_error("unknown option '%s'", a);
-        } else if (op->positional == NULL) {
-            op->positional = a;
-        } else {
-            return usage_error("unexpected argument '%s': %s takes one %s file, and '%s' is "
-                               "already given", a, argv[1],
-                               strcmp(argv[1], "check") == 0 || strcmp(argv[1], "loads") == 0
-                                   ? "map" : "scene", op->positional);
-        }
-    }
-    return 0;
-}
-
-/* Applies the --set options in order (only: the keys allowed, 0 for all)
- * and validates the result.  origin (may be NULL) learns where width,
- * height and init were set last. */
-static int apply_sets(const options *op, ft_scene *scene, unsigned only, scene_origin *origin)
-{
-    const char *box_set = NULL; /* the last --set of width or height */
-    for (size_t i = 0; i < op->n_sets; i++) {
-        ft_diag diag;
-        unsigned before = scene->given;
-        scene->given = 0;
-        ft_error err = ft_scene_set(scene, op->sets[i], &diag);
-        unsigned set_now = scene->given;
-        scene->given |= before;
-        if (err != FT_OK)
-            return report(&diag);
-        if (only != 0 && (set_now & ~only) != 0)
-            return usage_error("--set %s: this command takes only w_c and q", op->sets[i]);
-        static const unsigned bits[3] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT};
-        for (int k = 0; k < 3; k++)
-            if (set_now & bits[k]) {
-                if (k < 2)
-                    box_set = op->sets[i];
-                if (origin != NULL) {
-                    ft_diag_clear(&origin->at[k]);
-                    snprintf(origin->at[k].file, sizeof origin->at[k].file, "--set %s",
-                             op->sets[i]);
-                }
-            }
-    }
-    ft_diag diag;
-    ft_diag_clear(&diag);
-    if (ft_scene_validate(scene, &diag) != FT_OK) {
-        /* The file's own box was valid: the --set that changed it last made
-         * it too large. */
-        if (box_set != NULL)
-            snprintf(diag.file, sizeof diag.file, "--set %s", box_set);
-        return report(&diag);
-    }
-    return 0;
-}
-
-/* ---------------------------------------------------------- progress */
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* ------------------------------------------------------------ run */
 
 static int cmd_run(int argc, char **argv)
 {
-    options op;
-    int status = parse_options(argc, argv, 2, "set trace final-map final-loads draws", &op);
+    cli_options op;
+    int status = cli_parse_options(argc, argv, 2, "set trace final-map final-loads draws", &op);
     ft_scene scene;
-    scene_origin origin;
+    cli_scene_origin origin;
     if (status == 0)
-        status = load_scene(op.positional, &scene, &origin);
+        status = cli_load_scene(op.positional, &scene, &origin);
     if (status == 0)
-        status = apply_sets(&op, &scene, 0, &origin);
+        status = cli_apply_sets(&op, &scene, 0, &origin);
     if (status != 0)
         return status;
 
     ft_config *initial = NULL;
-    status = load_initial(&scene, &origin, &initial);
+    status = cli_load_initial(&scene, &origin, &initial);
     if (status != 0)
         return status;
 
     /* The outputs: the trace (stdout unless --trace), and those asked for. */
     enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
-    output outs[N_OUT];
+    cli_output outs[N_OUT];
     memset(outs, 0, sizeof outs);
     const char *paths[N_OUT] = {op.trace, op.final_map, op.final_loads, op.draws};
     static const char *const labels[N_OUT] = {"--trace", "--final-map", "--final-loads", "--draws"};
-    status = output_open(&outs[OUT_TRACE], op.trace, labels[OUT_TRACE]);
+    status = cli_output_open(&outs[OUT_TRACE], op.trace, labels[OUT_TRACE]);
     for (int k = 1; k < N_OUT && status == 0; k++)
         if (paths[k] != NULL)
-            status = output_open(&outs[k], paths[k], labels[k]);
+            status = cli_output_open(&outs[k], paths[k], labels[k]);
     if (status != 0) {
         for (int k = 0; k < N_OUT; k++)
             if (outs[k].f != NULL)
-                output_close(&outs[k], false);
+                cli_output_close(&outs[k], false);
         ft_config_free(initial);
         return status;
     }
@@ -715,11 +109,11 @@ static int cmd_run(int argc, char **argv)
     ft_config_free(initial);
     bool ok = err == FT_OK;
     if (!ok) {
-        say("error: %s", ft_error_message(err));
+        cli_say("error: %s", ft_error_message(err));
         status = ft_error_exit_status(err);
     }
     bool progress = ok && isatty(STDERR_FILENO) && scene.taps > 0;
-    double start = now_seconds(), last = start;
+    double start = cli_now(), last = start;
     if (ok) {
         ok = ft_trace_write_header(scene.record, trace) == FT_OK;
         ft_obs obs = ft_sim_observe(sim);
@@ -729,8 +123,8 @@ static int cmd_run(int argc, char **argv)
         ft_sim_tap(sim);
         ft_obs obs = ft_sim_observe(sim);
         ok = ft_trace_write_line(scene.record, &obs, trace) == FT_OK;
-        if (progress && now_seconds() - last >= 0.5) {
-            last = now_seconds();
+        if (progress && cli_now() - last >= 0.5) {
+            last = cli_now();
             double el = last - start;
             fprintf(stderr, "\rfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left ",
                     (unsigned long long)t, (unsigned long long)scene.taps,
@@ -746,16 +140,16 @@ static int cmd_run(int argc, char **argv)
         const ft_loads *ld = ft_sim_loads(sim);
         ok = ft_loads_write(ft_sim_config(sim), ld, outs[OUT_LOADS].f) == FT_OK;
     }
-    /* A write error shows up in ferror() and is reported by output_finish.
+    /* A write error shows up in ferror() and is reported by cli_output_finish.
      * Every output is finished before any is renamed into place, so that a
      * run that fails anywhere replaces none of the existing files. */
     int closing = 0;
     for (int k = 0; k < N_OUT; k++)
         if (outs[k].f != NULL)
-            closing |= output_finish(&outs[k]);
+            closing |= cli_output_finish(&outs[k]);
     bool keep = ok && status == 0 && closing == 0;
     for (int k = 0; k < N_OUT; k++)
-        closing |= output_commit(&outs[k], keep && closing == 0);
+        closing |= cli_output_commit(&outs[k], keep && closing == 0);
     ft_sim_free(sim);
     ft_drawlog_free(log);
     if (status != 0)
@@ -768,11 +162,11 @@ static int cmd_run(int argc, char **argv)
 static int cmd_vectors(int argc, char **argv)
 {
     if (argc != 3 || argv[2][0] == '-')
-        return usage_error("usage: frictris vectors DIR");
+        return cli_usage_error("usage: frictris vectors DIR");
     ft_diag diag;
     ft_error err = ft_vectors_generate(argv[2], &diag);
     if (err != FT_OK)
-        return report(&diag);
+        return cli_report(&diag);
     return 0;
 }
 
@@ -782,12 +176,12 @@ static int cmd_vectors(int argc, char **argv)
 
 static int cmd_verify(int argc, char **argv)
 {
-    options op;
-    int status = parse_options(argc, argv, 2, "trace map loads draws vectors", &op);
+    cli_options op;
+    int status = cli_parse_options(argc, argv, 2, "trace map loads draws vectors", &op);
     if (status != 0)
         return status;
     if (op.positional == NULL)
-        return usage_error("verify needs a vector's name, e.g. trajectories/tap-wc12, "
+        return cli_usage_error("verify needs a vector's name, e.g. trajectories/tap-wc12, "
                            "loads/worked-example.wc3-q0.5 or rain/L10-H10-seed1-maxnone");
     const char *dir = op.vectors ? op.vectors : FT_VECTORS_DIR;
     const char *name = op.positional;
@@ -802,11 +196,11 @@ static int cmd_verify(int argc, char **argv)
         name += 5;
     }
     if (name[0] == '\0' || strchr(name, '/') != NULL)
-        return usage_error("'%s' is not a vector's name", op.positional);
+        return cli_usage_error("'%s' is not a vector's name", op.positional);
     bool any = op.trace || op.map || op.loads || op.draws;
     if (!any || (kind == LOADS && (op.trace || op.map || op.draws)) ||
         (kind == RAIN && (op.trace || op.loads || op.draws)) || (kind == TRAJ && op.loads))
-        return usage_error("verify %s takes %s", op.positional,
+        return cli_usage_error("verify %s takes %s", op.positional,
                            kind == TRAJ ? "--trace, --map and/or --draws"
                            : kind == LOADS ? "--loads" : "--map");
     char path[PATH_MAX + 64];
@@ -818,7 +212,7 @@ static int cmd_verify(int argc, char **argv)
     snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name,
              kind == TRAJ ? "csv" : kind == LOADS ? "loads" : "map");
     if (access(path, R_OK) != 0)
-        return usage_error("no vector '%s' in %s (see %s/index.json)", op.positional, dir, dir);
+        return cli_usage_error("no vector '%s' in %s (see %s/index.json)", op.positional, dir, dir);
     int failed = 0;
     for (int k = 0; k < 4; k++) {
         if (checks[k].actual == NULL)
@@ -829,7 +223,7 @@ static int cmd_verify(int argc, char **argv)
         ft_diag_clear(&diag);
         ft_error err;
         if (access(path, R_OK) != 0)
-            return usage_error("vector '%s' has no %s (%s)", op.positional, checks[k].what, path);
+            return cli_usage_error("vector '%s' has no %s (%s)", op.positional, checks[k].what, path);
         switch (k) {
         case 0: err = ft_verify_trace(path, checks[k].actual, &v, &diag); break;
         case 1:
@@ -843,7 +237,7 @@ static int cmd_verify(int argc, char **argv)
         default: err = ft_verify_draws(path, checks[k].actual, &v, &diag); break;
         }
         if (err != FT_OK)
-            return report(&diag);
+            return cli_report(&diag);
         ft_verdict_print(&v, checks[k].what, stdout);
         failed |= !v.pass;
     }
@@ -854,19 +248,19 @@ static int cmd_verify(int argc, char **argv)
 
 static int cmd_scene(int argc, char **argv)
 {
-    options op;
-    int status = parse_options(argc, argv, 2, "set", &op);
+    cli_options op;
+    int status = cli_parse_options(argc, argv, 2, "set", &op);
     ft_scene scene;
-    scene_origin origin;
+    cli_scene_origin origin;
     if (status == 0)
-        status = load_scene(op.positional, &scene, &origin);
+        status = cli_load_scene(op.positional, &scene, &origin);
     if (status == 0)
-        status = apply_sets(&op, &scene, 0, &origin);
+        status = cli_apply_sets(&op, &scene, 0, &origin);
     if (status != 0)
         return status;
     /* The scene that would run: with init = map, the map's box. */
     ft_config *initial = NULL;
-    status = load_initial(&scene, &origin, &initial);
+    status = cli_load_initial(&scene, &origin, &initial);
     ft_config_free(initial);
     if (status != 0)
         return status;
@@ -874,10 +268,10 @@ static int cmd_scene(int argc, char **argv)
     char absolute[PATH_MAX];
     if (scene.init == FT_INIT_MAP && realpath(scene.init_map, absolute) != NULL)
         snprintf(scene.init_map, sizeof scene.init_map, "%s", absolute);
-    output out;
-    (void)output_open(&out, NULL, NULL);
+    cli_output out;
+    (void)cli_output_open(&out, NULL, NULL);
     (void)ft_scene_write(&scene, out.f);
-    return output_close(&out, true);
+    return cli_output_close(&out, true);
 }
 
 /* The common part of check and loads: the map, w_c and q, and the map's
@@ -885,22 +279,22 @@ static int cmd_scene(int argc, char **argv)
 static int map_command(int argc, char **argv, ft_config **cfg, ft_scene *scene,
                        ft_loads *loads)
 {
-    options op;
-    int status = parse_options(argc, argv, 2, "set", &op);
+    cli_options op;
+    int status = cli_parse_options(argc, argv, 2, "set", &op);
     if (status != 0)
         return status;
     if (op.positional == NULL)
-        return usage_error("%s needs a map file", argv[1]);
+        return cli_usage_error("%s needs a map file", argv[1]);
     ft_scene_default(scene);
-    status = apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q, NULL);
+    status = cli_apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q, NULL);
     if (status == 0)
-        status = load_map(op.positional, NULL, cfg);
+        status = cli_load_map(op.positional, NULL, cfg);
     if (status != 0)
         return status;
     ft_error err = ft_loads_init(loads, *cfg);
     if (err != FT_OK) {
         ft_config_free(*cfg);
-        say("error: %s", ft_error_message(err));
+        cli_say("error: %s", ft_error_message(err));
         return EXIT_RUNTIME;
     }
     ft_loads_compute(*cfg, scene->w_c, scene->q, loads);
@@ -918,8 +312,8 @@ static int cmd_check(int argc, char **argv)
     size_t n = ft_config_grain_count(cfg), sites = ft_config_site_count(cfg);
     size_t unstable = ft_config_unstable_count(cfg);
     const ft_totals *t = &loads.totals;
-    output out;
-    (void)output_open(&out, NULL, NULL);
+    cli_output out;
+    (void)cli_output_open(&out, NULL, NULL);
     fprintf(out.f, "width %ld\nheight %ld\nsites %zu\nN %zu\n", (long)ft_config_width(cfg),
             (long)ft_config_height(cfg), sites, n);
     fprintf(out.f, "fill %.17g\nrho %.17g\n", (double)n / (double)sites,
@@ -934,7 +328,7 @@ static int cmd_check(int argc, char **argv)
     fprintf(out.f, "F %.17g\nWL %.17g\nWR %.17g\nU %.17g\n", t->F, t->WL, t->WR, t->U);
     ft_loads_release(&loads);
     ft_config_free(cfg);
-    return output_close(&out, true);
+    return cli_output_close(&out, true);
 }
 
 static int cmd_loads(int argc, char **argv)
@@ -945,31 +339,31 @@ static int cmd_loads(int argc, char **argv)
     int status = map_command(argc, argv, &cfg, &scene, &loads);
     if (status != 0)
         return status;
-    output out;
-    (void)output_open(&out, NULL, NULL);
+    cli_output out;
+    (void)cli_output_open(&out, NULL, NULL);
     (void)ft_loads_write(cfg, &loads, out.f);
     ft_loads_release(&loads);
     ft_config_free(cfg);
-    return output_close(&out, true);
+    return cli_output_close(&out, true);
 }
 
 int ft_cli_main(int argc, char **argv)
 {
-    install_signal_cleanup();
+    cli_install_signal_cleanup();
     if (argc < 2)
-        return usage_error("no command given");
+        return cli_usage_error("no command given");
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
-        output out; /* stdout, so that a write error is reported */
-        (void)output_open(&out, NULL, NULL);
+        cli_output out; /* stdout, so that a write error is reported */
+        (void)cli_output_open(&out, NULL, NULL);
         fputs(usage_text, out.f);
-        return output_close(&out, true);
+        return cli_output_close(&out, true);
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
-        output out;
-        (void)output_open(&out, NULL, NULL);
+        cli_output out;
+        (void)cli_output_open(&out, NULL, NULL);
         fprintf(out.f, "frictris %s (spec %s)\n", FT_VERSION, FT_SPEC_VERSION);
-        return output_close(&out, true);
+        return cli_output_close(&out, true);
     }
     if (strcmp(cmd, "run") == 0)
         return cmd_run(argc, argv);
@@ -983,5 +377,5 @@ int ft_cli_main(int argc, char **argv)
         return cmd_vectors(argc, argv);
     if (strcmp(cmd, "verify") == 0)
         return cmd_verify(argc, argv);
-    return usage_error("unknown command '%s'", cmd);
+    return cli_usage_error("unknown command '%s'", cmd);
 }

@@ -505,6 +505,56 @@ ft_error ft_verify_draws(const char *expected, const char *actual, ft_verdict *v
  * the governing rule on three more lines. */
 void ft_verdict_print(const ft_verdict *v, const char *what, FILE *out);
 
+/* ------------------------------------------- fits (spec/ANALYSIS.md F1-F5) */
+
+#define FT_FIT_MAX_PARAMS 6
+
+/* A fit's outcome.  value[j] and error[j] (one standard error) for the
+ * parameters named names[j], j < p.  With data errors sigma given, errors
+ * come from the covariance; without, they are scaled by sqrt(chi2_dof).
+ * converged = 0 and message say why a fit failed. */
+typedef struct ft_fit_result {
+    int converged;
+    size_t n, p;
+    const char *names[FT_FIT_MAX_PARAMS];
+    double value[FT_FIT_MAX_PARAMS], error[FT_FIT_MAX_PARAMS];
+    double chi2, chi2_dof; /* (weighted) sum of squared residuals, per dof */
+    double covariance01;   /* F3 with intercept: cov(intercept, slope) */
+    size_t iterations;
+    char message[160];
+} ft_fit_result;
+
+/* Every fit takes n points (x[i], y[i]) with optional errors sigma[i] > 0
+ * (NULL: unknown, equal), n > number of parameters, and returns FT_OK, or
+ * FT_ERR_RANGE (bad data, or no convergence: r->message says which) or
+ * FT_ERR_NOMEM. */
+
+/* F1: rho(t) = rho_inf - drho / (1 + B ln(1 + t/tau)); parameters rho_inf,
+ * drho, B > 0, tau > 0 (taps). */
+ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *sigma, size_t n,
+                            ft_fit_result *r);
+/* F2: rho_inf(w_c) = a + b tanh((ln w_c - ln w_c*) / s); parameters a, b,
+ * w_c* > 0, s > 0.  Every w_c must be finite and positive. */
+ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma, size_t n,
+                     ft_fit_result *r);
+/* F3: y = slope x (through_origin) or y = intercept + slope x. */
+ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size_t n,
+                     int through_origin, ft_fit_result *r);
+/* F4: R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x with x = w_c / w_c*
+ * (> 0) and h the pile's height (rows); parameter chi_0 > 0 (rows). */
+ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n, double h,
+                        ft_fit_result *r);
+/* F5: mu = mu_0 + c (rho_inf - rho)^beta, every rho < rho_inf; parameters
+ * mu_0, c > 0, beta. */
+ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma, size_t n,
+                         double rho_inf, ft_fit_result *r);
+
+/* Splits increasing times t[0..n) into log-spaced windows, per_decade of
+ * them per factor 10 (t < 1 alone), each holding at least one point:
+ * start[k] is the first index of window k, start[count] = n.  start has
+ * room for max + 1 entries.  Returns count (<= max). */
+size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t *start, size_t max);
+
 /* --------------------------------------------------------- trace (R12) */
 
 /* Writes the trace header "t,rho,mu,R,phi,N" restricted to record. */

@@ -26,6 +26,7 @@ frictris_check_test(test_map unit)
 frictris_check_test(test_properties property)
 frictris_check_test(test_cli cli frictris_cli)
 frictris_check_test(test_verify vectors)
+frictris_check_test(test_fit unit)
 
 # Every file of tests/reference/ (computed by an independent implementation,
 # see tests/reference/PROVENANCE.md) reproduced byte for byte.

@@ -1,0 +1,488 @@
+/* fit.c - the paper's fits (spec/ANALYSIS.md F1-F5) with GSL.
+ *
+ * Nonlinear fits use gsl_multifit_nlinear (trust region with
+ * Levenberg-Marquardt steps) with analytic Jacobians.  Parameters that must
+ * be positive are fitted as logarithms and reported with delta-method
+ * errors.  Every fit starts from several points and keeps the best converged
+ * one, so that a poor first guess does not decide the answer.  Standard
+ * errors: with data errors (sigma) given, sqrt of the covariance diagonal;
+ * without, scaled by sqrt(chi2 / dof) (the residuals estimate the noise). */
+#include "ft_internal.h"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_vector.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A model: value at x and gradient with respect to the (internal) parameters. */
+typedef double (*model_fn)(const double *par, double x, const void *extra, double *grad);
+
+typedef struct problem {
+    model_fn model;
+    const double *x, *y;
+    size_t n, p;
+    const void *extra;
+} problem;
+
+static int residuals(const gsl_vector *par, void *data, gsl_vector *f)
+{
+    const problem *pb = data;
+    double grad[FT_FIT_MAX_PARAMS];
+    for (size_t i = 0; i < pb->n; i++) {
+        double m = pb->model(par->data, pb->x[i], pb->extra, grad);
+        if (!isfinite(m))
+            return GSL_EDOM;
+        gsl_vector_set(f, i, m - pb->y[i]);
+    }
+    return GSL_SUCCESS;
+}
+
+static int jacobian(const gsl_vector *par, void *data, gsl_matrix *J)
+{
+    const problem *pb = data;
+    double grad[FT_FIT_MAX_PARAMS];
+    for (size_t i = 0; i < pb->n; i++) {
+        (void)pb->model(par->data, pb->x[i], pb->extra, grad);
+        for (size_t j = 0; j < pb->p; j++) {
+            if (!isfinite(grad[j]))
+                return GSL_EDOM;
+            gsl_matrix_set(J, i, j, grad[j]);
+        }
+    }
+    return GSL_SUCCESS;
+}
+
+/* One fit from the start x0 (internal parameters).  Returns 1 if it
+ * converged; fills par, err (internal), chi2. */
+static int solve(const problem *pb, const double *sigma, const double *x0, double *par,
+                 double *err, double *chi2, size_t *iterations)
+{
+    gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+    gsl_multifit_nlinear_workspace *w =
+        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, pb->n, pb->p);
+    gsl_vector *x = gsl_vector_alloc(pb->p), *wts = gsl_vector_alloc(pb->n);
+    gsl_matrix *covar = gsl_matrix_alloc(pb->p, pb->p);
+    int ok = 0;
+    if (w == NULL || x == NULL || wts == NULL || covar == NULL)
+        goto done;
+    for (size_t j = 0; j < pb->p; j++)
+        gsl_vector_set(x, j, x0[j]);
+    for (size_t i = 0; i < pb->n; i++)
+        gsl_vector_set(wts, i, sigma ? 1.0 / (sigma[i] * sigma[i]) : 1.0);
+    gsl_multifit_nlinear_fdf fdf;
+    memset(&fdf, 0, sizeof fdf);
+    fdf.f = residuals;
+    fdf.df = jacobian;
+    fdf.n = pb->n;
+    fdf.p = pb->p;
+    fdf.params = (void *)pb;
+    if (gsl_multifit_nlinear_winit(x, wts, &fdf, w) != GSL_SUCCESS)
+        goto done;
+    int info = 0;
+    int status = gsl_multifit_nlinear_driver(500, 1e-10, 1e-10, 1e-10, NULL, NULL, &info, w);
+    if (status != GSL_SUCCESS)
+        goto done;
+    gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+    if (gsl_multifit_nlinear_covar(J, 0.0, covar) != GSL_SUCCESS)
+        goto done;
+    gsl_vector *f = gsl_multifit_nlinear_residual(w);
+    double c2 = 0.0;
+    gsl_blas_ddot(f, f, &c2);
+    size_t dof = pb->n > pb->p ? pb->n - pb->p : 1;
+    double scale = sigma ? 1.0 : sqrt(c2 / (double)dof);
+    ok = 1;
+    for (size_t j = 0; j < pb->p; j++) {
+        par[j] = gsl_vector_get(w->x, j);
+        err[j] = scale * sqrt(gsl_matrix_get(covar, j, j));
+        ok &= isfinite(par[j]) && isfinite(err[j]);
+    }
+    *chi2 = c2;
+    *iterations = gsl_multifit_nlinear_niter(w);
+done:
+    gsl_multifit_nlinear_free(w);
+    gsl_vector_free(x);
+    gsl_vector_free(wts);
+    gsl_matrix_free(covar);
+    return ok;
+}
+
+/* Runs solve() from every start and keeps the converged fit with the least
+ * chi2. */
+static void best_of(const problem *pb, const double *sigma, const double *starts, size_t n_starts,
+                    ft_fit_result *r, double *par, double *err)
+{
+    double best = INFINITY;
+    double p[FT_FIT_MAX_PARAMS], e[FT_FIT_MAX_PARAMS], c2;
+    size_t it = 0;
+    r->converged = 0;
+    for (size_t s = 0; s < n_starts; s++) {
+        if (!solve(pb, sigma, starts + s * pb->p, p, e, &c2, &it))
+            continue;
+        if (c2 < best) {
+            best = c2;
+            memcpy(par, p, pb->p * sizeof *p);
+            memcpy(err, e, pb->p * sizeof *e);
+            r->converged = 1;
+            r->iterations = it;
+        }
+    }
+    r->n = pb->n;
+    r->p = pb->p;
+    r->chi2 = best;
+    for (size_t j = 0; r->converged && j < pb->p; j++)
+        if (!(err[j] < fabs(par[j]) + 1.0)) { /* internal parameters: logs and offsets */
+            snprintf(r->message, sizeof r->message,
+                     "converged, but the data do not determine every parameter "
+                     "(%s has a standard error larger than itself)", r->names[j]);
+            break;
+        }
+    r->chi2_dof = r->converged ? best / (double)(pb->n > pb->p ? pb->n - pb->p : 1) : NAN;
+    if (!r->converged)
+        snprintf(r->message, sizeof r->message,
+                 "the fit did not converge from any of its %zu starting points", n_starts);
+}
+
+static void set_names(ft_fit_result *r, const char *const *names, size_t p)
+{
+    for (size_t j = 0; j < p; j++)
+        r->names[j] = names[j];
+    r->p = p;
+}
+
+static ft_error check_data(const double *x, const double *y, const double *sigma, size_t n,
+                           size_t p, ft_fit_result *r)
+{
+    memset(r, 0, sizeof *r);
+    if (n <= p) {
+        snprintf(r->message, sizeof r->message, "%zu data points for %zu parameters", n, p);
+        return FT_ERR_RANGE;
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(x[i]) || !isfinite(y[i]) || (sigma && !(sigma[i] > 0 && isfinite(sigma[i])))) {
+            snprintf(r->message, sizeof r->message, "data point %zu is not finite (or its sigma <= 0)", i);
+            return FT_ERR_RANGE;
+        }
+    return FT_OK;
+}
+
+/* ------------------------------------------------------------ F1 */
+
+/* rho(t) = rho_inf - drho / (1 + B ln(1 + t / tau)); internal parameters
+ * rho_inf, drho, ln B, ln tau. */
+static double f1(const double *par, double t, const void *extra, double *grad)
+{
+    (void)extra;
+    double B = exp(par[2]), tau = exp(par[3]);
+    double g = log1p(t / tau), D = 1.0 + B * g;
+    grad[0] = 1.0;
+    grad[1] = -1.0 / D;
+    grad[2] = par[1] * B * g / (D * D);
+    grad[3] = -par[1] * B * (t / (tau + t)) / (D * D);
+    return par[0] - par[1] / D;
+}
+
+ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *sigma, size_t n,
+                            ft_fit_result *r)
+{
+    static const char *const names[4] = {"rho_inf", "drho", "B", "tau"};
+    ft_error err = check_data(t, rho, sigma, n, 4, r);
+    set_names(r, names, 4);
+    if (err != FT_OK)
+        return err;
+    /* Starting values: rho_inf a little above the late values, drho from
+     * the earliest, B and tau over decades. */
+    double lo = INFINITY, hi = -INFINITY, first = rho[0], tmax = 0;
+    for (size_t i = 0; i < n; i++) {
+        lo = fmin(lo, rho[i]);
+        hi = fmax(hi, rho[i]);
+        if (t[i] < t[0])
+            first = rho[i];
+        tmax = fmax(tmax, t[i]);
+    }
+    double span = fmax(hi - lo, 1e-3);
+    double starts[4 * 12];
+    size_t k = 0;
+    static const double Bs[3] = {0.3, 1.0, 3.0};
+    static const double taus[4] = {1.0, 10.0, 100.0, 1000.0};
+    for (size_t b = 0; b < 3; b++)
+        for (size_t q = 0; q < 4; q++, k++) {
+            double ri = hi + 0.5 * span;
+            starts[4 * k + 0] = ri;
+            starts[4 * k + 1] = fmax(ri - first, span);
+            starts[4 * k + 2] = log(Bs[b]);
+            starts[4 * k + 3] = log(fmin(taus[q], fmax(tmax, 1.0)));
+        }
+    problem pb = {f1, t, rho, n, 4, NULL};
+    double par[4], e[4];
+    best_of(&pb, sigma, starts, k, r, par, e);
+    if (!r->converged)
+        return FT_ERR_RANGE;
+    r->value[0] = par[0];
+    r->error[0] = e[0];
+    r->value[1] = par[1];
+    r->error[1] = e[1];
+    r->value[2] = exp(par[2]); /* delta method: d exp(p) = exp(p) dp */
+    r->error[2] = r->value[2] * e[2];
+    r->value[3] = exp(par[3]);
+    r->error[3] = r->value[3] * e[3];
+    return FT_OK;
+}
+
+/* ------------------------------------------------------------ F2 */
+
+/* rho_inf(w_c) = a + b tanh((ln w_c - m) / s), x = ln w_c; m = ln w_c*. */
+static double f2(const double *par, double x, const void *extra, double *grad)
+{
+    (void)extra;
+    double u = (x - par[2]) / par[3], th = tanh(u), sech2 = 1.0 - th * th;
+    grad[0] = 1.0;
+    grad[1] = th;
+    grad[2] = -par[1] * sech2 / par[3];
+    grad[3] = -par[1] * sech2 * u / par[3];
+    return par[0] + par[1] * th;
+}
+
+ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma, size_t n,
+                     ft_fit_result *r)
+{
+    static const char *const names[4] = {"a", "b", "w_c*", "s"};
+    double *x = calloc(n ? n : 1, sizeof *x);
+    if (x == NULL)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < n; i++)
+        x[i] = w_c[i] > 0 ? log(w_c[i]) : NAN; /* w_c = inf or 0 cannot be fitted */
+    ft_error err = check_data(x, rho_inf, sigma, n, 4, r);
+    set_names(r, names, 4);
+    if (err != FT_OK) {
+        free(x);
+        return err;
+    }
+    double lo = INFINITY, hi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        lo = fmin(lo, rho_inf[i]);
+        hi = fmax(hi, rho_inf[i]);
+        xlo = fmin(xlo, x[i]);
+        xhi = fmax(xhi, x[i]);
+    }
+    double starts[4 * 15];
+    size_t k = 0;
+    static const double ss[3] = {0.2, 0.5, 1.5};
+    for (size_t a = 0; a < 5; a++)
+        for (size_t b = 0; b < 3; b++, k++) {
+            starts[4 * k + 0] = 0.5 * (lo + hi);
+            starts[4 * k + 1] = 0.5 * (hi - lo) + 1e-6;
+            starts[4 * k + 2] = xlo + (xhi - xlo) * (0.1 + 0.2 * (double)a);
+            starts[4 * k + 3] = ss[b];
+        }
+    problem pb = {f2, x, rho_inf, n, 4, NULL};
+    double par[4], e[4];
+    best_of(&pb, sigma, starts, k, r, par, e);
+    free(x);
+    if (!r->converged)
+        return FT_ERR_RANGE;
+    /* s and -s, b and -b describe the same curve: report s > 0. */
+    if (par[3] < 0) {
+        par[3] = -par[3];
+        par[1] = -par[1];
+    }
+    r->value[0] = par[0];
+    r->error[0] = e[0];
+    r->value[1] = par[1];
+    r->error[1] = e[1];
+    r->value[2] = exp(par[2]);
+    r->error[2] = r->value[2] * e[2];
+    r->value[3] = par[3];
+    r->error[3] = e[3];
+    return FT_OK;
+}
+
+/* ------------------------------------------------------------ F3 */
+
+ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size_t n,
+                     int through_origin, ft_fit_result *r)
+{
+    size_t p = through_origin ? 1 : 2;
+    ft_error err = check_data(x, y, sigma, n, p, r);
+    static const char *const with[2] = {"intercept", "slope"};
+    static const char *const origin[1] = {"slope"};
+    set_names(r, through_origin ? origin : with, p);
+    if (err != FT_OK)
+        return err;
+    double *w = NULL;
+    if (sigma != NULL) {
+        w = malloc(n * sizeof *w);
+        if (w == NULL)
+            return FT_ERR_NOMEM;
+        for (size_t i = 0; i < n; i++)
+            w[i] = 1.0 / (sigma[i] * sigma[i]);
+    }
+    double c0 = 0, c1 = 0, cov00 = 0, cov01 = 0, cov11 = 0, chi2 = 0;
+    int st;
+    if (through_origin)
+        st = w ? gsl_fit_wmul(x, 1, w, 1, y, 1, n, &c1, &cov11, &chi2)
+               : gsl_fit_mul(x, 1, y, 1, n, &c1, &cov11, &chi2);
+    else
+        st = w ? gsl_fit_wlinear(x, 1, w, 1, y, 1, n, &c0, &c1, &cov00, &cov01, &cov11, &chi2)
+               : gsl_fit_linear(x, 1, y, 1, n, &c0, &c1, &cov00, &cov01, &cov11, &chi2);
+    free(w);
+    r->n = n;
+    r->converged = st == GSL_SUCCESS;
+    if (!r->converged) {
+        snprintf(r->message, sizeof r->message, "the linear fit failed: %s", gsl_strerror(st));
+        return FT_ERR_RANGE;
+    }
+    /* gsl_fit_mul/_linear (unweighted) already scale the covariance by the
+     * residual variance; the weighted forms give the covariance from sigma. */
+    r->chi2 = chi2;
+    r->chi2_dof = chi2 / (double)(n - p);
+    if (through_origin) {
+        r->value[0] = c1;
+        r->error[0] = sqrt(cov11);
+    } else {
+        r->value[0] = c0;
+        r->error[0] = sqrt(cov00);
+        r->value[1] = c1;
+        r->error[1] = sqrt(cov11);
+        r->covariance01 = cov01;
+    }
+    return FT_OK;
+}
+
+/* ------------------------------------------------------------ F4 */
+
+/* R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x (x = w_c / w_c*); the
+ * internal parameter is ln chi_0; extra points to h. */
+static double f4(const double *par, double x, const void *extra, double *grad)
+{
+    double h = *(const double *)extra;
+    double k = h / (exp(par[0]) * x);
+    double em = exp(-k);
+    /* (1 - e^-k)/k with its small-k limit, computed stably */
+    double g = k > 1e-8 ? -expm1(-k) / k : 1.0 - 0.5 * k;
+    /* dR/dk = (1 - e^-k (1 + k)) / k^2, dk/d ln chi_0 = -k */
+    double dRdk = k > 1e-4 ? (-expm1(-k) - k * em) / (k * k) : 0.5 - k / 3.0;
+    grad[0] = -k * dRdk;
+    return 1.0 - g;
+}
+
+ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n, double h,
+                        ft_fit_result *r)
+{
+    static const char *const names[1] = {"chi_0"};
+    ft_error err = check_data(x, R, sigma, n, 1, r);
+    set_names(r, names, 1);
+    if (err != FT_OK)
+        return err;
+    if (!(h > 0) || !isfinite(h)) {
+        snprintf(r->message, sizeof r->message, "the height h = %g must be positive", h);
+        return FT_ERR_RANGE;
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!(x[i] > 0)) {
+            snprintf(r->message, sizeof r->message, "w_c / w_c* must be positive (point %zu)", i);
+            return FT_ERR_RANGE;
+        }
+    double starts[8];
+    for (size_t k = 0; k < 8; k++)
+        starts[k] = log(h) + (double)k - 5.0; /* chi_0 from h e^-5 to h e^2 */
+    problem pb = {f4, x, R, n, 1, &h};
+    double par[1], e[1];
+    best_of(&pb, sigma, starts, 8, r, par, e);
+    if (!r->converged)
+        return FT_ERR_RANGE;
+    r->value[0] = exp(par[0]);
+    r->error[0] = r->value[0] * e[0];
+    return FT_OK;
+}
+
+/* ------------------------------------------------------------ F5 */
+
+/* mu = mu_0 + c (rho_inf - rho)^beta; internal mu_0, ln c, beta; extra
+ * points to rho_inf. */
+static double f5(const double *par, double rho, const void *extra, double *grad)
+{
+    double d = *(const double *)extra - rho;
+    double c = exp(par[1]);
+    double pw = pow(d, par[2]);
+    grad[0] = 1.0;
+    grad[1] = c * pw;
+    grad[2] = c * pw * log(d);
+    return par[0] + c * pw;
+}
+
+ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma, size_t n,
+                         double rho_inf, ft_fit_result *r)
+{
+    static const char *const names[3] = {"mu_0", "c", "beta"};
+    ft_error err = check_data(rho, mu, sigma, n, 3, r);
+    set_names(r, names, 3);
+    if (err != FT_OK)
+        return err;
+    double dmax = 0, mlo = INFINITY, mhi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!(rho[i] < rho_inf)) {
+            snprintf(r->message, sizeof r->message,
+                     "rho = %g at point %zu is not below rho_inf = %g", rho[i], i, rho_inf);
+            return FT_ERR_RANGE;
+        }
+        dmax = fmax(dmax, rho_inf - rho[i]);
+        mlo = fmin(mlo, mu[i]);
+        mhi = fmax(mhi, mu[i]);
+    }
+    static const double betas[5] = {0.5, 1.0, 2.0, 4.0, 6.0};
+    double starts[3 * 5];
+    for (size_t k = 0; k < 5; k++) {
+        starts[3 * k + 0] = mlo;
+        starts[3 * k + 1] = log(fmax(mhi - mlo, 1e-12) / pow(dmax, betas[k]));
+        starts[3 * k + 2] = betas[k];
+    }
+    problem pb = {f5, rho, mu, n, 3, &rho_inf};
+    double par[3], e[3];
+    best_of(&pb, sigma, starts, 5, r, par, e);
+    if (!r->converged)
+        return FT_ERR_RANGE;
+    r->value[0] = par[0];
+    r->error[0] = e[0];
+    r->value[1] = exp(par[1]);
+    r->error[1] = r->value[1] * e[1];
+    r->value[2] = par[2];
+    r->error[2] = e[2];
+    return FT_OK;
+}
+
+/* ------------------------------------------------------- binning */
+
+size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t *start, size_t max)
+{
+    /* Window k (k >= 0) holds the t in [10^(k/m), 10^((k+1)/m)), m =
+     * per_decade; each t < 1 is a window of its own; empty windows are
+     * skipped.  Edges come from pow() for each k (exact at the powers of
+     * 10), not from repeated multiplication. */
+    size_t w = 0, i = 0;
+    double m = (double)(per_decade ? per_decade : 1);
+    while (i < n && w < max) {
+        start[w++] = i;
+        if (t[i] < 1.0) {
+            i++;
+            continue;
+        }
+        double k = floor(m * log10(t[i]));
+        while (pow(10.0, k / m) > t[i]) /* log10 rounding at an edge */
+            k -= 1.0;
+        while (pow(10.0, (k + 1.0) / m) <= t[i])
+            k += 1.0;
+        double edge = pow(10.0, (k + 1.0) / m);
+        while (i < n && t[i] < edge)
+            i++;
+    }
+    if (w < max)
+        start[w] = n;
+    else if (i < n)
+        start[w] = i; /* cut off: the caller sees count == max */
+    return w;
+}
