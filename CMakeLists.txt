@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(frictris VERSION 1.0.0 LANGUAGES C)
+project(frictris VERSION 1.1.0 LANGUAGES C)
 
 # ---------------------------------------------------------------- options
 option(FRICTRIS_WERROR "Treat warnings as errors (CI)" OFF)
@@ -58,12 +58,14 @@ add_library(frictris_core STATIC
   src/vectors.c
   src/verify.c
   src/fit.c
+  src/sweep.c
+  src/analysis.c
   src/render.c)
 target_include_directories(frictris_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(frictris_core PUBLIC GSL::gsl PNG::PNG ${MATH_LIBRARY})
 
 # ---------------------------------------------------------------- program
-add_library(frictris_cli STATIC src/cli.c src/cli_util.c src/cli_render.c)
+add_library(frictris_cli STATIC src/cli.c src/cli_util.c src/cli_sweep.c src/cli_fit.c src/cli_paper.c src/cli_render.c)
 target_link_libraries(frictris_cli PUBLIC frictris_core)
 # frictris verify's default folder of vectors: this source tree's.
 target_compile_definitions(frictris_cli PRIVATE

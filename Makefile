@@ -1,7 +1,7 @@
 # A thin front to CMake for the README's commands.  Each target installs any
 # missing Debian packages first (.ci/install-deps), then configures, builds
 # and runs through the presets of CMakePresets.json.
-.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations clean
+.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations paper paper-full clean
 
 FUZZ_SECONDS ?= 60
 
@@ -53,6 +53,15 @@ fuzz:
 	cmake --build --preset fuzz >/dev/null
 	fuzz/campaign.sh build-fuzz $(FUZZ_SECONDS)
 
+# The paper's nine figures and numbers (spec/ANALYSIS.md): the quick preset
+# (a few minutes on 2 cores) into paper-quick/, the full one (the paper's
+# sizes and taps, about half an hour) into paper-full/; both resume.
+paper: build
+	./build/frictris paper --out paper-quick
+
+paper-full: build
+	./build/frictris paper --full --out paper-full
+
 # Rewrites spec/vectors/ and its SHA256SUMS from the reference path: only for
 # a deliberate change of behaviour (say why in the commit message).
 vectors: build
@@ -63,4 +72,4 @@ mutations: deps
 	tests/mutations.sh
 
 clean:
-	rm -rf build build-asan build-asan-clang build-coverage build-fuzz
+	rm -rf build build-asan build-asan-clang build-coverage build-fuzz paper-quick paper-tiny

@@ -7,6 +7,10 @@
  * (an output device that fails, no memory), 2 bad usage or bad input. */
 #include "cli.h"
 
+#include "cli_fit.h"
+#include "cli_paper.h"
+#include "cli_render.h"
+#include "cli_sweep.h"
 #include "cli_util.h"
 
 #include <errno.h>
@@ -40,10 +44,25 @@ static const char usage_text[] =
     "        Check a map file and print its statistics.\n"
     "  loads MAP [--set w_c=W] [--set q=Q]\n"
     "        Print the R10 loads of a map as it stands, exactly (\"%a\").\n"
+    "  render MAP --png FILE [--view grains|frozen|loads] [--set w_c=W] [--set q=Q]\n"
+    "      [--cell PX]\n"
+    "        Draw a map as a PNG picture: grains grey by orientation, the\n"
+    "        frozen grains (load >= w_c), or grains coloured by load.\n"
     "  verify VECTOR [--trace F] [--map F] [--loads F] [--draws F] [--vectors DIR]\n"
     "        Compare another implementation's outputs with a test vector of\n"
     "        spec/vectors/ (e.g. trajectories/tap-wc12): PASS, or the first\n"
     "        divergence and the rule that governs it (exit 1).\n"
+    "  sweep SWEEP [-j N] [--shard I/N] [--out DIR] [--status]\n"
+    "        Run every unfinished run of a sweep (a grid of scenes), N at a\n"
+    "        time; resumable; --shard runs every N-th run from the I-th.\n"
+    "  fit TRACE... | fit --sweep DIR [--out DIR]\n"
+    "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
+    "        of a sweep with F1-F5, tables in DIR/analysis.\n"
+    "  paper [--quick | --full] [--out DIR] [-j N]\n"
+    "        Reproduce the paper's nine figures and numbers: sweeps, fits,\n"
+    "        pictures, plots and DIR/report.md (spec/ANALYSIS.md).\n"
+    "  merge SWEEP OUT DIR...\n"
+    "        Check that shards' folders hold every run once; copy into OUT.\n"
     "  vectors DIR\n"
     "        Write every test vector into DIR (what spec/vectors/ holds).\n"
     "  help, --help     This text.\n"
@@ -69,92 +88,8 @@ static int cmd_run(int argc, char **argv)
     if (status != 0)
         return status;
 
-    ft_config *initial = NULL;
-    status = cli_load_initial(&scene, &origin, &initial);
-    if (status != 0)
-        return status;
-
-    /* The outputs: the trace (stdout unless --trace), and those asked for. */
-    enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
-    cli_output outs[N_OUT];
-    memset(outs, 0, sizeof outs);
-    const char *paths[N_OUT] = {op.trace, op.final_map, op.final_loads, op.draws};
-    static const char *const labels[N_OUT] = {"--trace", "--final-map", "--final-loads", "--draws"};
-    status = cli_output_open(&outs[OUT_TRACE], op.trace, labels[OUT_TRACE]);
-    for (int k = 1; k < N_OUT && status == 0; k++)
-        if (paths[k] != NULL)
-            status = cli_output_open(&outs[k], paths[k], labels[k]);
-    if (status != 0) {
-        for (int k = 0; k < N_OUT; k++)
-            if (outs[k].f != NULL)
-                cli_output_close(&outs[k], false);
-        ft_config_free(initial);
-        return status;
-    }
-    FILE *trace = outs[OUT_TRACE].f;
-
-    ft_drawlog *log = NULL;
-    ft_sim_options sim_options = {NULL, NULL, NULL, NULL};
-    ft_error err = FT_OK;
-    if (outs[OUT_DRAWS].f != NULL) {
-        log = ft_drawlog_new(outs[OUT_DRAWS].f, &scene);
-        if (log == NULL)
-            err = FT_ERR_NOMEM;
-        else
-            sim_options = ft_drawlog_options(log);
-    }
-    ft_sim *sim = NULL;
-    if (err == FT_OK)
-        err = ft_sim_new_with(&scene, initial, &sim_options, &sim);
-    ft_config_free(initial);
-    bool ok = err == FT_OK;
-    if (!ok) {
-        cli_say("error: %s", ft_error_message(err));
-        status = ft_error_exit_status(err);
-    }
-    bool progress = ok && isatty(STDERR_FILENO) && scene.taps > 0;
-    double start = cli_now(), last = start;
-    if (ok) {
-        ok = ft_trace_write_header(scene.record, trace) == FT_OK;
-        ft_obs obs = ft_sim_observe(sim);
-        ok = ok && ft_trace_write_line(scene.record, &obs, trace) == FT_OK;
-    }
-    for (uint64_t t = 1; ok && t <= scene.taps; t++) {
-        ft_sim_tap(sim);
-        ft_obs obs = ft_sim_observe(sim);
-        ok = ft_trace_write_line(scene.record, &obs, trace) == FT_OK;
-        if (progress && cli_now() - last >= 0.5) {
-            last = cli_now();
-            double el = last - start;
-            fprintf(stderr, "\rfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left ",
-                    (unsigned long long)t, (unsigned long long)scene.taps,
-                    100.0 * (double)t / (double)scene.taps, el,
-                    el * (double)(scene.taps - t) / (double)t);
-        }
-    }
-    if (progress && last > start)
-        fputs("\r\033[K", stderr);
-    if (ok && outs[OUT_MAP].f != NULL)
-        ok = ft_map_write(ft_sim_config(sim), outs[OUT_MAP].f) == FT_OK;
-    if (ok && outs[OUT_LOADS].f != NULL) {
-        const ft_loads *ld = ft_sim_loads(sim);
-        ok = ft_loads_write(ft_sim_config(sim), ld, outs[OUT_LOADS].f) == FT_OK;
-    }
-    /* A write error shows up in ferror() and is reported by cli_output_finish.
-     * Every output is finished before any is renamed into place, so that a
-     * run that fails anywhere replaces none of the existing files. */
-    int closing = 0;
-    for (int k = 0; k < N_OUT; k++)
-        if (outs[k].f != NULL)
-            closing |= cli_output_finish(&outs[k]);
-    bool keep = ok && status == 0 && closing == 0;
-    for (int k = 0; k < N_OUT; k++)
-        closing |= cli_output_commit(&outs[k], keep && closing == 0);
-    ft_sim_free(sim);
-    ft_drawlog_free(log);
-    if (status != 0)
-        return status;
-    return closing != 0 || !ok ? EXIT_RUNTIME : 0;
+    return cli_run(&scene, &origin, op.trace, op.final_map, op.final_loads, op.draws,
+                   isatty(STDERR_FILENO));
 }
 
 /* ---------------------------------------------------- vectors, verify */
@@ -375,6 +310,16 @@ int ft_cli_main(int argc, char **argv)
         return cmd_loads(argc, argv);
     if (strcmp(cmd, "vectors") == 0)
         return cmd_vectors(argc, argv);
+    if (strcmp(cmd, "sweep") == 0)
+        return ft_cli_sweep(argc, argv);
+    if (strcmp(cmd, "fit") == 0)
+        return ft_cli_fit(argc, argv);
+    if (strcmp(cmd, "paper") == 0)
+        return ft_cli_paper(argc, argv);
+    if (strcmp(cmd, "render") == 0)
+        return ft_cli_render(argc, argv);
+    if (strcmp(cmd, "merge") == 0)
+        return ft_cli_merge(argc, argv);
     if (strcmp(cmd, "verify") == 0)
         return cmd_verify(argc, argv);
     return cli_usage_error("unknown command '%s'", cmd);

@@ -237,6 +237,10 @@ void cli_install_signal_cleanup(void)
 int cli_output_open(cli_output *o, const char *path, const char *option)
 {
     memset(o, 0, sizeof *o);
+    if (path != NULL) {
+        snprintf(o->path_copy, sizeof o->path_copy, "%s", path);
+        path = o->path_copy;
+    }
     o->path = path;
     struct stat lst;
     if (path != NULL && lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
@@ -597,3 +601,97 @@ double cli_now(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+int cli_run(ft_scene *scene, const cli_scene_origin *origin, const char *trace_path,
+            const char *map_path, const char *loads_path, const char *draws_path, bool progress)
+{
+    ft_config *initial = NULL;
+    int status = cli_load_initial(scene, origin, &initial);
+    if (status != 0)
+        return status;
+
+    /* The outputs: the trace (stdout unless --trace), and those asked for. */
+    enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
+    cli_output outs[N_OUT];
+    memset(outs, 0, sizeof outs);
+    const char *paths[N_OUT] = {trace_path, map_path, loads_path, draws_path};
+    static const char *const labels[N_OUT] = {"--trace", "--final-map", "--final-loads", "--draws"};
+    status = cli_output_open(&outs[OUT_TRACE], trace_path, labels[OUT_TRACE]);
+    for (int k = 1; k < N_OUT && status == 0; k++)
+        if (paths[k] != NULL)
+            status = cli_output_open(&outs[k], paths[k], labels[k]);
+    if (status != 0) {
+        for (int k = 0; k < N_OUT; k++)
+            if (outs[k].f != NULL)
+                cli_output_close(&outs[k], false);
+        ft_config_free(initial);
+        return status;
+    }
+    FILE *trace = outs[OUT_TRACE].f;
+
+    ft_drawlog *log = NULL;
+    ft_sim_options sim_options = {NULL, NULL, NULL, NULL};
+    ft_error err = FT_OK;
+    if (outs[OUT_DRAWS].f != NULL) {
+        log = ft_drawlog_new(outs[OUT_DRAWS].f, scene);
+        if (log == NULL)
+            err = FT_ERR_NOMEM;
+        else
+            sim_options = ft_drawlog_options(log);
+    }
+    ft_sim *sim = NULL;
+    if (err == FT_OK)
+        err = ft_sim_new_with(scene, initial, &sim_options, &sim);
+    ft_config_free(initial);
+    bool ok = err == FT_OK;
+    if (!ok) {
+        cli_say("error: %s", ft_error_message(err));
+        status = ft_error_exit_status(err);
+    }
+    progress = progress && ok && scene->taps > 0;
+    double start = cli_now(), last = start;
+    if (ok) {
+        ok = ft_trace_write_header(scene->record, trace) == FT_OK;
+        ft_obs obs = ft_sim_observe(sim);
+        ok = ok && ft_trace_write_line(scene->record, &obs, trace) == FT_OK;
+    }
+    for (uint64_t t = 1; ok && t <= scene->taps; t++) {
+        ft_sim_tap(sim);
+        ft_obs obs = ft_sim_observe(sim);
+        ok = ft_trace_write_line(scene->record, &obs, trace) == FT_OK;
+        if (progress && cli_now() - last >= 0.5) {
+            last = cli_now();
+            double el = last - start;
+            fprintf(stderr, "\rfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left ",
+                    (unsigned long long)t, (unsigned long long)scene->taps,
+                    100.0 * (double)t / (double)scene->taps, el,
+                    el * (double)(scene->taps - t) / (double)t);
+        }
+    }
+    if (progress && last > start)
+        fputs("\r\033[K", stderr);
+    if (ok && outs[OUT_MAP].f != NULL)
+        ok = ft_map_write(ft_sim_config(sim), outs[OUT_MAP].f) == FT_OK;
+    if (ok && outs[OUT_LOADS].f != NULL) {
+        const ft_loads *ld = ft_sim_loads(sim);
+        ok = ft_loads_write(ft_sim_config(sim), ld, outs[OUT_LOADS].f) == FT_OK;
+    }
+    /* A write error shows up in ferror() and is reported by cli_output_finish.
+     * Every output is finished before any is renamed into place, so that a
+     * run that fails anywhere replaces none of the existing files. */
+    int closing = 0;
+    for (int k = 0; k < N_OUT; k++)
+        if (outs[k].f != NULL)
+            closing |= cli_output_finish(&outs[k]);
+    bool keep = ok && status == 0 && closing == 0;
+    /* The trace is renamed into place last: where it exists, the run's
+     * other outputs are complete too (sweeps rely on it). */
+    for (int k = 1; k <= N_OUT; k++)
+        closing |= cli_output_commit(&outs[k % N_OUT], keep && closing == 0);
+    ft_sim_free(sim);
+    ft_drawlog_free(log);
+    if (status != 0)
+        return status;
+    return closing != 0 || !ok ? EXIT_RUNTIME : 0;
+}
+

@@ -15,7 +15,8 @@
 /* An output destination: stdout, a device written in place, or a regular
  * file written through a temporary and renamed on success. */
 typedef struct cli_output {
-    const char *path; /* NULL: stdout */
+    const char *path; /* NULL: stdout; else points to path_copy */
+    char path_copy[PATH_MAX];
     char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
     char tmp[PATH_MAX + 32];
     FILE *f;
@@ -77,6 +78,13 @@ int cli_load_initial(ft_scene *scene, const cli_scene_origin *origin, ft_config 
  * FT_KEY_* bits allowed, 0 for all) and the scene validated. */
 int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli_options *op);
 int cli_apply_sets(const cli_options *op, ft_scene *scene, unsigned only, cli_scene_origin *origin);
+
+/* Runs scene (with its initial map when init = map) and writes the trace
+ * (trace_path NULL: stdout) and whichever of the final map, the final loads
+ * and the draw log have a path; every output replaced only if all succeed.
+ * progress: a progress line on stderr.  Returns the exit status. */
+int cli_run(ft_scene *scene, const cli_scene_origin *origin, const char *trace_path,
+            const char *map_path, const char *loads_path, const char *draws_path, bool progress);
 
 /* Seconds on a monotonic clock. */
 double cli_now(void);

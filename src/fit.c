@@ -356,10 +356,17 @@ ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size
 /* ------------------------------------------------------------ F4 */
 
 /* R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x (x = w_c / w_c*); the
- * internal parameter is ln chi_0; extra points to h. */
-static double f4(const double *par, double x, const void *extra, double *grad)
+ * internal parameter is ln chi_0.  Each point has its own h: the points are
+ * passed by index (x = i) and extra holds the arrays. */
+typedef struct janssen_data {
+    const double *x, *h;
+} janssen_data;
+
+static double f4(const double *par, double xi, const void *extra, double *grad)
 {
-    double h = *(const double *)extra;
+    const janssen_data *jd = extra;
+    size_t i = (size_t)xi;
+    double h = jd->h[i], x = jd->x[i];
     double k = h / (exp(par[0]) * x);
     double em = exp(-k);
     /* (1 - e^-k)/k with its small-k limit, computed stably */
@@ -370,29 +377,40 @@ static double f4(const double *par, double x, const void *extra, double *grad)
     return 1.0 - g;
 }
 
-ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n, double h,
-                        ft_fit_result *r)
+ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n,
+                        const double *h, ft_fit_result *r)
 {
     static const char *const names[1] = {"chi_0"};
     ft_error err = check_data(x, R, sigma, n, 1, r);
     set_names(r, names, 1);
     if (err != FT_OK)
         return err;
-    if (!(h > 0) || !isfinite(h)) {
-        snprintf(r->message, sizeof r->message, "the height h = %g must be positive", h);
-        return FT_ERR_RANGE;
-    }
-    for (size_t i = 0; i < n; i++)
+    double hmean = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!(h[i] > 0) || !isfinite(h[i])) {
+            snprintf(r->message, sizeof r->message, "the height h = %g must be positive (point %zu)",
+                     h[i], i);
+            return FT_ERR_RANGE;
+        }
         if (!(x[i] > 0)) {
             snprintf(r->message, sizeof r->message, "w_c / w_c* must be positive (point %zu)", i);
             return FT_ERR_RANGE;
         }
+        hmean += h[i] / (double)n;
+    }
+    double *index = malloc(n * sizeof *index);
+    if (index == NULL)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < n; i++)
+        index[i] = (double)i;
     double starts[8];
     for (size_t k = 0; k < 8; k++)
-        starts[k] = log(h) + (double)k - 5.0; /* chi_0 from h e^-5 to h e^2 */
-    problem pb = {f4, x, R, n, 1, &h};
+        starts[k] = log(hmean) + (double)k - 5.0; /* chi_0 from h e^-5 to h e^2 */
+    janssen_data jd = {x, h};
+    problem pb = {f4, index, R, n, 1, &jd};
     double par[1], e[1];
     best_of(&pb, sigma, starts, 8, r, par, e);
+    free(index);
     if (!r->converged)
         return FT_ERR_RANGE;
     r->value[0] = exp(par[0]);

@@ -26,8 +26,8 @@
 extern "C" {
 #endif
 
-#define FT_VERSION "1.0.0"      /* library version */
-#define FT_SPEC_VERSION "1.0.0" /* version of spec/MODEL.md implemented */
+#define FT_VERSION "1.1.0"      /* library version */
+#define FT_SPEC_VERSION "1.0.1" /* version of spec/MODEL.md implemented */
 
 /* ------------------------------------------------------------------ errors */
 
@@ -191,6 +191,13 @@ double ft_rng_uniform(ft_rng *rng);
 uint32_t ft_rng_index(ft_rng *rng, uint32_t n);
 /* coin() = (U() < 0.5), i.e. raw < 2^31. */
 int ft_rng_coin(ft_rng *rng);
+/* The primitives as functions of one raw output: U(raw) = raw / 2^32;
+ * I(n): k = floor(raw / floor((2^32 - 1) / n)), accepted (returns 1) when
+ * k < n; coin(raw) = (U(raw) < 0.5). */
+double ft_rng_uniform_of(uint32_t raw);
+int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k);
+int ft_rng_coin_of(uint32_t raw);
+
 /* Raw outputs consumed so far. */
 uint64_t ft_rng_count(const ft_rng *rng);
 
@@ -505,6 +512,37 @@ ft_error ft_verify_draws(const char *expected, const char *actual, ft_verdict *v
  * the governing rule on three more lines. */
 void ft_verdict_print(const ft_verdict *v, const char *what, FILE *out);
 
+/* ------------------------------------------------ sweeps (FORMATS.md 8) */
+
+/* A sweep: a grid of scenes (spec/FORMATS.md section 8). */
+typedef struct ft_sweep ft_sweep;
+
+/* Parses a sweep file.  Paths in it (scene, out, init = map:) are relative
+ * to base_dir (the sweep file's folder; may be NULL).  Every value is
+ * checked as --set would check it; errors name file, line and column. */
+ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const char *base_dir,
+                        ft_sweep **out, ft_diag *diag);
+void ft_sweep_free(ft_sweep *sw);
+
+/* The base scene file ("" if none), the output folder, whether final maps
+ * are kept, and the number of runs (grid points x seeds). */
+const char *ft_sweep_base_scene(const ft_sweep *sw);
+const char *ft_sweep_out_dir(const ft_sweep *sw);
+int ft_sweep_maps(const ft_sweep *sw);
+size_t ft_sweep_runs(const ft_sweep *sw);
+
+/* The index columns: the keys the sweep lists, in order, then "seed". */
+size_t ft_sweep_columns(const ft_sweep *sw);
+const char *ft_sweep_column(const ft_sweep *sw, size_t k);
+/* Run i's value of column k, as the sweep file spells it. */
+void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t size);
+/* Run i's name: "key=value" pairs joined by '_' (a file name). */
+void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size);
+/* Run i's scene: base with the run's values set.  FT_ERR_SIZE/RANGE with
+ * diag when the combination is not a valid scene. */
+ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base, ft_scene *scene,
+                        ft_diag *diag);
+
 /* ------------------------------------------- fits (spec/ANALYSIS.md F1-F5) */
 
 #define FT_FIT_MAX_PARAMS 6
@@ -541,9 +579,10 @@ ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sig
 ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size_t n,
                      int through_origin, ft_fit_result *r);
 /* F4: R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x with x = w_c / w_c*
- * (> 0) and h the pile's height (rows); parameter chi_0 > 0 (rows). */
-ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n, double h,
-                        ft_fit_result *r);
+ * (> 0) and h[i] the pile's height (rows) at each point; parameter
+ * chi_0 > 0 (rows). */
+ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n,
+                        const double *h, ft_fit_result *r);
 /* F5: mu = mu_0 + c (rho_inf - rho)^beta, every rho < rho_inf; parameters
  * mu_0, c > 0, beta. */
 ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma, size_t n,
@@ -554,6 +593,176 @@ ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigm
  * start[k] is the first index of window k, start[count] = n.  start has
  * room for max + 1 entries.  Returns count (<= max). */
 size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t *start, size_t max);
+
+/* ------------------------------------------- analysis (spec/ANALYSIS.md) */
+
+/* A trace read back (spec/FORMATS.md section 3): n observations; columns
+ * the trace does not record are NaN. */
+typedef struct ft_trace {
+    size_t n;
+    double *t, *rho, *mu, *R, *phi;
+} ft_trace;
+
+/* Parses a trace; errors name file, line and column. */
+ft_error ft_trace_parse(const char *text, size_t len, const char *file, ft_trace *tr, ft_diag *diag);
+void ft_trace_release(ft_trace *tr);
+
+/* A point: one scene's runs for several seeds, analysed (ANALYSIS.md A1-A3). */
+typedef struct ft_point_analysis {
+    size_t seeds, taps;
+    /* A1: log windows (10 a decade) of the seed-mean rho(t), with errors
+     * from the seeds' spread (weighted = 1 when every error is > 0) */
+    size_t windows;
+    double *window_t, *window_rho, *window_sigma;
+    int weighted;
+    ft_fit_result f1; /* F1 on the windows; for a flat trace (rho_late within
+                         2 errors of the first window) rho_inf = rho_late,
+                         drho = 0, B = tau = NaN */
+    int flat;
+    /* A2: means over the last tenth of the taps, with errors over seeds */
+    double rho_late, rho_late_err, R_late, R_late_err, phi_late, phi_late_err, mu_late,
+        mu_late_err;
+    /* A3: mobility: (rho, mu) of the windows with t >= 1 and rho < rho_inf,
+     * and F5 on them (f5.converged = 0 if it could not be fitted) */
+    size_t mobility_points;
+    double *mobility_rho, *mobility_mu, *mobility_sigma;
+    ft_fit_result f5;
+} ft_point_analysis;
+
+/* Analyses the traces tr[0..seeds) of one point (same taps each).
+ * FT_ERR_RANGE if they differ in length; the fits' own failures are in
+ * f1/f5 (converged, message).  Release with ft_point_analysis_release. */
+ft_error ft_analyze_point(const ft_trace *tr, size_t seeds, ft_point_analysis *pa);
+void ft_point_analysis_release(ft_point_analysis *pa);
+
+/* ---------------------------------------------------- pictures (PNG) */
+
+/* Pictures of a configuration: RGB pixels and PNG files (src/render.c).
+ *
+ * Draws the tilted lattice of spec/MODEL.md R1 with every grain (R2) as a
+ * rectangle along its long axis, in one of three views: the grains grey by
+ * orientation, the frozen grains of R10 in black (the paper's figure 1,
+ * bottom), or every grain coloured by its R10 load.  The walls and the
+ * floor are thin black lines.
+ *
+ * Geometry (all lengths in pixels; c is the cell size, options.cell):
+ *  - The centre of site (x, y) is the pixel corner ((x + 1) c, (H - y) c):
+ *    image x grows to the right, image y downwards.  The four neighbours of
+ *    a site are at (+-c, +-c), a distance d = c sqrt(2) away.
+ *  - The image is 2 L c pixels wide and (H + 1) c high.  The left wall
+ *    (x = -1) runs along pixel column 0, the right wall (x = 2L-1) along the
+ *    last column and the floor (y = -1) along the last row, each
+ *    FT_RENDER_FRAME_PX(c) pixels thick, drawn over everything else.
+ *  - A grain is the rectangle centred on its site with half-length 3/5 d
+ *    along its long axis ("/", pixel direction (+1, -1), for A; "\" for B)
+ *    and half-width 3/10 d across it.  A pixel belongs to it when the
+ *    pixel's centre lies strictly inside; this is decided in integers
+ *    (no rounding, no anti-aliasing).  With s = dx - dy and t = dx + dy
+ *    (dx, dy: the pixel centre minus the site centre, integers as s and t
+ *    always are), an A covers 5|s| < 6c and 5|t| < 3c, a B 5|t| < 6c and
+ *    5|s| < 3c.
+ *  - Exactness: in units of d along the two diagonals the sites form the
+ *    integer square lattice, an A grain is [-0.6, 0.6] x [-0.3, 0.3] and a
+ *    B grain [-0.3, 0.3] x [-0.6, 0.6].  Two grains of one orientation one
+ *    step apart along their axis overlap (0.6 + 0.6 > 1): the pair that R3
+ *    forbids.  Every pair that R3 allows is disjoint: same orientation one
+ *    step across the axis (0.3 + 0.3 < 1), different orientations one step
+ *    apart (0.6 + 0.3 < 1), and any two grains further apart (their
+ *    bounding boxes, +-0.9 c around the centres, are 2 c or more apart).
+ *    No pixel centre can lie in two disjoint rectangles, whatever c.
+ *  - For c >= 5 no grain reaches the walls' or the floor's line; below
+ *    that the frame may hide a pixel of a grain next to a wall.
+ *
+ * Colours (RGB): background and empty sites white; the grains view draws A
+ * grains FT_RENDER_GREY_A and B grains FT_RENDER_GREY_B (R = G = B); the
+ * frozen view draws the grains with load >= w_c (R10) FT_RENDER_GREY_FROZEN
+ * and leaves the others out; the loads view colours every grain by
+ * ft_render_ramp(log(load) / log(max load)) (t = 0 when the largest load is
+ * 1).  Grains are drawn in site order, so that the picture depends only on
+ * the configuration, not on the grains' numbering.  A configuration that
+ * violates R3 (ft_config_place_unchecked) is drawn too, a later grain over
+ * an earlier one.
+ *
+ * Loads are those of the configuration as it stands (not relaxed again),
+ * as `frictris loads` prints them.
+ */
+/* What the picture shows. */
+typedef enum ft_render_view {
+    FT_VIEW_GRAINS = 0, /* every grain, grey by orientation */
+    FT_VIEW_FROZEN,     /* only the frozen grains (load >= w_c), black */
+    FT_VIEW_LOADS       /* every grain coloured by its load */
+} ft_render_view;
+
+typedef struct ft_render_options {
+    ft_render_view view;
+    int cell;   /* c, pixels between a site and its neighbours along x and
+                   along y: FT_RENDER_CELL_MIN..FT_RENDER_CELL_MAX */
+    double w_c; /* R10 threshold, >= 0, may be +inf (frozen and loads views) */
+    double q;   /* R10 axis share, in [0, 1] (frozen and loads views) */
+} ft_render_options;
+
+#define FT_RENDER_CELL_MIN 1
+#define FT_RENDER_CELL_MAX 64
+#define FT_RENDER_CELL_DEFAULT 8
+
+/* Caps: an image side at most 1000000 pixels (the limit of a default
+ * libpng reader), and at most 256 MiB of RGB pixels (3 bytes each). */
+#define FT_RENDER_MAX_SIDE 1000000u
+#define FT_RENDER_MAX_BYTES ((uint64_t)256 << 20)
+
+/* The grey levels (R = G = B) of the views and the frame. */
+#define FT_RENDER_WHITE 0xFF
+#define FT_RENDER_GREY_A 0x50
+#define FT_RENDER_GREY_B 0xA8
+#define FT_RENDER_GREY_FROZEN 0x00
+#define FT_RENDER_GREY_FRAME 0x00
+
+/* Thickness of the wall and floor lines for cell size c, in pixels. */
+#define FT_RENDER_FRAME_PX(c) ((c) < 16 ? 1 : (c) / 16)
+
+/* The defaults: grains view, cell 8, w_c = 12, q = 0.5 (spec/MODEL.md). */
+void ft_render_options_default(ft_render_options *opt);
+
+/* "grains", "frozen", "loads"; "?" for a value outside the enum. */
+const char *ft_render_view_name(ft_render_view view);
+/* The view named name (as ft_render_view_name spells it): FT_OK, or
+ * FT_ERR_RANGE for any other string (*view unchanged). */
+ft_error ft_render_view_parse(const char *name, ft_render_view *view);
+
+/* The colour of position t in [0, 1] on the loads view's ramp: 129 levels
+ * (t rounded to a multiple of 1/128) interpolated between 9 stops of the
+ * viridis colour map, dark violet (t = 0) to yellow (t = 1), in integer
+ * arithmetic.  Its luma 0.2126 R + 0.7152 G + 0.0722 B increases strictly
+ * with the level.  t below 0 or NaN counts as 0, above 1 as 1. */
+void ft_render_ramp(double t, uint8_t rgb[3]);
+
+/* The image size for cfg at opt->cell: *width = 2 L c, *height = (H + 1) c.
+ * FT_ERR_RANGE for options outside their ranges (any view: cell, view,
+ * w_c, q), FT_ERR_SIZE for an image over the caps above (the sizes are
+ * still stored). */
+ft_error ft_render_size(const ft_config *cfg, const ft_render_options *opt,
+                        uint32_t *width, uint32_t *height);
+
+/* Renders cfg into a new buffer of *width x *height RGB pixels, 3 bytes
+ * each (R, G, B), rows top to bottom without padding.  *pixels is
+ * malloc'ed and owned by the caller, who releases it with free().  Errors
+ * as ft_render_size, or FT_ERR_NOMEM; on error *pixels is NULL. */
+ft_error ft_render_rgb(const ft_config *cfg, const ft_render_options *opt,
+                       uint8_t **pixels, uint32_t *width, uint32_t *height);
+
+/* Writes width x height RGB pixels (as ft_render_rgb makes them) to out as
+ * an 8-bit RGB, non-interlaced PNG: compression level 6, filter "none",
+ * IDAT chunks of 8192 bytes, no time chunk, one tEXt "Software" =
+ * "frictris FT_VERSION".  The same pixels give the same bytes (for one
+ * build of libpng and zlib).  The stream is flushed.  FT_ERR_SIZE for
+ * sizes over the caps (or 0), FT_ERR_NOMEM, FT_ERR_IO when writing fails
+ * (libpng's errors are caught; nothing aborts).  out is not closed; after
+ * an error it holds a partial file. */
+ft_error ft_render_write_png(const uint8_t *pixels, uint32_t width, uint32_t height,
+                             FILE *out);
+
+/* ft_render_rgb, then ft_render_write_png: errors of both. */
+ft_error ft_render_png(const ft_config *cfg, const ft_render_options *opt, FILE *out);
 
 /* --------------------------------------------------------- trace (R12) */
 

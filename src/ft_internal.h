@@ -48,6 +48,12 @@ void ft_config_move_grain(ft_config *cfg, size_t g, int32_t x, int32_t y);
 /* Sets grain g's orientation. */
 void ft_config_turn_grain(ft_config *cfg, size_t g, ft_orient o);
 
+/* R11(c)'s decisions from the uniforms: the target's direction (dx, dy),
+ * and whether u3 allows a turn.  Shared by the taps and the vectors' edge
+ * tables. */
+void ft_excitation_target(double u1, double u2, double p_up, int32_t *dx, int32_t *dy);
+int ft_excitation_turns(double u3);
+
 /* Checks one line of a text format (scene or map, spec/FORMATS.md section
  * 0): a UTF-8 byte-order mark on line 1, the line's length against
  * max_line, and that every byte is printable ASCII (CR and tab get their own

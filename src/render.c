@@ -4,7 +4,7 @@
  *
  * Every coverage test is in integers (render.h, "Geometry"), so the pixels
  * are exact, and the PNG writer fixes every setting that shapes its bytes. */
-#include "render.h"
+#include "frictris.h"
 
 #include "ft_internal.h"
 
@@ -295,7 +295,7 @@ static void write_png(png_state *st, const uint8_t *pixels, uint32_t w, uint32_t
     }
     png_set_write_fn(png, st, on_png_write, on_png_flush);
     /* Everything that shapes the bytes, fixed. */
-    png_set_compression_level(png, 9);
+    png_set_compression_level(png, 6); /* level 9: 4 times slower, a few per cent smaller */
     png_set_compression_mem_level(png, 8);
     png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
     png_set_compression_window_bits(png, 15);

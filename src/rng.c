@@ -79,26 +79,36 @@ static uint32_t next_raw(ft_rng *rng, const char *primitive, uint32_t n)
 
 uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, "raw", 0); }
 
-double ft_rng_uniform(ft_rng *rng)
+/* The primitives as functions of one raw output (the vectors' edge tables
+ * use these very functions). */
+double ft_rng_uniform_of(uint32_t raw)
 {
     /* R6: U() = raw / 2^32, exact in binary64 (gsl_rng_uniform). */
-    return (double)next_raw(rng, "U", 0) / 4294967296.0;
+    return (double)raw / 4294967296.0;
 }
 
-uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
+int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k)
 {
     /* R6: I(n) as gsl_rng_uniform_int: scale = floor((2^32 - 1) / n),
      * k = floor(raw / scale), redrawn while k >= n. */
-    uint32_t scale = UINT32_MAX / n;
+    *k = raw / (UINT32_MAX / n);
+    return *k < n;
+}
+
+int ft_rng_coin_of(uint32_t raw)
+{
+    /* R6: coin() = (U() < 0.5), which is raw < 2^31. */
+    return ft_rng_uniform_of(raw) < 0.5;
+}
+
+double ft_rng_uniform(ft_rng *rng) { return ft_rng_uniform_of(next_raw(rng, "U", 0)); }
+
+uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
+{
     uint32_t k;
-    do {
-        k = next_raw(rng, "I", n) / scale;
-    } while (k >= n);
+    while (!ft_rng_index_of(next_raw(rng, "I", n), n, &k))
+        ; /* rejected: draw again */
     return k;
 }
 
-int ft_rng_coin(ft_rng *rng)
-{
-    /* R6: coin() = (U() < 0.5), which is raw < 2^31. */
-    return ((double)next_raw(rng, "coin", 0) / 4294967296.0) < 0.5;
-}
+int ft_rng_coin(ft_rng *rng) { return ft_rng_coin_of(next_raw(rng, "coin", 0)); }

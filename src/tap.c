@@ -189,6 +189,15 @@ static int free_neighbours(const ft_config *cfg, int32_t x, int32_t y)
     return free_count;
 }
 
+void ft_excitation_target(double u1, double u2, double p_up, int32_t *dx, int32_t *dy)
+{
+    /* R11(c): up if u1 < p_up else down; left if u2 < 0.5 else right */
+    *dy = u1 < p_up ? +1 : -1;
+    *dx = u2 < 0.5 ? -1 : +1;
+}
+
+int ft_excitation_turns(double u3) { return u3 < 0.5; /* R11(c), with the other conditions */ }
+
 /* Is grain i frozen now?  (R11(b))  For schedule = move, the loads of the
  * configuration as it stands: recomputed after a step that changed it, and
  * only then (current_loads() recomputes only stale loads). */
@@ -241,8 +250,9 @@ void ft_sim_tap(ft_sim *sim)
         if (frozen)
             continue;
         ft_grain g = cfg->grains[i];
-        int32_t tx = g.x + (u2 < 0.5 ? -1 : +1);
-        int32_t ty = g.y + (u1 < sc->p_up ? +1 : -1);
+        int32_t dx, dy;
+        ft_excitation_target(u1, u2, sc->p_up, &dx, &dy);
+        int32_t tx = g.x + dx, ty = g.y + dy;
         bool changed = false;
         if (ft_admissible(cfg, tx, ty, g.o, (int64_t)i)) {
             ft_config_move_grain(cfg, i, tx, ty);
@@ -251,7 +261,7 @@ void ft_sim_tap(ft_sim *sim)
         }
         g = cfg->grains[i];
         ft_orient other = g.o == FT_A ? FT_B : FT_A;
-        if (free_neighbours(cfg, g.x, g.y) >= 3 && u3 < 0.5 &&
+        if (free_neighbours(cfg, g.x, g.y) >= 3 && ft_excitation_turns(u3) &&
             ft_admissible(cfg, g.x, g.y, other, (int64_t)i)) {
             ft_config_turn_grain(cfg, i, other);
             changed = true;

@@ -128,7 +128,8 @@ static ft_error write_rng(const char *dir, ft_diag *diag)
           "seeded by gsl_rng_set). For each seed: the first 1000 raw 32-bit outputs; then, each from a "
           "fresh stream of that seed, the first 32 values of U() (raw / 2^32, as exact %a strings), of "
           "I(n) for several n with the number of raw outputs they consumed (rejections included), and "
-          "64 coin() results (1 = true = raw < 2^31).\",\n", f);
+          "64 coin() results (1 = true = raw < 2^31); and under edges, the primitives and the "
+          "excitation's decisions on chosen raw values.\",\n", f);
     fprintf(f, "  \"spec_version\": \"%s\",\n  \"rules\": [\"R6\"],\n  \"generator\": \"%s\",\n",
             FT_SPEC_VERSION, GENERATOR);
     fputs("  \"seeds\": [", f);
@@ -171,7 +172,58 @@ static ft_error write_rng(const char *dir, ft_diag *diag)
         fputs("\"\n    }", f);
         ft_rng_free(r);
     }
-    fputs("\n  ]\n}\n", f);
+    fputs("\n  ],\n", f);
+    /* The primitives and R11(c)'s decisions on chosen raw values: the
+     * boundaries, where readings of the rules that agree on a stream could
+     * still differ (floor((2^32 - 1) / n) against floor(2^32 / n), u < p
+     * against u <= p). */
+    fputs("  \"edges\": {\n    \"_comment\": \"The primitives on chosen raw values (not drawn from a "
+          "stream): U(raw) as %a; coin(raw); I(n) on raw values around its rejection boundary "
+          "(k = floor(raw / floor((2^32 - 1) / n)), accepted when k < n); and R11(c)'s decisions "
+          "from U(raw): u1 < p_up moves up, u2 < 0.5 left, u3 < 0.5 allows a turn (strict "
+          "comparisons: U(raw) = p_up moves down).\",\n    \"U\": [", f);
+    static const uint32_t uraw[] = {0u, 1u, 1288490188u, 1288490189u, 2147483647u, 2147483648u,
+                                    4294967295u};
+    for (size_t k = 0; k < sizeof uraw / sizeof uraw[0]; k++) {
+        fprintf(f, "%s[%lu, ", k ? ", " : "", (unsigned long)uraw[k]);
+        json_hex(f, ft_rng_uniform_of(uraw[k]));
+        fputc(']', f);
+    }
+    fputs("],\n    \"coin\": [", f);
+    for (size_t k = 0; k < sizeof uraw / sizeof uraw[0]; k++)
+        fprintf(f, "%s[%lu, %d]", k ? ", " : "", (unsigned long)uraw[k], ft_rng_coin_of(uraw[k]));
+    fputs("],\n    \"I\": [", f);
+    static const uint32_t ins[] = {1, 2, 3, 7, 1000, 2147483649u, 4294967295u};
+    for (size_t k = 0; k < sizeof ins / sizeof ins[0]; k++) {
+        uint32_t n = ins[k], scale = UINT32_MAX / n;
+        uint64_t edge = (uint64_t)scale * n; /* the first raw rejected */
+        uint64_t raws[7] = {0, scale - 1, scale, edge - 1, edge, UINT32_MAX - 1ull, UINT32_MAX};
+        fprintf(f, "%s\n      {\"n\": %lu, \"cases\": [", k ? "," : "", (unsigned long)n);
+        for (size_t r = 0, first = 1; r < 7; r++) {
+            if (raws[r] > UINT32_MAX || (r > 0 && raws[r] == raws[r - 1]))
+                continue;
+            uint32_t kk;
+            int ok = ft_rng_index_of((uint32_t)raws[r], n, &kk);
+            fprintf(f, "%s[%llu, %lu, %d]", first ? "" : ", ", (unsigned long long)raws[r],
+                    (unsigned long)kk, ok);
+            first = 0;
+        }
+        fputs("]}", f);
+    }
+    fputs("\n    ],\n    \"decisions\": [", f);
+    static const double pups[] = {0.0, 0.3, 0.5, 1.0};
+    for (size_t k = 0, first = 1; k < sizeof pups / sizeof pups[0]; k++)
+        for (size_t r = 0; r < sizeof uraw / sizeof uraw[0]; r++) {
+            int32_t dx, dy;
+            double u = ft_rng_uniform_of(uraw[r]);
+            ft_excitation_target(u, u, pups[k], &dx, &dy);
+            fprintf(f, "%s\n      {\"p_up\": %g, \"raw\": %lu, \"u1\": \"%s\", \"u2\": \"%s\", "
+                       "\"u3\": \"%s\"}", first ? "" : ",", pups[k], (unsigned long)uraw[r],
+                    dy > 0 ? "up" : "down", dx < 0 ? "left" : "right",
+                    ft_excitation_turns(u) ? "turn if allowed" : "no turn");
+            first = 0;
+        }
+    fputs("\n    ]\n  }\n}\n", f);
     ft_error cerr = close_out(&o, dir, "rng.json", diag);
     return err != FT_OK ? err : cerr;
 }
@@ -275,7 +327,8 @@ static ft_error write_rules(const char *dir, ft_diag *diag)
           "admissible(s, B, no grain)]. grains: every grain in site order with its obstacles DL and "
           "DR (R9: FLOOR, WALL_LEFT, WALL_RIGHT, NONE, or the [x, y] of the obstacle grain), whether "
           "it is stable, whether each of its four moves is admissible for it (R4 with g = the grain "
-          "itself), and whether it may turn in place (R4, the other orientation).\",\n", f);
+          "itself), and whether R4 admits it turned in place (the other orientation on its own "
+          "site; R4 only, without R11(c)'s three free neighbours).\",\n", f);
     fprintf(f, "  \"spec_version\": \"%s\",\n  \"rules\": [\"R1\", \"R2\", \"R3\", \"R4\", \"R9\"],\n"
                "  \"generator\": \"%s\",\n  \"maps\": [", FT_SPEC_VERSION, GENERATOR);
     for (size_t k = 0; k < N_HAND && err == FT_OK; k++) {
@@ -607,6 +660,11 @@ static const trajectory trajectories[] = {
      "width = 3\nheight = 3\nw_c = 2\nseed = 21\ntaps = 3\n", 1},
     {"tiny-move", "a 4 x 3 box, schedule = move, 3 taps, with a draw log of every draw",
      "width = 4\nheight = 3\nw_c = 1.5\nseed = 22\ntaps = 3\nschedule = move\n", 1},
+    {"small-draws", "a 5 x 5 box, nothing frozen, 3 taps, with a draw log: moves, turns, falls "
+     "with coins and relaxations of several sweeps",
+     "width = 5\nheight = 5\nw_c = inf\nseed = 31\ntaps = 3\n", 1},
+    {"tiny-map", "init = map: a 4 x 4 map relaxed first (its grains numbered in site order as "
+     "read), then 2 taps, with a draw log", "init = map:tiny-map.init.map\nw_c = 3\nseed = 32\ntaps = 2\n", 1},
 };
 #define N_TRAJ (sizeof trajectories / sizeof trajectories[0])
 
@@ -622,10 +680,12 @@ static ft_error run_trajectory(const char *dir, const trajectory *tr, ft_diag *d
         return err;
     ft_config *initial = NULL;
     if (sc.init == FT_INIT_MAP) {
-        /* The starting map: drawn at random, unrelaxed. */
-        err = drawn_map(7, 7, 303, &initial);
+        /* The starting map: drawn at random, unrelaxed; NAME.init.map. */
+        int tiny = strcmp(tr->name, "tiny-map") == 0;
+        err = drawn_map(tiny ? 4 : 7, tiny ? 4 : 7, tiny ? 404 : 303, &initial);
+        snprintf(name, sizeof name, "%s.init.map", tr->name);
         if (err == FT_OK)
-            err = write_map_file(tdir, "map-start.init.map", initial, diag);
+            err = write_map_file(tdir, name, initial, diag);
     }
     out_file scene_f;
     snprintf(name, sizeof name, "%s.scene", tr->name);
@@ -703,7 +763,7 @@ static ft_error write_trajectories(const char *dir, ft_diag *diag)
           "trajectories/NAME.scene (the scene file, spec/FORMATS.md section 1), NAME.csv (its full "
           "trace, section 3) and NAME.map (its final map, section 2); two tiny scenes also have "
           "NAME.draws, a draw log (section 7) naming every random draw and what it decided. "
-          "map-start.init.map is the starting map of map-start.\",\n", f);
+          "NAME.init.map is the starting map of a scene with init = map.\",\n", f);
     fprintf(f, "  \"spec_version\": \"%s\",\n  \"rules\": [\"R1\", \"R2\", \"R3\", \"R4\", \"R5\", "
                "\"R6\", \"R7\", \"R8\", \"R9\", \"R10\", \"R11\", \"R12\", \"R13\"],\n"
                "  \"generator\": \"%s\",\n  \"trajectories\": [", FT_SPEC_VERSION, GENERATOR);
@@ -748,7 +808,7 @@ static ft_error write_index(const char *dir, ft_diag *diag)
             "    \"trajectories/*.scene\": \"a trajectory's scene file (spec/FORMATS.md section 1)\",\n"
             "    \"trajectories/*.csv\": \"its trace (section 3)\",\n"
             "    \"trajectories/*.map\": \"its final map (section 2); *.init.map: a starting map\",\n"
-            "    \"trajectories/*.draws\": \"draw logs of two tiny scenes (section 7)\"\n  }\n}\n",
+            "    \"trajectories/*.draws\": \"draw logs of four small scenes (section 7)\"\n  }\n}\n",
             FT_SPEC_VERSION, FT_SPEC_VERSION, GENERATOR);
     return close_out(&o, dir, "index.json", diag);
 }

@@ -27,6 +27,7 @@ frictris_check_test(test_properties property)
 frictris_check_test(test_cli cli frictris_cli)
 frictris_check_test(test_verify vectors)
 frictris_check_test(test_fit unit)
+frictris_check_test(test_analysis unit)
 
 # Every file of tests/reference/ (computed by an independent implementation,
 # see tests/reference/PROVENANCE.md) reproduced byte for byte.
@@ -73,3 +74,19 @@ set_tests_properties(vectors/regenerate PROPERTIES LABELS "vectors" TIMEOUT 300)
 add_test(NAME vectors/verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
          $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors)
 set_tests_properties(vectors/verify PROPERTIES LABELS "vectors" TIMEOUT 300)
+
+# Pictures (src/render.h), with allocation failures injected as in
+# test_errors (libpng's and zlib's allocations go through render.c).
+frictris_check_test(test_render unit)
+target_link_options(test_render PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=free)
+add_test(NAME cli/render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_program.sh
+         $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli/render PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# Sweeps: the seed rule, resuming after a kill, shards and merge.
+add_test(NAME cli/sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:frictris>)
+set_tests_properties(cli/sweep PROPERTIES LABELS "cli" TIMEOUT 600)
+
+# The paper's reproduction, end to end on its tiny preset.
+add_test(NAME paper/tiny COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper.sh $<TARGET_FILE:frictris>)
+set_tests_properties(paper/tiny PROPERTIES LABELS "paper" TIMEOUT 600)

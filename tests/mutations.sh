@@ -33,7 +33,10 @@ no-renumber @@ R11(a): grains keep their old numbers @@ src/tap.c @@     ft_conf
 mu-no-relax @@ R12: falls do not count for mu @@ src/tap.c @@                 if (m > 0 && sim->moved != NULL) @@                 if (0 && m > 0)
 region-third @@ R12: the bottom third, not the quarter @@ src/tap.c @@ return height / 4 > 1 ? height / 4 : 1; @@ return height / 3 > 1 ? height / 3 : 1;
 map-not-relaxed @@ init = map: the map not relaxed first @@ src/tap.c @@         (void)relax(sim, 0); @@         (void)0;
-uniform-int @@ R6: I(n) without rejection @@ src/rng.c @@     } while (k >= n); @@     } while (0); k %= n;
+uniform-int @@ R6: I(n) without rejection @@ src/rng.c @@     return *k < n; @@     *k %= n; return 1;
+scale-2to32 @@ R6: I(n) with floor(2^32 / n) @@ src/rng.c @@     *k = raw / (UINT32_MAX / n); @@     *k = (uint32_t)(raw / (4294967296ull / n));
+u1-not-strict @@ R11(c): u1 <= p_up moves up @@ src/tap.c @@     *dy = u1 < p_up ? +1 : -1; @@     *dy = u1 <= p_up ? +1 : -1;
+coin-not-strict @@ R6: coin() = U() <= 0.5 @@ src/rng.c @@     return ft_rng_uniform_of(raw) < 0.5; @@     return ft_rng_uniform_of(raw) <= 0.5;
 LIST
 
 cp -r "$root/src" "$root/tests" "$root/fuzz" "$root/spec" "$root/CMakeLists.txt" "$work/"

@@ -51,7 +51,7 @@ static double model_f3(const double *p, double x, const void *e)
 }
 static double model_f4(const double *p, double x, const void *e)
 {
-    double h = *(const double *)e, chi = p[0] * x;
+    double h = ((const double *)e)[0], chi = p[0] * x;
     return 1.0 - (chi / h) * (1.0 - exp(-h / chi));
 }
 static double model_f5(const double *p, double rho, const void *e)
@@ -81,7 +81,10 @@ static ft_error fit_f3(const double *x, const double *y, const double *s, size_t
 static ft_error fit_f4(const double *x, const double *y, const double *s, size_t n, const void *e,
                        ft_fit_result *r)
 {
-    return ft_fit_janssen(x, y, s, n, *(const double *)e, r);
+    double h[64];
+    for (size_t i = 0; i < n; i++)
+        h[i] = ((const double *)e)[0];
+    return ft_fit_janssen(x, y, s, n, h, r);
 }
 static ft_error fit_f5(const double *x, const double *y, const double *s, size_t n, const void *e,
                        ft_fit_result *r)
@@ -201,6 +204,22 @@ START_TEST(F4_janssen)
 }
 END_TEST
 
+START_TEST(F4_janssen_pooled_heights)
+{
+    /* Points of two piles (h = 20 and h = 60) share chi_0. */
+    double x[20], R[20], h[20];
+    for (int i = 0; i < 20; i++) {
+        x[i] = 1.0 + 2.0 * (double)(i % 10) / 9.0;
+        h[i] = i < 10 ? 20.0 : 60.0;
+        double chi = 12.0 * x[i];
+        R[i] = 1.0 - (chi / h[i]) * (1.0 - exp(-h[i] / chi));
+    }
+    ft_fit_result r;
+    ck_assert_int_eq(ft_fit_janssen(x, R, NULL, 20, h, &r), FT_OK);
+    ck_assert(fabs(r.value[0] - 12.0) < 1e-6);
+}
+END_TEST
+
 START_TEST(F5_mobility_power_law)
 {
     static double rho[60];
@@ -226,10 +245,11 @@ START_TEST(F_refusals)
     ck_assert_int_eq(ft_fit_line(x, y, zero, 3, 1, &r), FT_ERR_RANGE); /* sigma 0 */
     double w[6] = {2, 4, INFINITY, 8, 16, 32}, ri[6] = {.8, .8, .9, .9, .95, .95};
     ck_assert_int_eq(ft_fit_tanh(w, ri, NULL, 6, &r), FT_ERR_RANGE); /* w_c = inf */
-    ck_assert_int_eq(ft_fit_janssen(x, y, NULL, 3, -1.0, &r), FT_ERR_RANGE);
+    double hbad[3] = {40, -1.0, 40}, h40[3] = {40, 40, 40};
+    ck_assert_int_eq(ft_fit_janssen(x, y, NULL, 3, hbad, &r), FT_ERR_RANGE);
     ck_assert_ptr_nonnull(strstr(r.message, "height"));
     double xn[3] = {1, -2, 3};
-    ck_assert_int_eq(ft_fit_janssen(xn, y, NULL, 3, 40, &r), FT_ERR_RANGE);
+    ck_assert_int_eq(ft_fit_janssen(xn, y, NULL, 3, h40, &r), FT_ERR_RANGE);
     double rho[4] = {0.8, 0.9, 0.99, 0.85}, mu[4] = {.1, .05, .01, .07};
     ck_assert_int_eq(ft_fit_mobility(rho, mu, NULL, 4, 0.97, &r), FT_ERR_RANGE); /* rho >= rho_inf */
     ck_assert_ptr_nonnull(strstr(r.message, "not below rho_inf"));
@@ -294,6 +314,7 @@ int main(void)
     tcase_add_test(tc, F2_tanh_threshold);
     tcase_add_test(tc, F3_line_through_origin_and_with_intercept);
     tcase_add_test(tc, F4_janssen);
+    tcase_add_test(tc, F4_janssen_pooled_heights);
     tcase_add_test(tc, F5_mobility_power_law);
     tcase_add_test(tc, F_refusals);
     tcase_add_test(tc, F_log_windows);

@@ -1,0 +1,62 @@
+#!/bin/sh
+# paper.sh FRICTRIS - frictris paper end to end on its tiny preset (seconds,
+# not physics): every figure is a PNG, every plot has its CSV data and
+# gnuplot script beside it, the report has its table and shows every figure,
+# and a second run resumes (redoes no run) and gives the same tables.
+set -u
+F=$1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/frictris-paper.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+ok() { echo "ok: $*"; }
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+"$F" paper --tiny --out "$tmp/p" -j 2 >"$tmp/out.txt" 2>"$tmp/err.txt"
+st=$?
+[ $st -eq 0 ] && ok "paper --tiny finished" || { fail "paper --tiny: exit $st: $(tail -n 3 "$tmp/err.txt")"; exit 1; }
+fig=$tmp/p/figures
+png_sig=$(printf '\211PNG\r\n\032\n' | od -An -c | tr -d ' \n')
+for f in fig1-rain-grains fig1-rain-frozen-wc12 fig2-wc2 fig2-wc64 fig2-wc12-frozen fig3-rho-t \
+         fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta; do
+    if [ -s "$fig/$f.png" ] && [ "$(head -c 8 "$fig/$f.png" | od -An -c | tr -d ' \n')" = "$png_sig" ]; then
+        ok "$f.png is a PNG"
+    else
+        fail "$f.png missing or not a PNG"
+    fi
+done
+for gp in fig3-rho-t fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta; do
+    [ -s "$fig/$gp.gp" ] || fail "$gp.gp missing"
+    for data in $(grep -o "'fig[0-9]-[a-z0-9-]*\.csv'" "$fig/$gp.gp" | tr -d "'" | sort -u); do
+        [ -s "$fig/$data" ] || fail "$gp.gp plots $data, which is missing"
+    done
+done
+ok "every plot's script and data are beside it"
+if [ -s "$fig/gnuplot.log" ] && grep -v 'warning' "$fig/gnuplot.log" | grep -q .; then
+    fail "gnuplot: $(grep -v warning "$fig/gnuplot.log" | head -n 2)"
+else
+    ok "gnuplot reported no error (warnings: $(grep -c warning "$fig/gnuplot.log" 2>/dev/null || echo 0))"
+fi
+r=$tmp/p/report.md
+grep -q '^| fill fraction of the rain' "$r" && grep -q '^| w_c\* / L (F3' "$r" && grep -q '^| beta above' "$r" &&
+    ok "report.md has the comparison table" || fail "report.md lacks rows of its table"
+for f in $(grep -o 'figures/[a-z0-9-]*\.png' "$r" | sort -u); do
+    [ -s "$tmp/p/$f" ] || fail "report.md shows $f, which is missing"
+done
+ok "every figure the report shows exists"
+for t in points.csv thresholds.csv summary.txt; do
+    [ -s "$tmp/p/analysis/$t" ] || fail "analysis/$t missing"
+done
+# a second run resumes: no run redone, the same tables
+# (the traces: runs/SWEEP/runs/NAME.csv; each sweep rewrites its index.csv)
+before=$(find "$tmp/p/runs" -path '*/runs/*/runs/*.csv' -newer "$tmp/p/report.md" | wc -l | tr -d ' ')
+cp "$tmp/p/analysis/points.csv" "$tmp/points.1"
+sleep 1
+"$F" paper --tiny --out "$tmp/p" -j 2 >/dev/null 2>&1 || fail "second run"
+redone=$(find "$tmp/p/runs" -path '*/runs/*/runs/*.csv' -newer "$tmp/points.1" | wc -l | tr -d ' ')
+[ "$before" = 0 ] && [ "$redone" = 0 ] && ok "a second run redoes no run" || fail "a second run redid $redone runs"
+cmp -s "$tmp/points.1" "$tmp/p/analysis/points.csv" && ok "and gives the same tables" || fail "tables differ on the second run"
+"$F" paper --bogus >/dev/null 2>&1
+[ $? -eq 2 ] && ok "bad usage: exit 2" || fail "bad usage"
+
+[ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
+echo "all checks passed"
