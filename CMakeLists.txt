@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(frictris VERSION 1.1.0 LANGUAGES C)
+project(frictris VERSION 1.2.0 LANGUAGES C)
 
 # ---------------------------------------------------------------- options
 option(FRICTRIS_WERROR "Treat warnings as errors (CI)" OFF)
@@ -42,6 +42,9 @@ add_compile_definitions(_XOPEN_SOURCE=700)
 
 find_package(GSL REQUIRED)
 find_package(PNG REQUIRED)
+# GMP: the exact arithmetic of precision = exact (MODEL.md R15).
+find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(MATH_LIBRARY m)
 
 # ---------------------------------------------------------------- library
@@ -57,12 +60,15 @@ add_library(frictris_core STATIC
   src/drawlog.c
   src/vectors.c
   src/verify.c
+  src/fast.c
+  src/precision.c
   src/fit.c
   src/sweep.c
   src/analysis.c
   src/render.c)
 target_include_directories(frictris_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(frictris_core PUBLIC GSL::gsl PNG::PNG ${MATH_LIBRARY})
+target_include_directories(frictris_core PRIVATE ${GMP_INCLUDE_DIR})
+target_link_libraries(frictris_core PUBLIC GSL::gsl PNG::PNG ${GMP_LIBRARY} ${MATH_LIBRARY})
 
 # ---------------------------------------------------------------- program
 add_library(frictris_cli STATIC src/cli.c src/cli_util.c src/cli_sweep.c src/cli_fit.c src/cli_paper.c src/cli_render.c)

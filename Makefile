@@ -1,7 +1,7 @@
 # A thin front to CMake for the README's commands.  Each target installs any
 # missing Debian packages first (.ci/install-deps), then configures, builds
 # and runs through the presets of CMakePresets.json.
-.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations paper paper-full clean
+.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations paper paper-full bench accuracy clean
 
 FUZZ_SECONDS ?= 60
 
@@ -54,20 +54,31 @@ fuzz:
 	fuzz/campaign.sh build-fuzz $(FUZZ_SECONDS)
 
 # The paper's nine figures and numbers (spec/ANALYSIS.md): the quick preset
-# (a few minutes on 2 cores) into paper-quick/, the full one (the paper's
-# sizes and taps, about half an hour) into paper-full/; both resume.
+# (under a minute on 2 cores) into paper-quick/, the full one (the paper's
+# sizes and taps, about 6 minutes) into paper-full/; both resume.
 paper: build
 	./build/frictris paper --out paper-quick
 
 paper-full: build
 	./build/frictris paper --full --out paper-full
 
+# Speed and memory of the engines and precision modes (spec/reports/bench/
+# keeps a dated copy): a Markdown report into build/bench.md (~10 minutes).
+bench: build
+	./build/tests/frictris_bench | tee build/bench.md
+
+# Statistical accuracy against compute (seeds x taps, L = 40 and 100) into
+# build/accuracy.md; the sweeps stay in build/accuracy/ (~15 minutes, resumes).
+accuracy: build
+	tests/accuracy.sh $(CURDIR)/build/frictris $(CURDIR)/build/accuracy | tee build/accuracy.md
+
 # Rewrites spec/vectors/ and its SHA256SUMS from the reference path: only for
 # a deliberate change of behaviour (say why in the commit message).
 vectors: build
 	cmake -DFRICTRIS=$(CURDIR)/build/frictris -DVECTORS=$(CURDIR)/spec/vectors -DMODE=update -P tests/vectors.cmake
 
-# Does each of ~20 single-rule changes make the vectors fail?  (~3 minutes)
+# Does each of 31 single-rule changes (8 of them in the fast engine) make the
+# vectors or the fast engine's tests fail?  (~4 minutes)
 mutations: deps
 	tests/mutations.sh
 

@@ -5,9 +5,10 @@
  * drawn map, sometimes a cap on the rain).  After every placement, fall,
  * move, turn and sweep: one grain per site on sites, list and map agree,
  * R3, and (during taps) an unchanged grain count; after every relaxation:
- * relaxed; every observable in [0, 1].  Then the Tetris limit (R13): the
- * same scene with w_c = inf and with w_c = 1e18 gives the same trace and
- * final map, in both schedules. */
+ * relaxed; every observable in [0, 1].  The fast engine (R14) gives the
+ * same trace and final map, byte for byte.  Then the Tetris limit (R13):
+ * the same scene with w_c = inf and with w_c = 1e18 gives the same trace
+ * and final map, in both schedules. */
 #include "fuzz_data_producer.h"
 
 #include <math.h>
@@ -39,6 +40,8 @@ static char *run(const ft_scene *sc, const ft_config *initial, char **map)
     watch w = {SIZE_MAX, NULL};
     ft_sim *sim = NULL;
     ft_sim_options opt = {on_step, &w, NULL, NULL};
+    if (sc->engine == FT_ENGINE_FAST) /* it shows no steps: checked after each tap */
+        opt.hook = NULL;
     FUZZ_ASSERT(ft_sim_new_with(sc, initial, &opt, &sim) == FT_OK, "sim");
     const ft_config *c = ft_sim_config(sim);
     FUZZ_ASSERT(ft_config_unstable_count(c) == 0, "initial packing not relaxed");
@@ -57,6 +60,7 @@ static char *run(const ft_scene *sc, const ft_config *initial, char **map)
         if (t == sc->taps)
             break;
         ft_sim_tap(sim);
+        c = ft_sim_config(sim); /* the fast engine brings its copy up to date */
         FUZZ_ASSERT(ft_config_unstable_count(c) == 0, "not relaxed after tap %llu",
                     (unsigned long long)(t + 1));
     }
@@ -96,10 +100,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         initial = fdp_config(&p, sc.width, sc.height);
     }
 
-    char *map = NULL;
+    char *map = NULL, *fast_map = NULL;
     char *trace = run(&sc, initial, &map);
+    sc.engine = FT_ENGINE_FAST;
+    char *fast_trace = run(&sc, initial, &fast_map);
+    sc.engine = FT_ENGINE_REF;
+    FUZZ_ASSERT(strcmp(trace, fast_trace) == 0 && strcmp(map, fast_map) == 0,
+                "the fast engine differs from the reference");
     free(trace);
     free(map);
+    free(fast_trace);
+    free(fast_map);
 
     /* R13: w_c = inf and w_c = 1e18 agree draw for draw, in both schedules. */
     for (int s = 0; s < 2; s++) {

@@ -225,6 +225,24 @@ ft_error ft_analyze_point(const ft_trace *tr, size_t seeds, ft_point_analysis *p
         snprintf(pa->f1.message, sizeof pa->f1.message,
                  "flat: rho(t) did not change, rho_inf = the late mean");
     }
+    /* What the data allow: the law rises to rho_inf, so rho_inf >= the late
+     * mean; and no density exceeds the ground state's, 1 (MODEL.md R5).
+     * When F1's estimate falls outside [rho_late, 1] (beyond two standard
+     * errors of the late mean) or its error is wider than that interval,
+     * the taps did not reach far enough to pin the asymptote: rho_inf is
+     * then the interval's midpoint, with half its width as its error. */
+    if (err == FT_OK && pa->f1.converged && !pa->flat && isfinite(pa->rho_late)) {
+        double lo = pa->rho_late, hi = 1.0, v = pa->f1.value[0], e = pa->f1.error[0];
+        double slack = isfinite(pa->rho_late_err) ? 2.0 * pa->rho_late_err : 0.0;
+        if (lo < hi && (!(v <= hi) || !(v >= lo - slack) || !(e <= 0.5 * (hi - lo)))) {
+            pa->bounded = 1;
+            pa->f1.value[0] = 0.5 * (lo + hi);
+            pa->f1.error[0] = 0.5 * (hi - lo);
+            snprintf(pa->f1.message, sizeof pa->f1.message,
+                     "bounded: F1 gave rho_inf = %.4g +- %.2g, outside or wider than [rho_late, 1]; "
+                     "rho_inf is the interval's midpoint", v, e);
+        }
+    }
     /* mobility: windows from t = 1 on, below rho_inf */
     size_t m = 0;
     int mob_weighted = seeds > 1;

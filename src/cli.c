@@ -55,9 +55,10 @@ static const char usage_text[] =
     "  sweep SWEEP [-j N] [--shard I/N] [--out DIR] [--status]\n"
     "        Run every unfinished run of a sweep (a grid of scenes), N at a\n"
     "        time; resumable; --shard runs every N-th run from the I-th.\n"
-    "  fit TRACE... | fit --sweep DIR [--out DIR]\n"
+    "  fit TRACE... | fit --sweep DIR [--out DIR] [--seeds FIRST:COUNT] [--taps T]\n"
     "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
-    "        of a sweep with F1-F5, tables in DIR/analysis.\n"
+    "        of a sweep with F1-F5, tables in DIR/analysis; --seeds and --taps\n"
+    "        take some replicates and the first T taps only.\n"
     "  paper [--quick | --full] [--out DIR] [-j N]\n"
     "        Reproduce the paper's nine figures and numbers: sweeps, fits,\n"
     "        pictures, plots and DIR/report.md (spec/ANALYSIS.md).\n"
@@ -221,18 +222,24 @@ static int map_command(int argc, char **argv, ft_config **cfg, ft_scene *scene,
     if (op.positional == NULL)
         return cli_usage_error("%s needs a map file", argv[1]);
     ft_scene_default(scene);
-    status = cli_apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q, NULL);
+    status = cli_apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q | FT_KEY_ENGINE | FT_KEY_PRECISION, NULL);
     if (status == 0)
         status = cli_load_map(op.positional, NULL, cfg);
     if (status != 0)
         return status;
     ft_error err = ft_loads_init(loads, *cfg);
+    /* R14, R15: the engine and the arithmetic asked for (equal bits for
+     * engine = fast; validation refused fast with another precision) */
+    if (err == FT_OK && scene->engine == FT_ENGINE_FAST)
+        err = ft_loads_compute_fast(*cfg, scene->w_c, scene->q, loads);
+    else if (err == FT_OK)
+        err = ft_loads_compute_in(*cfg, scene->w_c, scene->q, scene->precision, loads);
     if (err != FT_OK) {
+        ft_loads_release(loads);
         ft_config_free(*cfg);
         cli_say("error: %s", ft_error_message(err));
         return EXIT_RUNTIME;
     }
-    ft_loads_compute(*cfg, scene->w_c, scene->q, loads);
     return 0;
 }
 

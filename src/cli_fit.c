@@ -10,6 +10,7 @@
 
 #include "cli_util.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -17,6 +18,8 @@
 #include <sys/stat.h>
 
 #define MAX_COLS 24
+#define STR_(x) #x
+#define STR(x) STR_(x)
 #define TRACE_MAX_BYTES ((size_t)512 << 20)
 
 static int read_trace(const char *path, ft_trace *tr)
@@ -100,18 +103,6 @@ static int find(const index_table *t, const char *name)
     return -1;
 }
 
-static size_t split_commas(char *s, char **cell, size_t max)
-{
-    size_t n = 0;
-    cell[n++] = s;
-    for (char *p = s; *p && n < max; p++)
-        if (*p == ',') {
-            *p = '\0';
-            cell[n++] = p + 1;
-        }
-    return n;
-}
-
 static int read_index(const char *dir, index_table *t)
 {
     memset(t, 0, sizeof *t);
@@ -137,10 +128,19 @@ static int read_index(const char *dir, index_table *t)
         if (*line == '\0')
             continue;
         if (k++ == 0) {
-            t->n_cols = split_commas(line, t->header, MAX_COLS);
+            t->n_cols = cli_csv_split(line, t->header, MAX_COLS);
+            if (t->n_cols == 0 || t->n_cols > MAX_COLS) {
+                cli_say("%s:1: error: %s", path,
+                        t->n_cols ? "more than " STR(MAX_COLS) " columns" : "a quoted field is not closed");
+                return EXIT_INPUT;
+            }
             continue;
         }
-        size_t n = split_commas(line, t->rows[t->n_rows].cell, MAX_COLS);
+        size_t n = cli_csv_split(line, t->rows[t->n_rows].cell, MAX_COLS);
+        if (n == 0) {
+            cli_say("%s:%zu: error: a quoted field is not closed, or text follows its closing quote", path, k);
+            return EXIT_INPUT;
+        }
         if (n != t->n_cols) {
             cli_say("%s:%zu: error: %zu fields, the header has %zu", path, k, n, t->n_cols);
             return EXIT_INPUT;
@@ -171,13 +171,19 @@ static bool is_key(const index_table *t, size_t c)
     return c != 0 && (int)c != t->c_seed && (int)c != t->c_trace && strcmp(t->header[c], "map") != 0;
 }
 
-static bool same_point(const index_table *t, size_t a, size_t b)
+/* Row a of t and row b of u (tables with the same columns) are runs of the
+ * same point. */
+static bool same_point(const index_table *t, size_t a, const index_table *u, size_t b)
 {
     for (size_t c = 0; c < t->n_cols; c++)
-        if (is_key(t, c) && strcmp(t->rows[a].cell[c], t->rows[b].cell[c]) != 0)
+        if (is_key(t, c) && strcmp(t->rows[a].cell[c], u->rows[b].cell[c]) != 0)
             return false;
     return true;
 }
+
+typedef struct member {
+    size_t d, r; /* row r of sweep d */
+} member;
 
 static void point_name(const index_table *t, size_t r, char *buf, size_t size)
 {
@@ -190,8 +196,9 @@ static void point_name(const index_table *t, size_t r, char *buf, size_t size)
             if (k > 0)
                 used += (size_t)k < size - used ? (size_t)k : size - used - 1;
         }
+    /* the character rule of run names (FORMATS.md 8) */
     for (char *p = buf; *p; p++)
-        if (*p == '/' || *p == ' ')
+        if (!isalnum((unsigned char)*p) && strchr(".+-=_", *p) == NULL)
             *p = '_';
 }
 
@@ -249,8 +256,10 @@ static int write_points(const char *out, const point *pt, size_t n_pts)
         point_name(t, pt[p].first_row, name, sizeof name);
         fputs(name, f);
         for (size_t c = 0; c < t->n_cols; c++)
-            if (is_key(t, c))
-                fprintf(f, ",%s", t->rows[pt[p].first_row].cell[c]);
+            if (is_key(t, c)) {
+                fputc(',', f);
+                cli_csv_field(f, t->rows[pt[p].first_row].cell[c]);
+            }
         const ft_point_analysis *a = &pt[p].pa;
         fprintf(f, ",%zu,%zu", a->seeds, a->taps);
         for (size_t j = 0; j < 4; j++)
@@ -325,7 +334,14 @@ static int make_dir(const char *path)
     return 0;
 }
 
-static int fit_sweep(const char *const *dirs, size_t n_dirs, const char *out_arg)
+/* Which replicates and taps of a sweep to analyse: --seeds FIRST:COUNT and
+ * --taps T (ANALYSIS.md, "accuracy against compute"). */
+typedef struct subset {
+    size_t first, count; /* replicates first .. first + count - 1 (count 0: all) */
+    uint64_t taps;       /* traces cut after t = taps (UINT64_MAX: all) */
+} subset;
+
+static int fit_sweep(const char *const *dirs, size_t n_dirs, const char *out_arg, subset pick)
 {
     index_table *tabs = calloc(n_dirs, sizeof *tabs);
     if (tabs == NULL)
@@ -364,21 +380,56 @@ static int fit_sweep(const char *const *dirs, size_t n_dirs, const char *out_arg
     size_t n_pts = 0;
     if (pt == NULL)
         st = EXIT_RUNTIME;
+    /* A point is every run, in any of the sweeps, with the same values of
+     * the key columns: sweeps that split a point's seeds pool them.  Its
+     * replicates are its runs in the order of the sweeps given, then of
+     * their indexes (member k is replicate k, FORMATS.md 8). */
+    size_t *row0 = calloc(n_dirs + 1, sizeof *row0); /* global row of table d's row 0 */
+    member *members = calloc(rows + 1, sizeof *members);
+    bool *taken = calloc(rows + 1, sizeof *taken);
+    if (row0 == NULL || members == NULL || taken == NULL)
+        st = EXIT_RUNTIME;
+    for (size_t d = 1; d <= n_dirs && st == 0; d++)
+        row0[d] = row0[d - 1] + tabs[d - 1].n_rows;
     for (size_t d = 0; d < n_dirs && st == 0; d++) {
         index_table *t = &tabs[d];
-        size_t *members = calloc(t->n_rows + 1, sizeof *members);
-        bool *taken = calloc(t->n_rows + 1, sizeof *taken);
-        if (members == NULL || taken == NULL)
-            st = EXIT_RUNTIME;
         for (size_t r = 0; r < t->n_rows && st == 0; r++) {
-            if (taken[r])
+            if (taken[row0[d] + r])
                 continue;
             size_t m = 0;
-            for (size_t q = r; q < t->n_rows; q++)
-                if (!taken[q] && same_point(t, r, q)) {
-                    taken[q] = true;
-                    members[m++] = q;
+            for (size_t d2 = d; d2 < n_dirs; d2++)
+                for (size_t q = d2 == d ? r : 0; q < tabs[d2].n_rows; q++)
+                    if (!taken[row0[d2] + q] && same_point(t, r, &tabs[d2], q)) {
+                        taken[row0[d2] + q] = true;
+                        members[m].d = d2;
+                        members[m++].r = q;
+                    }
+            /* the same seed twice is the same run twice, not two replicates */
+            for (size_t a = 0; a < m && st == 0; a++)
+                for (size_t b = a + 1; b < m && st == 0; b++) {
+                    const index_table *ta = &tabs[members[a].d], *tb = &tabs[members[b].d];
+                    if (strcmp(ta->rows[members[a].r].cell[ta->c_seed], tb->rows[members[b].r].cell[tb->c_seed]) == 0) {
+                        char name[1024];
+                        point_name(t, r, name, sizeof name);
+                        cli_say("error: point %s: the run of seed %s is in %s and in %s", name,
+                                ta->rows[members[a].r].cell[ta->c_seed], dirs[members[a].d], dirs[members[b].d]);
+                        st = EXIT_INPUT;
+                    }
                 }
+            if (st != 0)
+                break;
+            /* the replicates asked for */
+            size_t first = pick.count > 0 ? pick.first : 0;
+            size_t last = pick.count > 0 ? first + pick.count : m;
+            if (last > m || first >= m) {
+                char name[1024];
+                point_name(t, r, name, sizeof name);
+                cli_say("error: --seeds %zu:%zu: point %s has %zu replicates", pick.first, pick.count, name, m);
+                st = EXIT_INPUT;
+                break;
+            }
+            memmove(members, members + first, (last - first) * sizeof *members);
+            m = last - first;
             ft_trace *tr = calloc(m, sizeof *tr);
             if (tr == NULL) {
                 st = EXIT_RUNTIME;
@@ -386,8 +437,21 @@ static int fit_sweep(const char *const *dirs, size_t n_dirs, const char *out_arg
             }
             for (size_t k = 0; k < m && st == 0; k++) {
                 char path[PATH_MAX + 512];
-                snprintf(path, sizeof path, "%s/%s", dirs[d], t->rows[members[k]].cell[t->c_trace]);
+                const index_table *tk = &tabs[members[k].d];
+                snprintf(path, sizeof path, "%s/%s", dirs[members[k].d], tk->rows[members[k].r].cell[tk->c_trace]);
                 st = read_trace(path, &tr[k]);
+                if (st == 0 && pick.taps != UINT64_MAX) {
+                    if (tr[k].n < 2 || tr[k].t[tr[k].n - 1] < (double)pick.taps) {
+                        cli_say("%s: error: --taps %llu: the trace stops at t = %.0f", path,
+                                (unsigned long long)pick.taps, tr[k].n ? tr[k].t[tr[k].n - 1] : 0.0);
+                        st = EXIT_INPUT;
+                    } else {
+                        size_t keep = 0; /* rows with t <= taps */
+                        while (keep < tr[k].n && tr[k].t[keep] <= (double)pick.taps)
+                            keep++;
+                        tr[k].n = keep;
+                    }
+                }
             }
             point *p = &pt[n_pts];
             p->tab = t;
@@ -408,14 +472,16 @@ static int fit_sweep(const char *const *dirs, size_t n_dirs, const char *out_arg
             if (st == 0)
                 n_pts++;
         }
-        free(members);
-        free(taken);
     }
+    free(row0);
+    free(members);
+    free(taken);
     index_table t0;
     memset(&t0, 0, sizeof t0);
     const index_table *tp = n_dirs > 0 ? &tabs[0] : &t0;
     index_table t = *tp; /* the columns are the same in every table */
-    printf("%zu points from %zu runs\n", n_pts, rows);
+    if (st == 0)
+        printf("%zu points from %zu runs\n", n_pts, rows);
 
     /* F2 per box; F3 over boxes */
     double Ls[256], ws[256], wes[256];
@@ -558,8 +624,36 @@ int ft_cli_fit(int argc, char **argv)
     const char *sweeps[64], *out = NULL;
     size_t n_sweeps = 0;
     int first_trace = 0, n_traces = 0;
+    subset sub = {0, 0, UINT64_MAX};
+    bool has_subset = false;
     for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--sweep") == 0 || strcmp(argv[i], "--out") == 0) {
+        if (strcmp(argv[i], "--seeds") == 0 || strcmp(argv[i], "--taps") == 0) {
+            if (i + 1 >= argc)
+                return cli_usage_error("option '%s' needs a value", argv[i]);
+            const char *v = argv[++i];
+            char *end = NULL;
+            has_subset = true;
+            if (argv[i - 1][2] == 's') {
+                /* FIRST:COUNT, replicates FIRST .. FIRST + COUNT - 1 */
+                unsigned long long a = strtoull(v, &end, 10), b = 0;
+                bool ok = end != v && *end == ':' && v[0] >= '0' && v[0] <= '9';
+                if (ok) {
+                    const char *w = end + 1;
+                    b = strtoull(w, &end, 10);
+                    ok = end != w && *end == '\0' && w[0] >= '0' && w[0] <= '9' && b >= 1 &&
+                         a <= 100000 && b <= 100000;
+                }
+                if (!ok)
+                    return cli_usage_error("--seeds %s: expected FIRST:COUNT, e.g. 0:4 (replicates 0 to 3)", v);
+                sub.first = (size_t)a;
+                sub.count = (size_t)b;
+            } else {
+                unsigned long long tt = strtoull(v, &end, 10);
+                if (end == v || *end != '\0' || v[0] < '0' || v[0] > '9' || tt < 1 || tt > FT_MAX_TAPS)
+                    return cli_usage_error("--taps %s: expected a number of taps >= 1", v);
+                sub.taps = (uint64_t)tt;
+            }
+        } else if (strcmp(argv[i], "--sweep") == 0 || strcmp(argv[i], "--out") == 0) {
             if (i + 1 >= argc)
                 return cli_usage_error("option '%s' needs a folder", argv[i]);
             if (argv[i][2] == 'o')
@@ -570,7 +664,7 @@ int ft_cli_fit(int argc, char **argv)
                 sweeps[n_sweeps++] = argv[++i];
         } else if (argv[i][0] == '-') {
             return cli_usage_error("unknown option '%s' for fit (it takes traces, or --sweep DIR... "
-                                   "[--out DIR])", argv[i]);
+                                   "[--out DIR] [--seeds FIRST:COUNT] [--taps T])", argv[i]);
         } else {
             if (n_traces == 0)
                 first_trace = i;
@@ -581,7 +675,9 @@ int ft_cli_fit(int argc, char **argv)
     }
     if ((n_sweeps == 0) == (n_traces == 0))
         return cli_usage_error("fit takes either traces or --sweep DIR (repeated to pool sweeps)");
+    if (has_subset && n_sweeps == 0)
+        return cli_usage_error("--seeds and --taps need --sweep DIR");
     if (n_sweeps > 0)
-        return fit_sweep(sweeps, n_sweeps, out);
+        return fit_sweep(sweeps, n_sweeps, out, sub);
     return fit_traces(n_traces, argv + first_trace);
 }

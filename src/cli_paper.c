@@ -118,13 +118,11 @@ static int table_read(const char *path, table *t)
         if (*line == '\0')
             continue;
         char *f[64];
-        size_t n = 0;
-        f[n++] = line;
-        for (char *q = line; *q && n < 64; q++)
-            if (*q == ',') {
-                *q = '\0';
-                f[n++] = q + 1;
-            }
+        size_t n = cli_csv_split(line, f, 64);
+        if (n == 0 || n > 64) {
+            cli_say("%s: error: not a table of at most 64 CSV fields a line", path);
+            return EXIT_INPUT;
+        }
         if (t->n_cols == 0) {
             t->n_cols = n;
             memcpy(t->head, f, n * sizeof *f);
@@ -195,6 +193,16 @@ static int write_sweeps(const char *dir, const preset *p)
     char sweeps[PATH_MAX + 16];
     snprintf(sweeps, sizeof sweeps, "%s/sweeps", dir);
     int st = mkdirs(sweeps);
+    /* every sweep starts from base.scene: the fast engine, whose results are
+     * those of the reference path bit for bit (MODEL.md R14) */
+    if (st == 0) {
+        textfile b;
+        FILE *f = tf_open(&b, sweeps, "base.scene");
+        if (f == NULL)
+            return b.status;
+        fputs("# frictris paper: the scene every sweep starts from\nengine = fast\n", f);
+        st = tf_close(&b);
+    }
     for (size_t b = 0; b < p->n_boxes && st == 0; b++) {
         int L = p->boxes[b];
         char name[32];
@@ -204,7 +212,7 @@ static int write_sweeps(const char *dir, const preset *p)
         if (f == NULL)
             return t.status;
         fprintf(f, "# frictris paper (%s): box L = H = %d, w_c = round(L f) for f in the grid of\n"
-                   "# spec/ANALYSIS.md, and inf\nout = ../runs/L%d\nwidth = %d\nheight = @width\nw_c =",
+                   "# spec/ANALYSIS.md, and inf\nscene = base.scene\nout = ../runs/L%d\nwidth = %d\nheight = @width\nw_c =",
                 p->name, L, L, L);
         int last = -1;
         for (size_t k = 0; k < sizeof FRACTIONS / sizeof FRACTIONS[0]; k++) {
@@ -223,7 +231,7 @@ static int write_sweeps(const char *dir, const preset *p)
     if (f == NULL)
         return st ? st : t.status;
     fprintf(f, "# frictris paper (%s): figures 3, 8, 9; the paper's w_c = 32 ... 6400 at L = 100,\n"
-               "# scaled by %g for L = %d\nout = ../runs/fig3\nwidth = %d\nheight = @width\nw_c =",
+               "# scaled by %g for L = %d\nscene = base.scene\nout = ../runs/fig3\nwidth = %d\nheight = @width\nw_c =",
             p->name, p->fig3_scale, p->fig3_box, p->fig3_box);
     for (size_t k = 0; k < sizeof FIG3_WC / sizeof FIG3_WC[0]; k++)
         fprintf(f, " %ld", lround(FIG3_WC[k] * p->fig3_scale));
@@ -233,7 +241,7 @@ static int write_sweeps(const char *dir, const preset *p)
     if (f == NULL)
         return st ? st : t.status;
     fprintf(f, "# frictris paper: figure 2, configurations after %u taps, L = %d\n"
-               "out = ../runs/fig2\nwidth = %d\nheight = %d\nw_c =", p->fig2_taps, p->fig2_box,
+               "scene = base.scene\nout = ../runs/fig2\nwidth = %d\nheight = %d\nw_c =", p->fig2_taps, p->fig2_box,
             p->fig2_box, p->fig2_box);
     for (size_t k = 0; k < sizeof FIG2_WC / sizeof FIG2_WC[0]; k++)
         fprintf(f, " %d", FIG2_WC[k]);
@@ -713,7 +721,8 @@ static int report(const char *dir, const preset *p, double fill, double fill_sd,
     for (size_t b = 0; b < p->n_boxes; b++)
         fprintf(f, " %d", p->boxes[b]);
     fprintf(f, ", %u taps, %u seeds per point; figures 3, 8 and 9 at %s. Made by `frictris paper%s` "
-               "(frictris %s, spec/MODEL.md %s) in %.0f s (%.1f min) on this machine.\n\n",
+               "(frictris %s, spec/MODEL.md %s) in %.0f s (%.1f min) on this machine, summed over "
+               "the invocations that made it.\n\n",
             p->taps, p->seeds, fig3_note, p == &FULL ? " --full" : "", FT_VERSION, FT_SPEC_VERSION,
             seconds, seconds / 60);
     fprintf(f, "## Numbers\n\n| quantity | frictris | paper | note |\n|---|---|---|---|\n");
@@ -864,8 +873,29 @@ int ft_cli_paper(int argc, char **argv)
         st = plots(dir, fig, p, note, sizeof note);
     if (st == 0)
         st = run_gnuplot(fig);
+    /* A resumed invocation does not redo finished runs, so its own time
+     * says little: the report gives the time summed over the invocations
+     * that made the directory, kept in DIR/seconds.txt. */
+    double total = cli_now() - start;
+    if (st == 0) {
+        char sp[PATH_MAX + 16];
+        snprintf(sp, sizeof sp, "%s/seconds.txt", dir);
+        FILE *sf = fopen(sp, "r");
+        double before = 0;
+        if (sf != NULL) {
+            if (fscanf(sf, "%lf", &before) != 1 || !(before >= 0))
+                before = 0;
+            fclose(sf);
+        }
+        total += before;
+        sf = fopen(sp, "w");
+        if (sf != NULL) {
+            fprintf(sf, "%.1f\n", total);
+            fclose(sf);
+        }
+    }
     if (st == 0)
-        st = report(dir, p, fill, fill_sd, cli_now() - start, note);
+        st = report(dir, p, fill, fill_sd, total, note);
     if (st == 0)
         printf("report: %s/report.md (%.0f s)\n", dir, cli_now() - start);
     return st;

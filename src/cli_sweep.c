@@ -82,7 +82,8 @@ static int write_index(const ft_sweep *sw, const char *dir)
         fprintf(o.f, "%zu", i);
         for (size_t k = 0; k < ft_sweep_columns(sw); k++) {
             ft_sweep_value(sw, i, k, v, sizeof v);
-            fprintf(o.f, ",%s", v);
+            fputc(',', o.f);
+            cli_csv_field(o.f, v);
         }
         fprintf(o.f, ",runs/%s.csv", name);
         if (ft_sweep_maps(sw))

@@ -509,13 +509,12 @@ int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli
                 }
             if (matched == NULL) {
                 /* "--seed=3" for "--set seed=3": a scene key as an option */
-                static const char *const scene_keys[] = {
-                    "width", "height", "w_c", "p_up", "q", "seed", "taps", "init",
-                    "max_grains", "schedule", "record"};
-                for (size_t k = 0; k < sizeof scene_keys / sizeof scene_keys[0]; k++)
-                    if (strlen(scene_keys[k]) == nlen && strncmp(scene_keys[k], name, nlen) == 0)
+                for (size_t k = 0; k < ft_scene_key_count(); k++) {
+                    const char *key = ft_scene_key_name(k);
+                    if (strlen(key) == nlen && strncmp(key, name, nlen) == 0)
                         return cli_usage_error("unknown option '%s': did you mean --set %s=%s?", a,
-                                           scene_keys[k], eq ? eq + 1 : "VALUE");
+                                               key, eq ? eq + 1 : "VALUE");
+                }
                 return cli_usage_error("unknown option '%s'", a);
             }
             char word[32];
@@ -567,8 +566,22 @@ int cli_apply_sets(const cli_options *op, ft_scene *scene, unsigned only, cli_sc
         scene->given |= before;
         if (err != FT_OK)
             return cli_report(&diag);
-        if (only != 0 && (set_now & ~only) != 0)
-            return cli_usage_error("--set %s: this command takes only w_c and q", op->sets[i]);
+        if (only != 0 && (set_now & ~only) != 0) {
+            /* "w_c and q", "w_c, q, engine and precision": the keys allowed */
+            char names[128] = "";
+            size_t count = 0, total = 0;
+            for (size_t k = 0; k < ft_scene_key_count(); k++)
+                total += (only >> k) & 1u;
+            for (size_t k = 0; k < ft_scene_key_count(); k++)
+                if ((only >> k) & 1u) {
+                    size_t len = strlen(names);
+                    snprintf(names + len, sizeof names - len, "%s%s",
+                             count == 0 ? "" : count + 1 == total ? (total > 2 ? ", and " : " and ") : ", ",
+                             ft_scene_key_name(k));
+                    count++;
+                }
+            return cli_usage_error("--set %s: this command takes only %s", op->sets[i], names);
+        }
         static const unsigned bits[3] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT};
         for (int k = 0; k < 3; k++)
             if (set_now & bits[k]) {
@@ -605,6 +618,9 @@ double cli_now(void)
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const char *trace_path,
             const char *map_path, const char *loads_path, const char *draws_path, bool progress)
 {
+    if (draws_path != NULL && scene->engine == FT_ENGINE_FAST)
+        return cli_usage_error("--draws needs engine = ref: the fast engine draws from its own copy "
+                               "of the stream and logs no draws (spec/MODEL.md R14)");
     ft_config *initial = NULL;
     int status = cli_load_initial(scene, origin, &initial);
     if (status != 0)
@@ -695,3 +711,56 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const char *trace_p
     return closing != 0 || !ok ? EXIT_RUNTIME : 0;
 }
 
+
+void cli_csv_field(FILE *f, const char *value)
+{
+    if (strpbrk(value, ",\"") == NULL) {
+        fputs(value, f);
+        return;
+    }
+    fputc('"', f);
+    for (const char *c = value; *c; c++) {
+        if (*c == '"')
+            fputc('"', f);
+        fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+size_t cli_csv_split(char *line, char **cell, size_t max)
+{
+    size_t n = 0;
+    char *r = line;
+    for (;;) {
+        if (n == max)
+            return max + 1; /* more fields than CELL holds */
+        char *w = r; /* unquoting shortens the field: write behind the reader */
+        cell[n++] = w;
+        if (*r == '"') {
+            r++;
+            for (;;) {
+                if (*r == '\0')
+                    return 0; /* not closed */
+                if (*r == '"' && r[1] == '"') {
+                    *w++ = '"';
+                    r += 2;
+                } else if (*r == '"') {
+                    r++;
+                    break;
+                } else {
+                    *w++ = *r++;
+                }
+            }
+            if (*r != ',' && *r != '\0')
+                return 0;
+        } else {
+            while (*r != ',' && *r != '\0')
+                *w++ = *r++;
+        }
+        char end = *r;
+        *w = '\0';
+        if (end == '\0')
+            return n;
+        r++;
+    }
+}

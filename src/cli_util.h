@@ -58,6 +58,16 @@ int cli_load_map(const char *path, const ft_diag *ref, ft_config **cfg);
 void cli_install_signal_cleanup(void);
 void cli_dirname(const char *path, char *dir, size_t size);
 
+/* CSV fields (spec/FORMATS.md section 8, "The folder"): a value holding a
+ * comma or a double quote is written in double quotes, its quotes doubled
+ * (RFC 4180); any other value is written as it is.  cli_csv_field writes
+ * VALUE to F so.  cli_csv_split splits the NUL-terminated LINE in place into
+ * at most MAX fields, unquoting them, stores pointers into LINE in CELL and
+ * returns their number: MAX + 1 when LINE has more than MAX fields, 0 when a
+ * quoted field is not closed or is followed by anything but a comma. */
+void cli_csv_field(FILE *f, const char *value);
+size_t cli_csv_split(char *line, char **cell, size_t max);
+
 /* Outputs: open (NULL or "-" is stdout; option names the option that gave
  * the path), finish (flush and close; reports a write error, returns
  * EXIT_RUNTIME), commit (keep: rename the temporary into place; else

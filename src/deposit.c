@@ -28,14 +28,21 @@ size_t ft_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
     }
 }
 
-/* R8's stopping test: some (site of row H-1, orientation) is admissible. */
-static bool top_row_admits(const ft_config *cfg)
+/* R8's stopping test asks whether some (site of row H-1, orientation) is
+ * admissible.  Rather than scanning the row before every drop (O(L) a drop,
+ * a hang for L near the cap), the rain keeps the number of admissible
+ * pairs.  A drop at (x, H-1) changes occupancy only on its path: its own
+ * site, then (x-1, H-2) or (x+1, H-2), then rows that no top-row pair
+ * depends on.  A top site's pairs depend on the site itself and on its DL
+ * and DR (R4: the o-axis neighbours above are outside the box), so only
+ * the pairs of x-2, x and x+2 can change: they are recounted around each
+ * drop. */
+static int top_pairs(const ft_config *cfg, int32_t x)
 {
     int32_t y = cfg->H - 1;
-    for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2)
-        if (ft_admissible(cfg, x, y, FT_A, -1) || ft_admissible(cfg, x, y, FT_B, -1))
-            return true;
-    return false;
+    if (x < 0 || x > 2 * cfg->L - 2)
+        return 0;
+    return ft_admissible(cfg, x, y, FT_A, -1) + ft_admissible(cfg, x, y, FT_B, -1);
 }
 
 ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
@@ -44,11 +51,14 @@ ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
     int32_t y = cfg->H - 1;
     uint32_t row = (uint32_t)ft_config_row_sites(cfg, y);
     uint64_t drop = 0;
+    size_t admissible_pairs = 0;
+    for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2)
+        admissible_pairs += (size_t)top_pairs(cfg, x);
     for (;;) {
         /* R8: the two stopping tests come before any draw. */
         if ((uint64_t)cfg->n == max_grains)
             return FT_OK;
-        if (!top_row_admits(cfg))
+        if (admissible_pairs == 0)
             return FT_OK;
         ft_rng_set_purpose(rng, "rain-site", 0, drop, (int64_t)cfg->n, 0);
         uint32_t k = ft_rng_index(rng, row);           /* first: the site */
@@ -58,11 +68,14 @@ ft_error ft_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
         int32_t x = (int32_t)(2 * k) + (y & 1);        /* k-th site, ascending x */
         if (!ft_admissible(cfg, x, y, o, -1))
             continue; /* a rejected drop changes nothing */
+        int before = top_pairs(cfg, x - 2) + top_pairs(cfg, x) + top_pairs(cfg, x + 2);
         /* admissible() has checked that (x, y) is an empty site, the only
          * conditions under which placing can fail. */
         (void)ft_config_place_unchecked(cfg, x, y, o);
         if (hook != NULL)
             hook(hook_ctx, cfg, "place", (int64_t)(cfg->n - 1));
         (void)ft_fall(cfg, cfg->n - 1, rng, hook, hook_ctx);
+        int after = top_pairs(cfg, x - 2) + top_pairs(cfg, x) + top_pairs(cfg, x + 2);
+        admissible_pairs = admissible_pairs - (size_t)before + (size_t)after;
     }
 }

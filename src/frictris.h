@@ -26,8 +26,8 @@
 extern "C" {
 #endif
 
-#define FT_VERSION "1.1.0"      /* library version */
-#define FT_SPEC_VERSION "1.0.1" /* version of spec/MODEL.md implemented */
+#define FT_VERSION "1.2.0"      /* library version */
+#define FT_SPEC_VERSION "1.1.0" /* version of spec/MODEL.md implemented */
 
 /* ------------------------------------------------------------------ errors */
 
@@ -305,6 +305,42 @@ void ft_loads_release(ft_loads *loads);
 void ft_loads_compute(const ft_config *cfg, double w_c, double q,
                       ft_loads *loads);
 
+/* R15: the arithmetic of the loads.  DOUBLE is R10's binary64, the
+ * model; the others are variants for accuracy studies. */
+typedef enum ft_precision {
+    FT_PRECISION_DOUBLE = 0,
+    FT_PRECISION_FLOAT,       /* binary32 */
+    FT_PRECISION_LONG_DOUBLE, /* C's long double (x87 80-bit on x86-64) */
+    FT_PRECISION_EXACT        /* exact dyadic rationals (GMP) */
+} ft_precision;
+/* "double", "float", "long_double", "exact" (the scene key's values). */
+const char *ft_precision_name(ft_precision p);
+
+/* R15: R10 in the arithmetic p, on the same geometry and in the same order:
+ * q is converted to p's type (rounded to nearest; exactly for EXACT), each
+ * load is compared with w_c exactly, and the results are rounded to the
+ * nearest binary64 for loads.  DOUBLE gives ft_loads_compute's results.
+ * FT_OK or FT_ERR_NOMEM (scratch space). */
+ft_error ft_loads_compute_in(const ft_config *cfg, double w_c, double q, ft_precision p,
+                             ft_loads *loads);
+
+/* R15: how far the arithmetic p is from exact arithmetic on cfg, every
+ * difference computed exactly and then rounded to nearest. */
+typedef struct ft_precision_error {
+    double max_abs;       /* largest |load_p - load_exact| over the grains */
+    double max_rel;       /* largest |load_p - load_exact| / load_exact */
+    double totals_abs;    /* largest |T_p - T_exact| over T = F, WL, WR, U */
+    double conservation;  /* |F + WL + WR + U - N| of p's totals */
+    size_t frozen_differ; /* grains whose frozen flag differs from exact */
+    size_t grains;
+} ft_precision_error;
+ft_error ft_precision_compare(const ft_config *cfg, double w_c, double q, ft_precision p,
+                              ft_precision_error *out);
+
+/* R14: R10 computed by the fast engine on its grid: the same bits as
+ * ft_loads_compute.  FT_OK or FT_ERR_NOMEM. */
+ft_error ft_loads_compute_fast(const ft_config *cfg, double w_c, double q, ft_loads *loads);
+
 /* The index of site (x, y) in site order (y ascending, then x ascending);
  * (x, y) must be a site. */
 size_t ft_config_site_index(const ft_config *cfg, int32_t x, int32_t y);
@@ -317,6 +353,9 @@ double ft_conservation_bound(size_t n);
 
 typedef enum ft_init { FT_INIT_RAIN = 0, FT_INIT_GROUND, FT_INIT_MAP } ft_init;
 typedef enum ft_schedule { FT_SCHEDULE_TAP = 0, FT_SCHEDULE_MOVE } ft_schedule;
+/* Which code computes the model: the reference path (as the spec reads) or
+ * the fast engine, which gives byte-identical results (MODEL.md, Engines). */
+typedef enum ft_engine { FT_ENGINE_REF = 0, FT_ENGINE_FAST } ft_engine;
 
 /* Observables a trace records (R12); t is always recorded. */
 enum {
@@ -344,6 +383,8 @@ typedef struct ft_scene {
     uint64_t max_grains;        /* FT_NO_CAP or a count */
     ft_schedule schedule;
     unsigned record;            /* FT_REC_* bits */
+    ft_engine engine;
+    ft_precision precision;     /* R15; anything but DOUBLE needs engine = ref */
     unsigned given;             /* FT_KEY_* bits of the keys set explicitly;
                                    ignored by ft_scene_equal */
 } ft_scene;
@@ -360,8 +401,14 @@ enum {
     FT_KEY_INIT = 1u << 7,
     FT_KEY_MAX_GRAINS = 1u << 8,
     FT_KEY_SCHEDULE = 1u << 9,
-    FT_KEY_RECORD = 1u << 10
+    FT_KEY_RECORD = 1u << 10,
+    FT_KEY_ENGINE = 1u << 11,
+    FT_KEY_PRECISION = 1u << 12
 };
+
+/* The scene keys, in the order of spec/FORMATS.md section 1. */
+size_t ft_scene_key_count(void);
+const char *ft_scene_key_name(size_t k); /* NULL for k >= the count */
 
 /* Largest scene file accepted, and longest line (spec/FORMATS.md). */
 #define FT_SCENE_MAX_BYTES (16u << 20)
@@ -442,13 +489,16 @@ typedef struct ft_sim_options {
     void *observer_ctx;
 } ft_sim_options;
 
-/* As ft_sim_new, with options (may be NULL). */
+/* As ft_sim_new, with options (may be NULL).  FT_ERR_USAGE for a hook or
+ * an observer with engine = fast: steps and draws are shown by the
+ * reference path only. */
 ft_error ft_sim_new_with(const ft_scene *scene, const ft_config *initial,
                          const ft_sim_options *options, ft_sim **out);
 void ft_sim_free(ft_sim *sim);
 
 /* Installs a step hook called after every placement, fall, move, turn and
- * sweep from now on (tests and fuzzers).  fn may be NULL. */
+ * sweep from now on (tests and fuzzers).  fn may be NULL.  No effect with
+ * engine = fast. */
 void ft_sim_set_hook(ft_sim *sim, ft_step_hook fn, void *ctx);
 
 /* R11: one tap, then the observables of R12 for it. */
@@ -457,7 +507,13 @@ void ft_sim_tap(ft_sim *sim);
 /* The observables of the last tap (t = 0 right after ft_sim_new). */
 ft_obs ft_sim_observe(const ft_sim *sim);
 
+/* The configuration as it stands.  The pointer stays valid, and the same,
+ * for the life of sim; with engine = fast the grains live in the engine's
+ * grid and this call copies them into it (numbered in site order, as the
+ * reference path numbers them after a tap): call it again after a tap. */
 const ft_config *ft_sim_config(const ft_sim *sim);
+/* The run's stream (R6); NULL with engine = fast, which draws from its own
+ * inlined copy of the same stream. */
 ft_rng *ft_sim_rng(ft_sim *sim);
 
 /* The loads of the current configuration for the scene's w_c and q
@@ -617,8 +673,11 @@ typedef struct ft_point_analysis {
     int weighted;
     ft_fit_result f1; /* F1 on the windows; for a flat trace (rho_late within
                          2 errors of the first window) rho_inf = rho_late,
-                         drho = 0, B = tau = NaN */
-    int flat;
+                         drho = 0, B = tau = NaN; when the fit's
+                         rho_inf lies outside [rho_late, 1] or its error
+                         is wider than that interval, rho_inf is the
+                         interval's midpoint, error half its width */
+    int flat, bounded;
     /* A2: means over the last tenth of the taps, with errors over seeds */
     double rho_late, rho_late_err, R_late, R_late_err, phi_late, phi_late_err, mu_late,
         mu_late_err;

@@ -7,7 +7,7 @@
  * passes through one place: the draw count and the optional observer used
  * by draw logs see all of them, and I(n) can never reach GSL's error
  * handler (which aborts on n = 0). */
-#include "frictris.h"
+#include "ft_internal.h"
 
 #include <gsl/gsl_rng.h>
 #include <stdlib.h>
@@ -79,27 +79,14 @@ static uint32_t next_raw(ft_rng *rng, const char *primitive, uint32_t n)
 
 uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, "raw", 0); }
 
-/* The primitives as functions of one raw output (the vectors' edge tables
- * use these very functions). */
-double ft_rng_uniform_of(uint32_t raw)
-{
-    /* R6: U() = raw / 2^32, exact in binary64 (gsl_rng_uniform). */
-    return (double)raw / 4294967296.0;
-}
-
-int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k)
-{
-    /* R6: I(n) as gsl_rng_uniform_int: scale = floor((2^32 - 1) / n),
-     * k = floor(raw / scale), redrawn while k >= n. */
-    *k = raw / (UINT32_MAX / n);
-    return *k < n;
-}
-
-int ft_rng_coin_of(uint32_t raw)
-{
-    /* R6: coin() = (U() < 0.5), which is raw < 2^31. */
-    return ft_rng_uniform_of(raw) < 0.5;
-}
+/* The primitives as functions of one raw output (ft_internal.h); the
+ * vectors' edge tables use these very functions.  R6: U() = raw / 2^32,
+ * exact in binary64 (gsl_rng_uniform); I(n) as gsl_rng_uniform_int: scale =
+ * floor((2^32 - 1) / n), k = floor(raw / scale), redrawn while k >= n;
+ * coin() = (U() < 0.5), which is raw < 2^31. */
+double ft_rng_uniform_of(uint32_t raw) { return ft_u_of(raw); }
+int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k) { return ft_index_of(raw, n, k); }
+int ft_rng_coin_of(uint32_t raw) { return ft_coin_of(raw); }
 
 double ft_rng_uniform(ft_rng *rng) { return ft_rng_uniform_of(next_raw(rng, "U", 0)); }
 

@@ -357,6 +357,34 @@ static ft_error p_schedule(ft_scene *sc, const char *key, const char *v, const c
     return FT_OK;
 }
 
+static ft_error p_engine(ft_scene *sc, const char *key, const char *v, const char *b, where w)
+{
+    (void)b;
+    if (strcmp(v, "ref") == 0)
+        sc->engine = FT_ENGINE_REF;
+    else if (strcmp(v, "fast") == 0)
+        sc->engine = FT_ENGINE_FAST;
+    else {
+        ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column,
+                    "%s = %s: expected ref or fast", key, v);
+        return FT_ERR_SYNTAX;
+    }
+    return FT_OK;
+}
+
+static ft_error p_precision(ft_scene *sc, const char *key, const char *v, const char *b, where w)
+{
+    (void)b;
+    for (int p = FT_PRECISION_DOUBLE; p <= FT_PRECISION_EXACT; p++)
+        if (strcmp(v, ft_precision_name((ft_precision)p)) == 0) {
+            sc->precision = (ft_precision)p;
+            return FT_OK;
+        }
+    ft_diag_set(w.diag, FT_ERR_SYNTAX, w.file, w.line, w.column,
+                "%s = %s: expected double, float, long_double or exact", key, v);
+    return FT_ERR_SYNTAX;
+}
+
 static const char *const record_names[5] = {"rho", "mu", "R", "phi", "N"};
 
 static ft_error p_record(ft_scene *sc, const char *key, const char *v, const char *b,
@@ -423,8 +451,13 @@ static const struct {
     {"max_grains", FT_KEY_MAX_GRAINS, p_max_grains},
     {"schedule", FT_KEY_SCHEDULE, p_schedule},
     {"record", FT_KEY_RECORD, p_record},
+    {"engine", FT_KEY_ENGINE, p_engine},
+    {"precision", FT_KEY_PRECISION, p_precision},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
+
+size_t ft_scene_key_count(void) { return N_KEYS; }
+const char *ft_scene_key_name(size_t k) { return k < N_KEYS ? keys[k].name : NULL; }
 
 static int find_key(const char *name, size_t len)
 {
@@ -435,7 +468,7 @@ static int find_key(const char *name, size_t len)
 }
 
 static const char known_keys[] =
-    "width, height, w_c, p_up, q, seed, taps, init, max_grains, schedule, record";
+    "width, height, w_c, p_up, q, seed, taps, init, max_grains, schedule, record, engine, precision";
 
 /* ---------------------------------------------------------- the file */
 
@@ -666,6 +699,12 @@ ft_error ft_scene_validate(const ft_scene *scene, ft_diag *diag)
         ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0, "scene value out of range");
         return FT_ERR_RANGE;
     }
+    if (scene->engine == FT_ENGINE_FAST && scene->precision != FT_PRECISION_DOUBLE) {
+        ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0,
+                    "precision = %s needs engine = ref: the fast engine computes the loads in "
+                    "binary64 only (MODEL.md R14, R15)", ft_precision_name(scene->precision));
+        return FT_ERR_RANGE;
+    }
     return FT_OK;
 }
 
@@ -704,6 +743,13 @@ ft_error ft_scene_write(const ft_scene *sc, FILE *out)
             first = 0;
         }
     bad |= fputc('\n', out) == EOF;
+    /* The engine changes no output (MODEL.md, Engines): the default is left
+     * out, so a scene's text is the same as before the key existed. */
+    if (sc->engine == FT_ENGINE_FAST)
+        bad |= fputs("engine = fast\n", out) == EOF;
+    /* likewise R10's own arithmetic, binary64 */
+    if (sc->precision != FT_PRECISION_DOUBLE)
+        bad |= fprintf(out, "precision = %s\n", ft_precision_name(sc->precision)) < 0;
     return bad ? FT_ERR_IO : FT_OK;
 }
 
@@ -716,5 +762,6 @@ int ft_scene_equal(const ft_scene *a, const ft_scene *b)
            a->taps == b->taps && a->init == b->init &&
            (a->init != FT_INIT_MAP || strcmp(a->init_map, b->init_map) == 0) &&
            a->max_grains == b->max_grains && a->schedule == b->schedule &&
-           a->record == b->record;
+           a->record == b->record && a->engine == b->engine &&
+           a->precision == b->precision;
 }

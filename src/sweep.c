@@ -35,9 +35,6 @@ struct ft_sweep {
     size_t runs;
 };
 
-static const char *const scene_keys[] = {"width", "height", "w_c", "p_up", "q", "taps", "init",
-                                         "max_grains", "schedule", "record"};
-
 void ft_sweep_free(ft_sweep *sw)
 {
     if (sw == NULL)
@@ -176,13 +173,15 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
         }
     }
     /* A scene key: a list of values, or @KEY. */
-    int known = 0;
-    for (size_t k = 0; k < sizeof scene_keys / sizeof scene_keys[0]; k++)
-        known |= strlen(scene_keys[k]) == klen && strncmp(scene_keys[k], key, klen) == 0;
+    int known = 0; /* every scene key but seed, which `seed` and `seeds` rule */
+    for (size_t k = 0; k < ft_scene_key_count(); k++) {
+        const char *name = ft_scene_key_name(k);
+        known |= strcmp(name, "seed") != 0 && strlen(name) == klen && strncmp(name, key, klen) == 0;
+    }
     if (!known) {
         ft_diag_set(diag, FT_ERR_KEY, file, line, i + 1,
                     "unknown key '%.*s' (a sweep takes scene, out, seed, seeds, maps and the scene "
-                    "keys width, height, w_c, p_up, q, taps, init, max_grains, schedule, record)",
+                    "keys width, height, w_c, p_up, q, taps, init, max_grains, schedule, record, engine, precision)",
                     (int)(klen > 40 ? 40 : klen), key);
         return FT_ERR_KEY;
     }
@@ -219,6 +218,7 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
             q++;
         if (c->n == MAX_VALUES) {
             ft_diag_set(diag, FT_ERR_RANGE, file, line, v + 1 + p, "more than %d values", MAX_VALUES);
+            sw->n_cols++; /* so that ft_sweep_free releases the values kept */
             return FT_ERR_RANGE;
         }
         ft_error err = check_value(c->key, val + p, q - p, file, line, v + 1 + p, diag);

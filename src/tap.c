@@ -22,6 +22,9 @@ struct ft_sim {
     ft_obs obs;
     ft_step_hook hook;
     void *hook_ctx;
+    ft_fast *fast;        /* engine = fast: the grid computes; cfg is a copy */
+    ft_precision_work *prec; /* R15: precision != double */
+    bool cfg_stale;       /* engine = fast: cfg must be rebuilt from the grid */
 };
 
 static void sim_hook(ft_sim *sim, const char *what, int64_t grain)
@@ -33,8 +36,20 @@ static void sim_hook(ft_sim *sim, const char *what, int64_t grain)
 /* The loads of the configuration as it stands, computed if stale. */
 static const ft_loads *current_loads(ft_sim *sim)
 {
+    if (sim->fast != NULL) {
+        if (!ft_fast_loads_valid(sim->fast) || !sim->loads_valid) {
+            if (!ft_fast_loads_valid(sim->fast))
+                ft_fast_compute_loads(sim->fast, sim->scene.w_c, sim->scene.q);
+            ft_fast_loads_by_site(sim->fast, &sim->loads);
+            sim->loads_valid = true;
+        }
+        return &sim->loads;
+    }
     if (!sim->loads_valid) {
-        ft_loads_compute(sim->cfg, sim->scene.w_c, sim->scene.q, &sim->loads);
+        if (sim->prec != NULL) /* R15 */
+            ft_loads_compute_work(sim->prec, sim->cfg, sim->scene.w_c, sim->scene.q, &sim->loads);
+        else
+            ft_loads_compute(sim->cfg, sim->scene.w_c, sim->scene.q, &sim->loads);
         sim->loads_valid = true;
         sim->load_passes++;
     }
@@ -86,15 +101,52 @@ double ft_config_bottom_density(const ft_config *cfg)
 /* R12 for the configuration as it stands; mu is given by the caller. */
 static void observe(ft_sim *sim, uint64_t t, double mu)
 {
-    const ft_config *cfg = sim->cfg;
-    ft_obs obs = {t, ft_config_bottom_density(cfg), mu, 0.0, 0.0, cfg->n};
+    size_t n = sim->fast ? ft_fast_count(sim->fast) : sim->cfg->n;
+    double rho = sim->fast ? ft_fast_bottom_density(sim->fast) : ft_config_bottom_density(sim->cfg);
+    ft_obs obs = {t, rho, mu, 0.0, 0.0, n};
     /* R13: loads only when a recorded observable needs them. */
-    if (cfg->n > 0 && (sim->scene.record & (FT_REC_R | FT_REC_PHI))) {
-        const ft_loads *ld = current_loads(sim);
-        obs.R = (ld->totals.WL + ld->totals.WR) / (double)cfg->n;
-        obs.phi = (double)ld->totals.n_frozen / (double)cfg->n;
+    if (n > 0 && (sim->scene.record & (FT_REC_R | FT_REC_PHI))) {
+        const ft_totals *tot;
+        if (sim->fast != NULL) {
+            if (!ft_fast_loads_valid(sim->fast)) {
+                ft_fast_compute_loads(sim->fast, sim->scene.w_c, sim->scene.q);
+                sim->loads_valid = false; /* the by-site copy is stale */
+            }
+            tot = ft_fast_totals(sim->fast);
+        } else {
+            tot = &current_loads(sim)->totals;
+        }
+        obs.R = (tot->WL + tot->WR) / (double)n;
+        obs.phi = (double)tot->n_frozen / (double)n;
     }
     sim->obs = obs;
+}
+
+/* engine = fast: the initial packing on the grid (the same draws as the
+ * reference path's, from the engine's own copy of the stream). */
+static ft_error fast_start(ft_sim *sim, const ft_scene *scene, const ft_config *initial)
+{
+    int32_t L = scene->init == FT_INIT_MAP ? initial->L : scene->width;
+    int32_t H = scene->init == FT_INIT_MAP ? initial->H : scene->height;
+    ft_error err = ft_fast_new(L, H, scene->seed, &sim->fast);
+    if (err != FT_OK)
+        return err;
+    switch (scene->init) {
+    case FT_INIT_RAIN: err = ft_fast_rain(sim->fast, scene->max_grains); break;
+    case FT_INIT_GROUND:
+        for (int32_t y = 0; y < H && err == FT_OK; y++)
+            for (int32_t x = y & 1; x <= 2 * L - 2; x += 2)
+                (void)ft_fast_place(sim->fast, x, y, (y & 1) ? FT_B : FT_A);
+        break;
+    case FT_INIT_MAP:
+        err = ft_fast_from_config(sim->fast, initial);
+        if (err == FT_OK)
+            ft_fast_relax_all(sim->fast);
+        break;
+    }
+    ft_fast_clear_candidates(sim->fast);
+    sim->cfg_stale = true;
+    return err;
 }
 
 ft_error ft_sim_new(const ft_scene *scene, const ft_config *initial, ft_sim **out)
@@ -120,6 +172,30 @@ ft_error ft_sim_new_with(const ft_scene *scene, const ft_config *initial,
     sim->scene = *scene;
     sim->hook = options->hook;
     sim->hook_ctx = options->hook_ctx;
+    if (scene->engine == FT_ENGINE_FAST) {
+        /* The fast engine keeps its own stream and grid and shows no steps
+         * or draws: hooks and draw logs need the reference path. */
+        if (options->hook != NULL || options->observer != NULL) {
+            free(sim);
+            return FT_ERR_USAGE;
+        }
+        err = fast_start(sim, scene, initial);
+        if (err == FT_OK) /* a box for ft_sim_config()'s copy and the loads by site */
+            err = ft_config_new(scene->init == FT_INIT_MAP ? initial->L : scene->width,
+                                scene->init == FT_INIT_MAP ? initial->H : scene->height, &sim->cfg);
+        if (err == FT_OK) {
+            sim->scene.width = sim->cfg->L;
+            sim->scene.height = sim->cfg->H;
+            err = ft_loads_init(&sim->loads, sim->cfg);
+        }
+        if (err != FT_OK) {
+            ft_sim_free(sim);
+            return err;
+        }
+        observe(sim, 0, 0.0);
+        *out = sim;
+        return FT_OK;
+    }
     err = ft_rng_new(scene->seed, &sim->rng);
     if (err == FT_OK && options->observer != NULL)
         ft_rng_set_observer(sim->rng, options->observer, options->observer_ctx);
@@ -141,6 +217,8 @@ ft_error ft_sim_new_with(const ft_scene *scene, const ft_config *initial,
         if (sim->moved == NULL || sim->frozen == NULL)
             err = FT_ERR_NOMEM;
     }
+    if (err == FT_OK && scene->precision != FT_PRECISION_DOUBLE)
+        err = ft_precision_work_new(sim->cfg, scene->precision, &sim->prec);
     if (err != FT_OK) {
         ft_sim_free(sim);
         return err;
@@ -164,6 +242,8 @@ void ft_sim_free(ft_sim *sim)
     if (sim == NULL)
         return;
     ft_config_free(sim->cfg);
+    ft_fast_free(sim->fast);
+    ft_precision_work_free(sim->prec);
     ft_rng_free(sim->rng);
     ft_loads_release(&sim->loads);
     free(sim->moved);
@@ -216,6 +296,18 @@ void ft_sim_tap(ft_sim *sim)
     ft_config *cfg = sim->cfg;
     const ft_scene *sc = &sim->scene;
     uint64_t t = sim->obs.t + 1;
+    bool track_mu = (sc->record & FT_REC_MU) != 0; /* mu's bookkeeping only if recorded */
+
+    if (sim->fast != NULL) {
+        ft_fast_params fp = {sc->w_c, sc->q, sc->p_up, sc->schedule == FT_SCHEDULE_MOVE, track_mu, NULL,
+                             NULL};
+        ft_fast_tap_result r = ft_fast_tap(sim->fast, &fp);
+        sim->cfg_stale = true;
+        sim->loads_valid = false;
+        observe(sim, t, track_mu && r.in_region > 0
+                            ? (double)r.moved_in_region / (double)r.in_region : 0.0);
+        return;
+    }
 
     /* (a) number the grains in site order; those of the bottom region are
      * then 0 .. in_region - 1. */
@@ -278,15 +370,29 @@ void ft_sim_tap(ft_sim *sim)
     /* (d) relaxation. */
     (void)relax(sim, t);
 
-    /* R12: mu over the grains that started the tap in the bottom region. */
+    /* R12: mu over the grains that started the tap in the bottom region
+     * (when it is recorded). */
     size_t mobile = 0;
-    for (size_t i = 0; i < in_region; i++)
+    for (size_t i = 0; track_mu && i < in_region; i++)
         mobile += sim->moved[i];
-    observe(sim, t, in_region > 0 ? (double)mobile / (double)in_region : 0.0);
+    observe(sim, t, track_mu && in_region > 0 ? (double)mobile / (double)in_region : 0.0);
 }
 
 ft_obs ft_sim_observe(const ft_sim *sim) { return sim->obs; }
-const ft_config *ft_sim_config(const ft_sim *sim) { return sim->cfg; }
+
+const ft_config *ft_sim_config(const ft_sim *sim)
+{
+    ft_sim *s = (ft_sim *)sim; /* a cache: the configuration itself is unchanged */
+    if (s->fast != NULL && s->cfg_stale) {
+        ft_fast_fill_config(s->fast, s->cfg);
+        s->cfg_stale = false;
+    }
+    return s->cfg;
+}
+
 ft_rng *ft_sim_rng(ft_sim *sim) { return sim->rng; }
 const ft_loads *ft_sim_loads(ft_sim *sim) { return current_loads(sim); }
-uint64_t ft_sim_load_passes(const ft_sim *sim) { return sim->load_passes; }
+uint64_t ft_sim_load_passes(const ft_sim *sim)
+{
+    return sim->fast ? ft_fast_load_passes(sim->fast) : sim->load_passes;
+}

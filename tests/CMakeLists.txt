@@ -28,6 +28,9 @@ frictris_check_test(test_cli cli frictris_cli)
 frictris_check_test(test_verify vectors)
 frictris_check_test(test_fit unit)
 frictris_check_test(test_analysis unit)
+frictris_check_test(test_fast "fast;property")
+frictris_check_test(test_precision unit)
+frictris_check_test(test_extremes property)
 
 # Every file of tests/reference/ (computed by an independent implementation,
 # see tests/reference/PROVENANCE.md) reproduced byte for byte.
@@ -42,6 +45,13 @@ foreach(f IN LISTS reference_outputs)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference-out -DFILE=${f}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
   set_tests_properties(reference/${f} PROPERTIES LABELS "reference" TIMEOUT 300)
+  # the same file from the fast engine (MODEL.md R14)
+  add_test(NAME reference-fast/${f}
+    COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris>
+            -DREF=${CMAKE_CURRENT_SOURCE_DIR}/reference
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference-fast-out -DFILE=${f} -DENGINE=fast
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
+  set_tests_properties(reference-fast/${f} PROPERTIES LABELS "reference;fast" TIMEOUT 300)
 endforeach()
 
 # Program-level checks of the issue's "Done when" and of exit statuses.
@@ -74,6 +84,9 @@ set_tests_properties(vectors/regenerate PROPERTIES LABELS "vectors" TIMEOUT 300)
 add_test(NAME vectors/verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
          $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors)
 set_tests_properties(vectors/verify PROPERTIES LABELS "vectors" TIMEOUT 300)
+add_test(NAME vectors/verify-fast COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
+         $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors fast)
+set_tests_properties(vectors/verify-fast PROPERTIES LABELS "vectors;fast" TIMEOUT 300)
 
 # Pictures (src/render.h), with allocation failures injected as in
 # test_errors (libpng's and zlib's allocations go through render.c).
@@ -87,6 +100,22 @@ set_tests_properties(cli/render PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli/sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:frictris>)
 set_tests_properties(cli/sweep PROPERTIES LABELS "cli" TIMEOUT 600)
 
+# frictris fit on a small real sweep (tests/fit.sh).
+add_test(NAME cli/fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit.sh $<TARGET_FILE:frictris>)
+set_tests_properties(cli/fit PROPERTIES LABELS cli)
+
 # The paper's reproduction, end to end on its tiny preset.
 add_test(NAME paper/tiny COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper.sh $<TARGET_FILE:frictris>)
 set_tests_properties(paper/tiny PROPERTIES LABELS "paper" TIMEOUT 600)
+
+# The benchmark (make bench): not a test of speed.  Its --quick smoke run
+# keeps it building and running (label bench).
+add_executable(frictris_bench bench.c)
+target_link_libraries(frictris_bench PRIVATE frictris_core)
+add_test(NAME bench/quick COMMAND frictris_bench --quick)
+set_tests_properties(bench/quick PROPERTIES LABELS "bench" TIMEOUT 300)
+# tests/accuracy.sh on tiny boxes (its numbers mean nothing): the script runs,
+# and its tables have measured rows (a standard deviation over groups).
+add_test(NAME bench/accuracy-quick COMMAND bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick' && bash '${CMAKE_CURRENT_SOURCE_DIR}/accuracy.sh' '$<TARGET_FILE:frictris>' '${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick' --quick 2>/dev/null | grep -E '^[|] rho_inf at w_c = inf [|] 300 [|] 1 [|] 4 [|] [0-9]'")
+set_tests_properties(bench/accuracy-quick PROPERTIES LABELS "bench" TIMEOUT 300)

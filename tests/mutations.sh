@@ -17,7 +17,7 @@ read -r -d '' mutations <<'LIST' || true
 fall-order @@ R7: DL on tails, DR on heads @@ src/deposit.c @@ dx = ft_rng_coin(rng) ? -1 : +1; @@ dx = ft_rng_coin(rng) ? +1 : -1;
 fall-coin-always @@ R7: a coin even with one open direction @@ src/deposit.c @@         if (dl && dr) { @@         if (dl || dr) {
 rain-draw-order @@ R8: the orientation drawn before the site @@ src/deposit.c @@         uint32_t k = ft_rng_index(rng, row); @@         (void)ft_rng_coin(rng); uint32_t k = ft_rng_index(rng, row);
-rain-no-stop-test @@ R8: the saturation test after the draws @@ src/deposit.c @@         if (!top_row_admits(cfg))\n            return FT_OK; @@         if (!top_row_admits(cfg) && ft_rng_coin(rng) >= 0)\n            return FT_OK;
+rain-no-stop-test @@ R8: the saturation test after the draws @@ src/deposit.c @@         if (admissible_pairs == 0)\n            return FT_OK; @@         if (admissible_pairs == 0 && ft_rng_coin(rng) >= 0)\n            return FT_OK;
 tie @@ R10: a load equal to w_c is not frozen @@ src/loads.c @@ bool frozen = load >= w_c; @@ bool frozen = load > w_c;
 rows-ascending @@ R10: rows evaluated from the bottom @@ src/loads.c @@     for (int32_t y = cfg->H - 1; y >= 0; y--) { @@     for (int32_t y = 0; y < cfg->H; y++) {
 b-ascending @@ R10: B grains left to right @@ src/loads.c @@         for (int32_t x = last; x >= first; x -= 2) { @@         for (int32_t x = first; x <= last; x += 2) {
@@ -33,15 +33,27 @@ no-renumber @@ R11(a): grains keep their old numbers @@ src/tap.c @@     ft_conf
 mu-no-relax @@ R12: falls do not count for mu @@ src/tap.c @@                 if (m > 0 && sim->moved != NULL) @@                 if (0 && m > 0)
 region-third @@ R12: the bottom third, not the quarter @@ src/tap.c @@ return height / 4 > 1 ? height / 4 : 1; @@ return height / 3 > 1 ? height / 3 : 1;
 map-not-relaxed @@ init = map: the map not relaxed first @@ src/tap.c @@         (void)relax(sim, 0); @@         (void)0;
-uniform-int @@ R6: I(n) without rejection @@ src/rng.c @@     return *k < n; @@     *k %= n; return 1;
-scale-2to32 @@ R6: I(n) with floor(2^32 / n) @@ src/rng.c @@     *k = raw / (UINT32_MAX / n); @@     *k = (uint32_t)(raw / (4294967296ull / n));
+uniform-int @@ R6: I(n) without rejection @@ src/ft_internal.h @@     return *k < n; @@     *k %= n; return 1;
+scale-2to32 @@ R6: I(n) with floor(2^32 / n) @@ src/ft_internal.h @@     *k = raw / (UINT32_MAX / n); @@     *k = (uint32_t)(raw / (4294967296ull / n));
 u1-not-strict @@ R11(c): u1 <= p_up moves up @@ src/tap.c @@     *dy = u1 < p_up ? +1 : -1; @@     *dy = u1 <= p_up ? +1 : -1;
-coin-not-strict @@ R6: coin() = U() <= 0.5 @@ src/rng.c @@     return ft_rng_uniform_of(raw) < 0.5; @@     return ft_rng_uniform_of(raw) <= 0.5;
+coin-not-strict @@ R6: coin() = U() <= 0.5 @@ src/ft_internal.h @@ static inline int ft_coin_of(uint32_t raw) { return ft_u_of(raw) < 0.5; } @@ static inline int ft_coin_of(uint32_t raw) { return ft_u_of(raw) <= 0.5; }
+fast-fall-coin @@ R14/R7: the fast engine's coin reversed @@ src/fast.c @@ (mt_coin(&f->rng) ? dl : dr) @@ (mt_coin(&f->rng) ? dr : dl)
+fast-stencil @@ R14/R9: a vacated cell forgets the grain two rows above @@ src/fast.c @@     static const int dy[7] = {1, 1, 2, 2, 2, 0, 0}; @@     static const int dy[7] = {1, 1, 2, 2, 1, 0, 0};
+fast-behind-sweep @@ R14/R11(d): candidates behind the sweep marked for this sweep @@ src/fast.c @@     uint64_t *bits = c > at ? f->now : f->next; @@     uint64_t *bits = f->now;
+fast-tie @@ R14/R10: the fast pass's tie not frozen @@ src/fast.c @@     bool frozen = load >= w_c;\n    f->frozen[c] = frozen; @@     bool frozen = load > w_c;\n    f->frozen[c] = frozen;
+fast-row1-order @@ R14/R10: incremental loads add row y+1 in the wrong order @@ src/fast.c @@         r1[0] = ul;\n        r1[1] = ur; @@         r1[0] = ur;\n        r1[1] = ul;
+fast-same-row-stale @@ R14/R10: incremental loads read a neighbour's stale same-row share @@ src/fast.c @@         if (k[g - 2] == CA) @@         if (1)
+fast-mu @@ R14/R12: the fast engine forgets falls for mu @@ src/fast.c @@                 if (m > 0 && g >= 0) @@                 if (0)
+fast-rain-stop @@ R14/R8: the fast rain stops with one admissible pair left @@ src/fast.c @@ if ((uint64_t)f->n == max_grains || admissible == 0) @@ if ((uint64_t)f->n == max_grains || admissible <= 1)
 LIST
 
+# One copy of the sources, configured once: each mutant is the copy with one
+# file changed, rebuilt incrementally, and the file restored afterwards.
 cp -r "$root/src" "$root/tests" "$root/fuzz" "$root/spec" "$root/CMakeLists.txt" "$work/"
+cmake -S "$work" -B "$work/build" -DFRICTRIS_TESTS=ON >/dev/null 2>&1 || { echo "cannot configure"; exit 1; }
 survived=0
 caught=0
+restore() { cp "$root/$1" "$work/$1" && touch "$work/$1"; }
 while IFS= read -r line; do
     [ -n "$line" ] || continue
     id=${line%% @@ *}; rest=${line#* @@ }
@@ -49,23 +61,50 @@ while IFS= read -r line; do
     file=${rest%% @@ *}; rest=${rest#* @@ }
     text=${rest%% @@ *}; repl=${rest#* @@ }
     if [ $# -gt 0 ] && [[ " $* " != *" $id "* ]]; then continue; fi
-    rm -rf "$work/src" && cp -r "$root/src" "$work/src"
+    restore "$file"
     if ! t=$(printf '%b' "$text") r=$(printf '%b' "$repl") \
         perl -0pi -e 's/\Q$ENV{t}\E/$ENV{r}/ or die "no match\n"' "$work/$file" 2>/dev/null; then
         echo "ERROR    $id: the text to mutate is no longer in $file"
         survived=$((survived + 1))
+        restore "$file"
         continue
     fi
-    if ! cmake -S "$work" -B "$work/build" -DFRICTRIS_TESTS=OFF >/dev/null 2>&1 ||
-       ! cmake --build "$work/build" --target frictris -j2 >/dev/null 2>&1; then
+    targets=frictris
+    [ "$file" = src/fast.c ] && targets="frictris test_fast"
+    # shellcheck disable=SC2086
+    if ! cmake --build "$work/build" --target $targets -j2 >/dev/null 2>&1; then
         echo "ERROR    $id: the mutant does not build"
         survived=$((survived + 1))
+        restore "$file"
         continue
     fi
-    if cmake -DFRICTRIS="$work/build/frictris" -DVECTORS="$root/spec/vectors" -DOUT="$work/out" \
-        -DMODE=check -P "$root/tests/vectors.cmake" >"$work/log" 2>&1; then
+    if [ "$file" = src/fast.c ]; then
+        # a mutant may hang (a rain that never stops): 124 is timeout's status
+        by=""
+        st=0
+        timeout 60 "$root/tests/verify.sh" "$work/build/frictris" "$root/spec/vectors" fast >"$work/log" 2>&1 || st=$?
+        case $st in 0) ;; 124) by="the vectors with engine = fast (a hang)" ;; *) by="the vectors with engine = fast" ;; esac
+        (cd "$work/build/tests" && CK_VERBOSITY=silent timeout 60 ./test_fast) >"$work/log2" 2>&1 ||
+            by="${by:+$by and }tests/test_fast.c"
+        if [ -z "$by" ]; then
+            echo "SURVIVED $id ($rule)"
+            survived=$((survived + 1))
+        else
+            echo "caught   $id ($rule): by $by"
+            caught=$((caught + 1))
+        fi
+        restore "$file"
+        continue
+    fi
+    st=0
+    timeout 60 cmake -DFRICTRIS="$work/build/frictris" -DVECTORS="$root/spec/vectors" -DOUT="$work/out" \
+        -DMODE=check -P "$root/tests/vectors.cmake" >"$work/log" 2>&1 || st=$?
+    if [ "$st" -eq 0 ]; then
         echo "SURVIVED $id ($rule)"
         survived=$((survived + 1))
+    elif [ "$st" -eq 124 ]; then
+        echo "caught   $id ($rule): the generator hangs"
+        caught=$((caught + 1))
     else
         n=$( (grep -m 1 -o '[0-9]* vector problems' "$work/log" ||
               grep -m 1 -o 'frictris vectors failed ([^)]*)' "$work/log" || echo "failed") |
@@ -74,6 +113,7 @@ while IFS= read -r line; do
         echo "caught   $id ($rule): $n${first:+, first $first}"
         caught=$((caught + 1))
     fi
+    restore "$file"
 done <<<"$mutations"
 echo "mutations: $caught caught, $survived survived or broken"
 [ "$survived" -eq 0 ]

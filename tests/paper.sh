@@ -46,6 +46,13 @@ ok "every figure the report shows exists"
 for t in points.csv thresholds.csv summary.txt; do
     [ -s "$tmp/p/analysis/$t" ] || fail "analysis/$t missing"
 done
+# the sweeps run with engine = fast (sweeps/base.scene); a run redone alone
+# with the reference engine gives the same trace (MODEL.md R14)
+grep -qx 'engine = fast' "$tmp/p/sweeps/base.scene" && grep -qx 'scene = base.scene' "$tmp/p/sweeps/L12.sweep" &&
+    ok "the sweeps start from base.scene, engine = fast" || fail "base.scene"
+"$F" run --set width=12 --set height=12 --set w_c=1 --set taps=400 --set seed=2 >"$tmp/alone.csv" 2>/dev/null
+cmp -s "$tmp/alone.csv" "$tmp/p/runs/L12/runs/width=12_height=12_w_c=1_taps=400_seed=2.csv" &&
+    ok "a paper run redone alone with engine = ref is identical" || fail "engine = ref differs from the paper's run"
 # a second run resumes: no run redone, the same tables
 # (the traces: runs/SWEEP/runs/NAME.csv; each sweep rewrites its index.csv)
 before=$(find "$tmp/p/runs" -path '*/runs/*/runs/*.csv' -newer "$tmp/p/report.md" | wc -l | tr -d ' ')

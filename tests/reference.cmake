@@ -1,9 +1,13 @@
 # reference.cmake - reproduces one file of tests/reference/ byte for byte.
 #
-# cmake -DFRICTRIS=<program> -DREF=<dir> -DOUT=<scratch dir> -DFILE=<name> -P reference.cmake
+# cmake -DFRICTRIS=<program> -DREF=<dir> -DOUT=<scratch dir> -DFILE=<name> [-DENGINE=fast] -P reference.cmake
 #   NAME.csv              : frictris run NAME.scene, trace compared
 #   NAME.map              : frictris run NAME.scene, final map compared
 #   NAME.loads-wcW-qQ.txt : frictris loads NAME.map --set w_c=W --set q=Q
+# ENGINE (default ref) is passed as --set engine=ENGINE (MODEL.md R14).
+if(NOT DEFINED ENGINE)
+  set(ENGINE ref)
+endif()
 file(MAKE_DIRECTORY "${OUT}")
 set(actual "${OUT}/${FILE}")
 file(REMOVE "${actual}")
@@ -11,7 +15,7 @@ if(FILE MATCHES "^(.+)\\.loads-wc([^-]+)-q(.+)\\.txt$")
   set(name "${CMAKE_MATCH_1}")
   execute_process(
     COMMAND "${FRICTRIS}" loads "${REF}/${name}.map" --set "w_c=${CMAKE_MATCH_2}"
-            --set "q=${CMAKE_MATCH_3}"
+            --set "q=${CMAKE_MATCH_3}" --set "engine=${ENGINE}"
     OUTPUT_FILE "${actual}" RESULT_VARIABLE rc)
 elseif(FILE MATCHES "^(.+)\\.(csv|map)$")
   set(name "${CMAKE_MATCH_1}")
@@ -21,7 +25,7 @@ elseif(FILE MATCHES "^(.+)\\.(csv|map)$")
     set(opt --final-map)
   endif()
   execute_process(
-    COMMAND "${FRICTRIS}" run "${REF}/${name}.scene" ${opt} "${actual}"
+    COMMAND "${FRICTRIS}" run "${REF}/${name}.scene" ${opt} "${actual}" --set "engine=${ENGINE}"
     OUTPUT_QUIET RESULT_VARIABLE rc)
 else()
   message(FATAL_ERROR "reference.cmake: no rule for ${FILE}")
@@ -36,4 +40,4 @@ if(NOT diff EQUAL 0)
   string(SUBSTRING "${d}" 0 2000 d)
   message(FATAL_ERROR "${FILE} differs from the reference (expected < > actual):\n${d}")
 endif()
-message(STATUS "${FILE}: identical to the reference")
+message(STATUS "${FILE}: identical to the reference (engine = ${ENGINE})")

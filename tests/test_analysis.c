@@ -29,6 +29,23 @@ static char *make_trace(const double *par, size_t taps, double noise, gsl_rng *g
     return text;
 }
 
+/* N traces of the law PAR (make_trace), parsed into TR, from the GSL
+ * generator seeded with SEED. */
+static void make_traces(const double *par, size_t taps, double noise, unsigned long seed, ft_trace *tr,
+                        size_t n)
+{
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    ck_assert_ptr_nonnull(g);
+    gsl_rng_set(g, seed);
+    for (size_t s = 0; s < n; s++) {
+        char *text = make_trace(par, taps, noise, g);
+        ft_diag d;
+        ck_assert_int_eq(ft_trace_parse(text, strlen(text), "syn", &tr[s], &d), FT_OK);
+        free(text);
+    }
+    gsl_rng_free(g);
+}
+
 START_TEST(A_trace_parse)
 {
     ft_trace tr;
@@ -62,15 +79,8 @@ START_TEST(A1_windows_and_F1_recover_the_law)
      * tau = 30 with per-tap noise 0.01: F1 on the windows recovers the
      * parameters within 4 of its standard errors. */
     static const double par[4] = {0.95, 0.2, 0.8, 30.0};
-    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(g, 2026);
     ft_trace tr[5];
-    for (int s = 0; s < 5; s++) {
-        char *text = make_trace(par, 10000, 0.01, g);
-        ft_diag d;
-        ck_assert_int_eq(ft_trace_parse(text, strlen(text), "syn", &tr[s], &d), FT_OK);
-        free(text);
-    }
+    make_traces(par, 10000, 0.01, 2026, tr, 5);
     ft_point_analysis pa;
     ck_assert_int_eq(ft_analyze_point(tr, 5, &pa), FT_OK);
     ck_assert_uint_eq(pa.taps, 10000);
@@ -86,6 +96,7 @@ START_TEST(A1_windows_and_F1_recover_the_law)
     ck_assert(pa.window_t[pa.windows - 1] == 10000.0 && pa.window_sigma[pa.windows - 1] > 0.002);
     ck_assert_msg(pa.f1.converged, "%s", pa.f1.message);
     ck_assert_int_eq(pa.flat, 0);
+    ck_assert_int_eq(pa.bounded, 0);
     for (size_t j = 0; j < 4; j++)
         ck_assert_msg(fabs(pa.f1.value[j] - par[j]) <= 4 * pa.f1.error[j], "%s = %g +- %g, true %g",
                       pa.f1.names[j], pa.f1.value[j], pa.f1.error[j], par[j]);
@@ -101,7 +112,6 @@ START_TEST(A1_windows_and_F1_recover_the_law)
     ft_point_analysis_release(&pa);
     for (int s = 0; s < 5; s++)
         ft_trace_release(&tr[s]);
-    gsl_rng_free(g);
 }
 END_TEST
 
@@ -140,16 +150,35 @@ START_TEST(A1_flat_trace_takes_the_late_mean)
 }
 END_TEST
 
+START_TEST(A1_bounded_point_takes_the_interval)
+{
+    /* A law whose asymptote lies above the ground state's density: rho_inf
+     * = 1.2, drho = 0.5, B = 0.2, tau = 100, so rho(10^4) = 0.94.  F1 finds
+     * rho_inf near 1.2, outside [rho_late, 1]: the point is bounded and
+     * rho_inf becomes the interval's midpoint, with half its width as its
+     * error, exactly as spec/ANALYSIS.md says. */
+    static const double par[4] = {1.2, 0.5, 0.2, 100.0};
+    ft_trace tr[3];
+    make_traces(par, 10000, 0.002, 11, tr, 3);
+    ft_point_analysis pa;
+    ck_assert_int_eq(ft_analyze_point(tr, 3, &pa), FT_OK);
+    ck_assert_int_eq(pa.flat, 0);
+    ck_assert_msg(pa.bounded == 1, "not bounded: %s", pa.f1.message);
+    ck_assert(pa.rho_late > 0.9 && pa.rho_late < 0.96);
+    ck_assert(pa.f1.value[0] == 0.5 * (pa.rho_late + 1.0));
+    ck_assert(pa.f1.error[0] == 0.5 * (1.0 - pa.rho_late));
+    ck_assert_ptr_nonnull(strstr(pa.f1.message, "bounded"));
+    ft_point_analysis_release(&pa);
+    for (int s = 0; s < 3; s++)
+        ft_trace_release(&tr[s]);
+}
+END_TEST
+
 START_TEST(A1_one_seed_is_unweighted)
 {
     static const double par[4] = {0.9, 0.15, 1.0, 10.0};
-    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(g, 7);
-    char *text = make_trace(par, 3000, 0.005, g);
     ft_trace tr;
-    ft_diag d;
-    ck_assert_int_eq(ft_trace_parse(text, strlen(text), "one", &tr, &d), FT_OK);
-    free(text);
+    make_traces(par, 3000, 0.005, 7, &tr, 1);
     ft_point_analysis pa;
     ck_assert_int_eq(ft_analyze_point(&tr, 1, &pa), FT_OK);
     ck_assert_int_eq(pa.weighted, 0);
@@ -158,7 +187,6 @@ START_TEST(A1_one_seed_is_unweighted)
                   "rho_inf %g +- %g", pa.f1.value[0], pa.f1.error[0]);
     ft_point_analysis_release(&pa);
     ft_trace_release(&tr);
-    gsl_rng_free(g);
 }
 END_TEST
 
@@ -170,6 +198,7 @@ int main(void)
     tcase_add_test(tc, A_trace_parse);
     tcase_add_test(tc, A1_windows_and_F1_recover_the_law);
     tcase_add_test(tc, A1_flat_trace_takes_the_late_mean);
+    tcase_add_test(tc, A1_bounded_point_takes_the_interval);
     tcase_add_test(tc, A1_one_seed_is_unweighted);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);

@@ -601,7 +601,7 @@ START_TEST(formats4_loads_worked_example)
 }
 END_TEST
 
-START_TEST(formats5_map_commands_take_only_w_c_and_q)
+START_TEST(formats5_map_commands_take_only_w_c_q_engine_precision)
 {
     static const char *const sets[] = {"seed=5", "width=3", "taps=1", "init=ground",
                                        "record=rho"};
@@ -610,7 +610,7 @@ START_TEST(formats5_map_commands_take_only_w_c_and_q)
         for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
             cli_result r = CLI(cmds[c], WORKED_MAP, "--set", sets[k]);
             ck_assert_msg(r.status == 2, "%s --set %s: status %d", cmds[c], sets[k], r.status);
-            ck_assert_msg(strstr(r.err, "only w_c and q") != NULL, "%s", r.err);
+            ck_assert_msg(strstr(r.err, "only w_c, q, engine, and precision") != NULL, "%s", r.err);
             ck_assert_str_eq(r.out, "");
             cli_free(&r);
         }
@@ -959,7 +959,7 @@ int main(void)
     tcase_add_test(tc, formats5_check_worked_example);
     tcase_add_test(tc, formats5_check_unrelaxed_map_exits_0);
     tcase_add_test(tc, formats4_loads_worked_example);
-    tcase_add_test(tc, formats5_map_commands_take_only_w_c_and_q);
+    tcase_add_test(tc, formats5_map_commands_take_only_w_c_q_engine_precision);
     tcase_add_test(tc, formats2_map_commands_refuse_bad_maps);
     tcase_add_test(tc, formats1_init_map_relative_to_scene_directory);
     tcase_add_test(tc, formats1_init_map_box_must_agree);

@@ -761,7 +761,7 @@ START_TEST(formats1_equal_sees_every_key)
      * map. */
     ft_scene a, b;
     ft_scene_default(&a);
-    for (int k = 0; k < 13; k++) {
+    for (int k = 0; k < 14; k++) {
         b = a;
         switch (k) {
         case 0: b.width++; break;
@@ -784,6 +784,7 @@ START_TEST(formats1_equal_sees_every_key)
             strcpy(a.init_map, "a.map");
             strcpy(b.init_map, "b.map");
             break;
+        case 13: b.engine = FT_ENGINE_FAST; break;
         }
         ck_assert_msg(!ft_scene_equal(&a, &b), "change %d not seen", k);
         ft_scene_default(&a);
@@ -933,6 +934,7 @@ static void random_scene(ts_rand *r, ft_scene *sc)
     sc->max_grains = k == 0 ? FT_NO_CAP : k == 1 ? FT_MAX_SITES : ts_below(r, FT_MAX_SITES + 1);
     sc->schedule = ts_below(r, 2) ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
     sc->record = (unsigned)ts_below(r, FT_REC_ALL + 1);
+    sc->engine = ts_below(r, 2) ? FT_ENGINE_FAST : FT_ENGINE_REF;
 }
 
 START_TEST(formats1_write_then_parse_is_identity)
@@ -944,11 +946,12 @@ START_TEST(formats1_write_then_parse_is_identity)
             ft_scene sc, back;
             random_scene(&r, &sc);
             char *t = scene_text(&sc);
-            /* every key spelled out: 11 lines */
+            /* every key spelled out: 11 lines, and engine only when it is
+             * fast (the default is left out: FORMATS 1) */
             size_t lines = 0;
             for (const char *c = t; *c; c++)
                 lines += *c == '\n';
-            ck_assert_msg(lines == 11, "seed %llu case %d: %zu lines", (unsigned long long)seeds[s],
+            ck_assert_msg(lines == (sc.engine == FT_ENGINE_FAST ? 12u : 11u), "seed %llu case %d: %zu lines", (unsigned long long)seeds[s],
                           i, lines);
             ft_diag diag;
             ft_scene_default(&back);

@@ -1,12 +1,16 @@
 #!/bin/sh
-# verify.sh FRICTRIS VECTORS - frictris verify against spec/vectors/:
+# verify.sh FRICTRIS VECTORS [ENGINE] - frictris verify against spec/vectors/:
 # PASS on the program's own outputs for every trajectory, rain and loads
 # vector, and the right first divergence (file, line, tap or site, column,
 # expected and actual, governing rule; exit status 1) on deliberately altered
 # traces, maps, loads dumps and draw logs.
+# ENGINE = fast: every trajectory, rain and loads vector computed with
+# --set engine=fast (MODEL.md R14; draw logs are the reference path's, so
+# they are not written), and only the PASS part.
 set -u
 F=$1
 V=$2
+ENGINE=${3:-ref}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/frictris-verify.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
 fails=0
@@ -17,12 +21,12 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 n=0
 for scene in "$V"/trajectories/*.scene; do
     name=$(basename "$scene" .scene)
-    extra=""
-    [ -f "$V/trajectories/$name.draws" ] && extra="--draws $tmp/$name.draws"
+    extra="--set engine=$ENGINE"
+    [ -f "$V/trajectories/$name.draws" ] && [ "$ENGINE" = ref ] && extra="--draws $tmp/$name.draws"
     # shellcheck disable=SC2086
     "$F" run "$scene" --trace "$tmp/$name.csv" --final-map "$tmp/$name.map" $extra || { fail "run $name"; continue; }
     vextra=""
-    [ -n "$extra" ] && vextra="--draws $tmp/$name.draws"
+    [ -f "$tmp/$name.draws" ] && vextra="--draws $tmp/$name.draws"
     # shellcheck disable=SC2086
     out=$("$F" verify "trajectories/$name" --vectors "$V" --trace "$tmp/$name.csv" --map "$tmp/$name.map" $vextra)
     st=$?
@@ -35,7 +39,7 @@ for m in "$V"/rain/*.map; do
     L=$(echo "$name" | sed 's/^L\([0-9]*\)-.*/\1/'); H=$(echo "$name" | sed 's/.*-H\([0-9]*\)-.*/\1/')
     s=$(echo "$name" | sed 's/.*-seed\([0-9]*\)-.*/\1/'); c=$(echo "$name" | sed 's/.*-max//')
     "$F" run --set width="$L" --set height="$H" --set seed="$s" --set max_grains="$c" --set taps=0 \
-        --final-map "$tmp/rain.map" >/dev/null || fail "rain run $name"
+        --set engine="$ENGINE" --final-map "$tmp/rain.map" >/dev/null || fail "rain run $name"
     "$F" verify "rain/$name" --vectors "$V" --map "$tmp/rain.map" >/dev/null || fail "verify rain/$name"
 done
 ok "verify PASS on every rain vector"
@@ -46,10 +50,16 @@ for d in "$V"/loads/*.loads; do
     map=${case%%.*}; tag=${case#*.}
     case $tag in tie-*) continue ;; esac
     wc=$(echo "$tag" | sed 's/^wc\(.*\)-q.*/\1/'); q=$(echo "$tag" | sed 's/.*-q//')
-    "$F" loads "$V/maps/$map.map" --set w_c="$wc" --set q="$q" >"$tmp/l.loads" || fail "loads $case"
+    "$F" loads "$V/maps/$map.map" --set w_c="$wc" --set q="$q" --set engine="$ENGINE" >"$tmp/l.loads" || fail "loads $case"
     "$F" verify "loads/$case" --vectors "$V" --loads "$tmp/l.loads" >/dev/null || fail "verify loads/$case"
 done
 ok "verify PASS on every non-tie loads vector"
+
+if [ "$ENGINE" != ref ]; then
+    [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
+    echo "all checks passed (engine = $ENGINE)"
+    exit 0
+fi
 
 # --- the first divergence ------------------------------------------------
 # expect_fail DESCRIPTION PATTERN... -- COMMAND: exit 1 and every pattern in the output

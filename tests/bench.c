@@ -1,0 +1,630 @@
+/* bench.c - the benchmark of `make bench` (README): speed against accuracy,
+ * measured in one run on this machine, printed as one Markdown report.
+ *
+ *   frictris_bench [--quick]
+ *
+ * Every timing is taken in a child process of its own (fork), after a
+ * warm-up, so that its peak memory (getrusage's ru_maxrss of that child) is
+ * its own and one measurement cannot disturb the next; ratios compare
+ * measurements of the same run.  Nothing here asserts a speed: the goals of
+ * the report's summary are printed as met or missed, with the measured
+ * counts that explain a miss.  --quick (ctest label `bench`) runs the same
+ * code on small boxes so that the benchmark cannot rot; its numbers mean
+ * nothing.
+ *
+ * Sections: 1. taps per second and ns per grain-tap, reference and fast
+ * engines, schedule = tap and move, L = H from 20 to 1000; 2. what the work
+ * a scene does not ask for would cost (loads, mu, the map); 3. the
+ * precision modes (spec/MODEL.md R15): time per load pass and errors
+ * against exact arithmetic on deep piles; 4. the counts behind schedule =
+ * move's cost; 5. the work and time per grain-tap by box size. */
+#define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
+#include "ft_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void die(const char *what)
+{
+    fprintf(stderr, "frictris_bench: %s\n", what);
+    exit(2);
+}
+
+/* ---------------------------------------------------- measurements */
+
+typedef struct run_spec {
+    int32_t L;
+    double w_c;
+    ft_engine engine;
+    ft_schedule schedule;
+    unsigned record;
+    uint64_t warm, taps; /* warm-up taps (fast engine, untimed), timed taps */
+    uint64_t reps;       /* the timed taps are repeated from the same pile */
+} run_spec;
+
+typedef struct run_result {
+    int ok;
+    double seconds;   /* the timed taps */
+    double grains;    /* N during the timed taps */
+    double rss_kib;   /* the child's peak resident memory */
+    double build_seconds;
+} run_result;
+
+/* The warmed-up configuration: rain, then `warm` taps of the fast engine
+ * (the engines agree bit for bit, so either would do). */
+static ft_config *warmed(const run_spec *rs)
+{
+    ft_scene sc;
+    ft_scene_default(&sc);
+    sc.width = sc.height = rs->L;
+    sc.w_c = rs->w_c;
+    sc.engine = FT_ENGINE_FAST;
+    sc.record = FT_REC_RHO;
+    ft_sim *sim = NULL;
+    if (ft_sim_new(&sc, NULL, &sim) != FT_OK)
+        die("cannot build the pile");
+    for (uint64_t t = 0; t < rs->warm; t++)
+        ft_sim_tap(sim);
+    ft_config *cfg = NULL;
+    if (ft_config_copy(ft_sim_config(sim), &cfg) != FT_OK)
+        die("out of memory");
+    ft_sim_free(sim);
+    return cfg;
+}
+
+/* In the child: the timed taps of rs from the warmed pile. */
+static run_result child_run(const run_spec *rs)
+{
+    run_result r = {0, 0, 0, 0, 0};
+    ft_config *cfg = warmed(rs);
+    ft_scene sc;
+    ft_scene_default(&sc);
+    sc.width = sc.height = rs->L;
+    sc.w_c = rs->w_c;
+    sc.engine = rs->engine;
+    sc.schedule = rs->schedule;
+    sc.record = rs->record;
+    sc.init = FT_INIT_MAP;
+    strcpy(sc.init_map, "warm.map");
+    /* every repetition times the same taps (taps warm + 1 ... warm + taps
+     * of the pile), so that every box is timed at the same age: young
+     * piles move more than old ones */
+    for (uint64_t k = 0; k < rs->reps; k++) {
+        ft_sim *sim = NULL;
+        double t0 = now();
+        if (ft_sim_new(&sc, cfg, &sim) != FT_OK)
+            die("cannot start the run");
+        r.build_seconds += now() - t0;
+        r.grains = (double)ft_sim_observe(sim).N;
+        t0 = now();
+        for (uint64_t t = 0; t < rs->taps; t++)
+            ft_sim_tap(sim);
+        r.seconds += now() - t0;
+        ft_sim_free(sim);
+    }
+    ft_config_free(cfg);
+    r.ok = 1;
+    return r;
+}
+
+/* Runs fn(arg) in a child; its result comes back through a pipe and its
+ * peak memory through wait4. */
+typedef run_result (*child_fn)(const void *arg);
+
+static run_result in_child(child_fn fn, const void *arg)
+{
+    int fd[2];
+    if (pipe(fd) != 0)
+        die("pipe");
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0)
+        die("fork");
+    if (pid == 0) {
+        close(fd[0]);
+        run_result r = fn(arg);
+        ssize_t w = write(fd[1], &r, sizeof r);
+        _exit(w == (ssize_t)sizeof r ? 0 : 1);
+    }
+    close(fd[1]);
+    run_result r = {0, 0, 0, 0, 0};
+    ssize_t got = read(fd[0], &r, sizeof r);
+    close(fd[0]);
+    int status = 0;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+        got != (ssize_t)sizeof r)
+        die("a measurement failed");
+    r.rss_kib = (double)ru.ru_maxrss;
+    return r;
+}
+
+static run_result run_fn(const void *arg) { return child_run(arg); }
+
+static run_result baseline_fn(const void *arg)
+{
+    (void)arg;
+    run_result r = {1, 0, 0, 0, 0};
+    return r;
+}
+
+/* ------------------------------------------------------- section 1 */
+
+typedef struct row {
+    int32_t L;
+    double n;
+    double ns[2][2]; /* [engine][schedule] ns per grain-tap; NAN: not run */
+    double tps[2][2];
+    double mem[2];   /* bytes per grain, schedule = tap, per engine */
+} row;
+
+static double baseline_kib;
+
+/* The timed window: taps WARM + 1 ... WARM + WINDOW of a rained pile. */
+#define WARM 10u
+#define WINDOW 2u
+
+/* Grain-taps per measurement: about a second of the fast engine's taps
+ * (a tenth of a second is within this machine's noise), less for the
+ * reference path, which is slower. */
+static double grain_taps_budget(int quick, ft_engine engine) { return quick ? 2e4 : engine == FT_ENGINE_FAST ? 2e7 : 5e6; }
+
+static void measure_row(row *rw, int32_t L, int quick)
+{
+    rw->L = L;
+    for (int e = 0; e < 2; e++)
+        for (int s = 0; s < 2; s++)
+            rw->ns[e][s] = rw->tps[e][s] = NAN;
+    double n_est = 0.78 * (double)L * (double)L; /* a rained box is about 3/4 full */
+    for (int e = 0; e < 2; e++)
+        for (int s = 0; s < 2; s++) {
+            /* schedule = move costs about (changes per tap) x N per tap on
+             * the reference path: it is measured up to L = 200 only (400
+             * with --quick never arises) */
+            if (e == FT_ENGINE_REF && s == FT_SCHEDULE_MOVE && L > 200)
+                continue;
+            double budget = grain_taps_budget(quick, (ft_engine)e);
+            if (s == FT_SCHEDULE_MOVE)
+                budget /= e == FT_ENGINE_REF ? 0.002 * n_est : 20; /* fewer taps: they cost more */
+            uint64_t reps = (uint64_t)ceil(budget / (WINDOW * n_est));
+            run_spec rs = {L, 0.45 * L, (ft_engine)e, (ft_schedule)s, FT_REC_ALL, quick ? 3 : WARM, WINDOW, reps};
+            /* schedule = tap: the best of 3 (noise only ever adds time);
+             * schedule = move, slower, once */
+            int best_of = quick || s == FT_SCHEDULE_MOVE ? 1 : 3;
+            run_result r = in_child(run_fn, &rs);
+            for (int k = 1; k < best_of; k++) {
+                run_result again = in_child(run_fn, &rs);
+                if (again.seconds < r.seconds)
+                    r = again;
+            }
+            rw->n = r.grains;
+            uint64_t taps = WINDOW * reps;
+            rw->ns[e][s] = 1e9 * r.seconds / ((double)taps * r.grains);
+            rw->tps[e][s] = (double)taps / r.seconds;
+            if (s == FT_SCHEDULE_TAP)
+                rw->mem[e] = 1024.0 * (r.rss_kib - baseline_kib) / r.grains;
+            fprintf(stderr, "  L %d %s %s: %llu taps, %.3f s\n", (int)L, e ? "fast" : "ref",
+                    s ? "move" : "tap", (unsigned long long)taps, r.seconds);
+        }
+}
+
+static void print_cell(double v, const char *fmt)
+{
+    if (isnan(v))
+        printf(" n/a |");
+    else {
+        printf(" ");
+        printf(fmt, v);
+        printf(" |");
+    }
+}
+
+/* ------------------------------------------------------- section 2 */
+
+typedef struct skip_spec {
+    ft_engine engine;
+    unsigned record;
+    double w_c;
+} skip_spec;
+
+static double skip_ns(int32_t L, ft_engine e, double w_c, unsigned record, int quick)
+{
+    double n_est = 0.78 * (double)L * (double)L;
+    uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, e) / (WINDOW * n_est));
+    run_spec rs = {L, w_c, e, FT_SCHEDULE_TAP, record, quick ? 3 : WARM, WINDOW, reps};
+    run_result r = in_child(run_fn, &rs);
+    for (int k = 1; k < (quick ? 1 : 3); k++) { /* the best of 3, as in section 1 */
+        run_result again = in_child(run_fn, &rs);
+        if (again.seconds < r.seconds)
+            r = again;
+    }
+    return 1e9 * r.seconds / ((double)(rs.taps * rs.reps) * r.grains);
+}
+
+/* ------------------------------------------------------- section 3 */
+
+static ft_config *rain(int32_t L, int32_t H)
+{
+    ft_config *cfg = NULL;
+    ft_rng *r = NULL;
+    if (ft_config_new(L, H, &cfg) != FT_OK || ft_rng_new(1, &r) != FT_OK ||
+        ft_rain(cfg, FT_NO_CAP, r, NULL, NULL) != FT_OK)
+        die("cannot rain");
+    ft_rng_free(r);
+    return cfg;
+}
+
+static double pass_ms(const ft_config *cfg, double w_c, double q, ft_precision p, int quick)
+{
+    ft_precision_work *w = NULL;
+    ft_loads ld;
+    if (ft_precision_work_new(cfg, p, &w) != FT_OK || ft_loads_init(&ld, cfg) != FT_OK)
+        die("out of memory");
+    int reps = 0;
+    double t0 = now(), t = 0;
+    do { /* at least 0.2 s (0.02 with --quick) of passes */
+        ft_loads_compute_work(w, cfg, w_c, q, &ld);
+        reps++;
+        t = now() - t0;
+    } while (t < (quick ? 0.02 : 0.2));
+    ft_loads_release(&ld);
+    ft_precision_work_free(w);
+    return 1e3 * t / reps;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median exact load of cfg's grains, rounded to the nearest binary64:
+ * a tie with a grain's load, or within half an ulp of one. */
+static double median_exact_load(const ft_config *cfg, double q)
+{
+    ft_loads ld;
+    if (ft_loads_init(&ld, cfg) != FT_OK ||
+        ft_loads_compute_in(cfg, INFINITY, q, FT_PRECISION_EXACT, &ld) != FT_OK)
+        die("out of memory");
+    double *v = malloc((cfg->n ? cfg->n : 1) * sizeof *v);
+    if (v == NULL)
+        die("out of memory");
+    size_t k = 0;
+    for (size_t s = 0; s < ld.n_sites; s++)
+        if (cfg->grain_at[s] >= 0)
+            v[k++] = ld.load[s];
+    qsort(v, k, sizeof *v, by_value);
+    double m = v[k / 2];
+    free(v);
+    ft_loads_release(&ld);
+    return m;
+}
+
+/* ------------------------------------------------------- section 4 */
+
+typedef struct move_counts {
+    double changes_per_tap, updates_per_change, grains, ns_tap, ns_move;
+} move_counts;
+
+static move_counts count_move(int32_t L, int quick)
+{
+    move_counts mc = {0, 0, 0, 0, 0};
+    ft_fast *f = NULL;
+    if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+        die("cannot rain");
+    ft_fast_clear_candidates(f);
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true, NULL, NULL};
+    int warm = quick ? 2 : 10, taps = quick ? 2 : 20;
+    for (int t = 0; t < warm; t++)
+        (void)ft_fast_tap(f, &p);
+    double t0 = now();
+    for (int t = 0; t < taps; t++)
+        (void)ft_fast_tap(f, &p);
+    mc.ns_tap = (now() - t0) / taps;
+    p.move_schedule = true;
+    ft_fast_stats before = ft_fast_get_stats(f);
+    t0 = now();
+    for (int t = 0; t < taps; t++)
+        (void)ft_fast_tap(f, &p);
+    mc.ns_move = (now() - t0) / taps;
+    ft_fast_stats after = ft_fast_get_stats(f);
+    mc.grains = (double)ft_fast_count(f);
+    mc.changes_per_tap = (double)(after.changes - before.changes) / taps;
+    mc.updates_per_change =
+        (double)(after.load_updates - before.load_updates) / (double)(after.changes - before.changes);
+    ft_fast_free(f);
+    return mc;
+}
+
+/* ------------------------------------------------------- section 5 */
+
+/* The bare fast engine (no observations), schedule = tap, taps WARM + 1 ...
+ * WARM + WINDOW of the rain of seed 1, repeated from the same rain up to
+ * the budget: the work per grain-tap (changing steps, one-site falls) and
+ * its time. */
+typedef struct size_work {
+    double grains, changes, falls, ns;
+} size_work;
+
+static size_work work_of_size(int32_t L, int quick)
+{
+    size_work w = {0, 0, 0, 0};
+    double n_est = 0.78 * (double)L * (double)L, seconds = 0;
+    uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / (WINDOW * n_est));
+    ft_fast_stats d = {0, 0, 0};
+    for (uint64_t r = 0; r < reps; r++) {
+        ft_fast *f = NULL;
+        if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+            die("cannot rain");
+        ft_fast_clear_candidates(f);
+        ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, NULL, NULL};
+        for (unsigned t = 0; t < (quick ? 3u : WARM); t++)
+            (void)ft_fast_tap(f, &p);
+        ft_fast_stats a = ft_fast_get_stats(f);
+        double t0 = now();
+        for (unsigned t = 0; t < WINDOW; t++)
+            (void)ft_fast_tap(f, &p);
+        seconds += now() - t0;
+        ft_fast_stats b = ft_fast_get_stats(f);
+        d.changes += b.changes - a.changes;
+        d.fall_steps += b.fall_steps - a.fall_steps;
+        w.grains = (double)ft_fast_count(f);
+        ft_fast_free(f);
+    }
+    double gt = (double)(reps * WINDOW) * w.grains;
+    w.changes = (double)d.changes / gt;
+    w.falls = (double)d.fall_steps / gt;
+    w.ns = 1e9 * seconds / gt;
+    return w;
+}
+
+/* -------------------------------------------------------------- main */
+
+int main(int argc, char **argv)
+{
+    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    if (argc > 2 || (argc == 2 && !quick)) {
+        fprintf(stderr, "usage: frictris_bench [--quick]\n");
+        return 2;
+    }
+    static const int32_t full_sizes[] = {20, 40, 100, 200, 400, 1000};
+    static const int32_t quick_sizes[] = {20, 40};
+    const int32_t *sizes = quick ? quick_sizes : full_sizes;
+    size_t n_sizes = quick ? 2 : 6;
+
+    char date[64];
+    time_t tt = time(NULL);
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&tt));
+    struct utsname un;
+    uname(&un);
+    char cpu[256] = "unknown CPU";
+    FILE *ci = fopen("/proc/cpuinfo", "r");
+    if (ci != NULL) {
+        char line[512];
+        while (fgets(line, sizeof line, ci))
+            if (strncmp(line, "model name", 10) == 0) {
+                char *c = strchr(line, ':');
+                if (c != NULL) {
+                    snprintf(cpu, sizeof cpu, "%s", c + 2);
+                    cpu[strcspn(cpu, "\n")] = '\0';
+                }
+                break;
+            }
+        fclose(ci);
+    }
+    printf("# frictris benchmark%s\n\n", quick ? " (--quick: a smoke test, numbers meaningless)" : "");
+    printf("frictris %s (spec/MODEL.md %s), %s; %s %s, %s, %ld cores online. "
+           "One run of `make bench`; every ratio compares measurements of this run.\n\n",
+           FT_VERSION, FT_SPEC_VERSION, date, un.sysname, un.machine, cpu, sysconf(_SC_NPROCESSORS_ONLN));
+
+    baseline_kib = in_child(baseline_fn, NULL).rss_kib;
+
+    /* 1 */
+    row rows[6];
+    for (size_t k = 0; k < n_sizes; k++) {
+        fprintf(stderr, "section 1: L = H = %d\n", (int)sizes[k]);
+        measure_row(&rows[k], sizes[k], quick);
+    }
+    printf("## 1. Throughput\n\n");
+    printf("L = H, rain then %d warm-up taps, then taps %d to %d of that pile, timed and repeated "
+           "from the same pile to about %.0g grain-taps (the fast engine; %.0g for the reference path; "
+           "schedule = move: a twentieth, and for the reference path fewer still); the best of 3 for "
+           "schedule = tap. Every box is timed at the same age, as young piles move more. w_c = 0.45 L, "
+           "near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds per grain-tap "
+           "(time / (taps x N)). Memory: the run's peak resident memory, less a bare process's, per "
+           "grain (schedule = tap).\n\n",
+           WARM, WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST),
+           grain_taps_budget(quick, FT_ENGINE_REF));
+    printf("| L | N | ref tap taps/s | ref ns/gt | fast tap taps/s | fast ns/gt | fast/ref | ref move "
+           "ns/gt | fast move ns/gt | fast/ref move | move/tap (fast) | ref B/grain | fast B/grain |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (size_t k = 0; k < n_sizes; k++) {
+        row *r = &rows[k];
+        printf("| %d | %.0f |", (int)r->L, r->n);
+        print_cell(r->tps[0][0], "%.1f");
+        print_cell(r->ns[0][0], "%.1f");
+        print_cell(r->tps[1][0], "%.1f");
+        print_cell(r->ns[1][0], "%.1f");
+        print_cell(r->ns[0][0] / r->ns[1][0], "%.2fx");
+        print_cell(r->ns[0][1], "%.0f");
+        print_cell(r->ns[1][1], "%.0f");
+        print_cell(r->ns[0][1] / r->ns[1][1], "%.1fx");
+        print_cell(r->ns[1][1] / r->ns[1][0], "%.1fx");
+        print_cell(r->mem[0], "%.0f");
+        print_cell(r->mem[1], "%.0f");
+        printf("\n");
+    }
+    printf("\n");
+
+    /* 2 */
+    fprintf(stderr, "section 2\n");
+    int32_t L2 = quick ? 40 : 100;
+    static const struct {
+        const char *what;
+        double w_c;
+        unsigned record;
+    } cases[] = {
+        {"w_c = inf, nothing recorded but rho", INFINITY, FT_REC_RHO},
+        {"w_c = inf, rho and mu (mu's bookkeeping)", INFINITY, FT_REC_RHO | FT_REC_MU},
+        {"w_c = inf, rho and R (a load pass every tap)", INFINITY, FT_REC_RHO | FT_REC_R},
+        {"w_c = inf, everything recorded", INFINITY, FT_REC_ALL},
+        {"w_c = 45, everything recorded (the loads decide the dynamics)", 45, FT_REC_ALL},
+    };
+    double skip[5][2];
+    for (int c = 0; c < 5; c++)
+        for (int e = 0; e < 2; e++)
+            skip[c][e] = skip_ns(L2, (ft_engine)e, cases[c].w_c == 45 ? 0.45 * L2 : cases[c].w_c,
+                                 cases[c].record, quick);
+    /* the final map: written only when asked (--final-map) */
+    ft_config *pile = rain(L2, L2);
+    double t0 = now();
+    int maps = 0;
+    do {
+        FILE *dn = fopen("/dev/null", "w");
+        if (dn == NULL)
+            die("/dev/null");
+        (void)ft_map_write(pile, dn);
+        fclose(dn);
+        maps++;
+    } while (now() - t0 < (quick ? 0.01 : 0.2));
+    double map_ns = 1e9 * (now() - t0) / maps / (double)ft_config_grain_count(pile);
+    ft_config_free(pile);
+    printf("## 2. Work a scene does not ask for\n\n");
+    printf("L = H = %d, schedule = tap, ns per grain-tap. frictris computes the loads only when w_c "
+           "is finite or R or phi is recorded (R13), keeps mu's bookkeeping only when mu is "
+           "recorded, and writes a map only when asked; each row shows what the skipped part would "
+           "cost.\n\n",
+           (int)L2);
+    printf("| scene | ref ns/gt | fast ns/gt | vs the first row (ref) | vs the first row (fast) |\n");
+    printf("|---|---|---|---|---|\n");
+    for (int c = 0; c < 5; c++) {
+        char what[96];
+        snprintf(what, sizeof what, "%s", cases[c].what);
+        if (cases[c].w_c == 45) {
+            snprintf(what, sizeof what, "w_c = %g, everything recorded (the loads decide the dynamics)",
+                     0.45 * L2);
+        }
+        printf("| %s | %.1f | %.1f | %.2fx | %.2fx |\n", what, skip[c][0], skip[c][1],
+               skip[c][0] / skip[0][0], skip[c][1] / skip[0][1]);
+    }
+    printf("| writing the final map (once per run) | %.1f per grain | | %.2f taps' worth (ref) | "
+           "%.2f taps' worth (fast) |\n\n",
+           map_ns, map_ns / skip[0][0], map_ns / skip[0][1]);
+
+    /* 3 */
+    fprintf(stderr, "section 3\n");
+    static const int32_t depths[] = {100, 1000};
+    static const double qs[] = {0.5, 0.1, 0.7, 1.0};
+    printf("## 3. Precision modes of the loads (MODEL.md R15)\n\n");
+    printf("Deep piles: L = 20, rain (seed 1), H = 100 and 1000. For each mode against exact "
+           "arithmetic: rel = the largest relative load error, cons = |F + WL + WR + U - N| of the "
+           "mode's totals, fz = grains whose frozen flag differs from exact. w_c: integer 10, "
+           "non-integer 10.3, and a tie (the binary64 nearest to the median exact load). Time: one "
+           "load pass, w_c = inf.\n\n");
+    printf("| H | N | q | w_c | float rel | float cons | float fz | double rel | double cons | double fz "
+           "| long double rel | long double cons | long double fz |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    double times[2][4][4];
+    size_t grains[2];
+    for (int d = 0; d < 2; d++) {
+        int32_t H = quick ? depths[d] / 10 : depths[d];
+        ft_config *cfg = rain(20, H);
+        grains[d] = ft_config_grain_count(cfg);
+        for (int k = 0; k < 4; k++) {
+            double q = qs[k];
+            double wcs[3] = {10.0, 10.3, median_exact_load(cfg, q)};
+            for (int w = 0; w < 3; w++) {
+                printf("| %d | %zu | %g | %s%.17g |", (int)H, grains[d], q, w == 2 ? "tie " : "", wcs[w]);
+                for (int p = FT_PRECISION_FLOAT; p >= FT_PRECISION_DOUBLE;) {
+                    ft_precision_error e;
+                    if (ft_precision_compare(cfg, wcs[w], q, (ft_precision)p, &e) != FT_OK)
+                        die("out of memory");
+                    printf(" %.2g | %.2g | %zu |", e.max_rel, e.conservation, e.frozen_differ);
+                    /* float, double, long double */
+                    p = p == FT_PRECISION_FLOAT ? FT_PRECISION_DOUBLE
+                        : p == FT_PRECISION_DOUBLE ? FT_PRECISION_LONG_DOUBLE : -1;
+                    if (p < 0)
+                        break;
+                }
+                printf("\n");
+            }
+            for (int p = 0; p < 4; p++)
+                times[d][k][p] = pass_ms(cfg, INFINITY, q, (ft_precision)p, quick);
+        }
+        ft_config_free(cfg);
+    }
+    printf("\nTime per load pass (ms), and against double:\n\n");
+    printf("| H | N | q | double | float | long double | exact |\n|---|---|---|---|---|---|---|\n");
+    for (int d = 0; d < 2; d++)
+        for (int k = 0; k < 4; k++) {
+            double *t = times[d][k];
+            printf("| %d | %zu | %g | %.3f | %.3f (%.2fx) | %.3f (%.2fx) | %.2f (%.0fx) |\n",
+                   quick ? depths[d] / 10 : depths[d], grains[d], qs[k], t[0], t[1], t[1] / t[0], t[2],
+                   t[2] / t[0], t[3], t[3] / t[0]);
+        }
+    printf("\n(The double pass here is the reference loads.c reached through the precision module; "
+           "the fast engine's pass is faster still: section 1.)\n\n");
+
+    /* 4 */
+    fprintf(stderr, "section 4\n");
+    int32_t L4 = quick ? 40 : 100;
+    move_counts mc = count_move(L4, quick);
+    printf("## 4. Why schedule = move costs what it costs (fast engine, L = H = %d)\n\n", (int)L4);
+    printf("| N | changing steps per tap | loads recomputed per change | tap (ms) | move (ms) | "
+           "move/tap |\n|---|---|---|---|---|---|\n");
+    printf("| %.0f | %.0f | %.0f | %.2f | %.2f | %.1fx |\n\n", mc.grains, mc.changes_per_tap,
+           mc.updates_per_change, 1e3 * mc.ns_tap, 1e3 * mc.ns_move, mc.ns_move / mc.ns_tap);
+    printf("Each change that alters a load re-adds the shares of every grain downstream of it (its "
+           "cone, which widens with depth), in R10's order; that is %.0f of the %.0f grains per "
+           "change, %.0f load updates per tap where schedule = tap makes one pass of %.0f.\n\n",
+           mc.updates_per_change, mc.grains, mc.updates_per_change * mc.changes_per_tap, mc.grains);
+
+    /* 5 */
+    fprintf(stderr, "section 5\n");
+    printf("## 5. Work and time per grain-tap by box size (the bare fast engine, schedule = tap)\n\n");
+    printf("The engine alone (no observations), taps %u to %u of the rain of seed 1, repeated to "
+           "about %.0g grain-taps. Per grain-tap: the excitation steps that moved or turned a grain, "
+           "and the one-site falls of the relaxations; the state the engine keeps is section 1's "
+           "bytes per grain.\n\n",
+           WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST));
+    printf("| L | N | changes per grain-tap | falls per grain-tap | ns/gt | state (MB) |\n|---|---|---|---|---|---|\n");
+    for (size_t k = 0; k < n_sizes; k++) {
+        size_work w = work_of_size(sizes[k], quick);
+        printf("| %d | %.0f | %.4f | %.4f | %.1f | %.1f |\n", (int)sizes[k], w.grains, w.changes, w.falls,
+               w.ns, rows[k].mem[1] * w.grains / 1e6);
+    }
+    printf("\n");
+
+    /* summary */
+    printf("## Goals (issue 6)\n\n");
+    size_t k100 = quick ? 1 : 2;
+    double speed = rows[k100].ns[0][0] / rows[k100].ns[1][0];
+    double move_ratio = rows[k100].ns[1][1] / rows[k100].ns[1][0];
+    double lo = INFINITY, hi = 0;
+    for (size_t k = 0; k < n_sizes; k++) {
+        lo = fmin(lo, rows[k].ns[1][0]);
+        hi = fmax(hi, rows[k].ns[1][0]);
+    }
+    printf("- fast engine at least 3x the reference at L = %d, schedule = tap: %.2fx, %s.\n",
+           (int)rows[k100].L, speed, speed >= 3 ? "met" : "missed");
+    printf("- schedule = move at most 10x schedule = tap at L = %d (fast engine): %.1fx, %s%s.\n",
+           (int)rows[k100].L, move_ratio, move_ratio <= 10 ? "met" : "missed",
+           move_ratio <= 10 ? "" : " (section 4 gives the counts that set it)");
+    printf("- fast ns per grain-tap flat within 30%% from L = %d to L = %d: max/min = %.2f, %s.\n",
+           (int)sizes[0], (int)sizes[n_sizes - 1], hi / lo, hi / lo <= 1.3 ? "met" : "missed");
+    return 0;
+}
