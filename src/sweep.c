@@ -210,7 +210,10 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
         sw->n_cols++;
         return FT_OK;
     }
-    /* values separated by spaces (a record list has no spaces here) */
+    /* values separated by spaces (a record list has no spaces here); the
+     * column counts from here, so that ft_sweep_free releases the values
+     * kept whichever value is refused */
+    sw->n_cols++;
     size_t p = 0;
     while (p < vlen) {
         size_t q = p;
@@ -218,7 +221,6 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
             q++;
         if (c->n == MAX_VALUES) {
             ft_diag_set(diag, FT_ERR_RANGE, file, line, v + 1 + p, "more than %d values", MAX_VALUES);
-            sw->n_cols++; /* so that ft_sweep_free releases the values kept */
             return FT_ERR_RANGE;
         }
         ft_error err = check_value(c->key, val + p, q - p, file, line, v + 1 + p, diag);
@@ -242,15 +244,12 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
                 c->n++;
             }
         }
-        if (err != FT_OK) {
-            sw->n_cols++; /* so that ft_sweep_free releases what was kept */
+        if (err != FT_OK)
             return err;
-        }
         while (q < vlen && val[q] == ' ')
             q++;
         p = q;
     }
-    sw->n_cols++;
     return FT_OK;
 }
 

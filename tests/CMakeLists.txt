@@ -67,6 +67,7 @@ set_tests_properties(spec/rules-have-tests PROPERTIES LABELS "unit")
 
 # Error paths, with allocation failures injected through link-time wrappers.
 frictris_check_test(test_errors unit frictris_cli)
+target_sources(test_errors PRIVATE failalloc.c)
 target_link_options(test_errors PRIVATE
   -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=gsl_rng_alloc)
 
@@ -91,7 +92,8 @@ set_tests_properties(vectors/verify-fast PROPERTIES LABELS "vectors;fast" TIMEOU
 # Pictures (src/render.h), with allocation failures injected as in
 # test_errors (libpng's and zlib's allocations go through render.c).
 frictris_check_test(test_render unit)
-target_link_options(test_render PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=free)
+target_sources(test_render PRIVATE failalloc.c)
+target_link_options(test_render PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 add_test(NAME cli/render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_program.sh
          $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli/render PROPERTIES LABELS "cli" TIMEOUT 300)

@@ -316,6 +316,19 @@ static double median_exact_load(const ft_config *cfg, double q)
 
 /* ------------------------------------------------------- section 4 */
 
+/* The bare fast engine on the rain of seed 1 in an L x L box, after `warm`
+ * taps with the parameters p. */
+static ft_fast *warmed_fast(int32_t L, const ft_fast_params *p, unsigned warm)
+{
+    ft_fast *f = NULL;
+    if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+        die("cannot rain");
+    ft_fast_clear_candidates(f);
+    for (unsigned t = 0; t < warm; t++)
+        (void)ft_fast_tap(f, p);
+    return f;
+}
+
 typedef struct move_counts {
     double changes_per_tap, updates_per_change, grains, ns_tap, ns_move;
 } move_counts;
@@ -323,14 +336,9 @@ typedef struct move_counts {
 static move_counts count_move(int32_t L, int quick)
 {
     move_counts mc = {0, 0, 0, 0, 0};
-    ft_fast *f = NULL;
-    if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
-        die("cannot rain");
-    ft_fast_clear_candidates(f);
     ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true, NULL, NULL};
-    int warm = quick ? 2 : 10, taps = quick ? 2 : 20;
-    for (int t = 0; t < warm; t++)
-        (void)ft_fast_tap(f, &p);
+    int taps = quick ? 2 : 20;
+    ft_fast *f = warmed_fast(L, &p, quick ? 2u : 10u);
     double t0 = now();
     for (int t = 0; t < taps; t++)
         (void)ft_fast_tap(f, &p);
@@ -367,13 +375,8 @@ static size_work work_of_size(int32_t L, int quick)
     uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / (WINDOW * n_est));
     ft_fast_stats d = {0, 0, 0};
     for (uint64_t r = 0; r < reps; r++) {
-        ft_fast *f = NULL;
-        if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
-            die("cannot rain");
-        ft_fast_clear_candidates(f);
         ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, NULL, NULL};
-        for (unsigned t = 0; t < (quick ? 3u : WARM); t++)
-            (void)ft_fast_tap(f, &p);
+        ft_fast *f = warmed_fast(L, &p, quick ? 3u : WARM);
         ft_fast_stats a = ft_fast_get_stats(f);
         double t0 = now();
         for (unsigned t = 0; t < WINDOW; t++)

@@ -4,11 +4,12 @@
  * crash, no leak.
  *
  * The test binary is linked with -Wl,--wrap for malloc, calloc, realloc,
- * free and gsl_rng_alloc, so that every allocation the library makes passes
- * through the wrappers below.  For each operation, the k-th allocation is
+ * free (tests/failalloc.c) and gsl_rng_alloc (below), so that every
+ * allocation the library makes passes through a wrapper.  For each operation, the k-th allocation is
  * made to fail for k = 0, 1, 2, ... until the operation succeeds; each
  * failure must be reported as FT_ERR_NOMEM and must leave no allocation
  * behind (the wrappers count live blocks). */
+#include "failalloc.h"
 #include "support.h"
 
 #include "cli.h"
@@ -19,72 +20,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t k, size_t n);
-void *__real_realloc(void *p, size_t n);
-void __real_free(void *p);
 gsl_rng *__real_gsl_rng_alloc(const gsl_rng_type *t);
-void *__wrap_malloc(size_t n);
-void *__wrap_calloc(size_t k, size_t n);
-void *__wrap_realloc(void *p, size_t n);
-void __wrap_free(void *p);
 gsl_rng *__wrap_gsl_rng_alloc(const gsl_rng_type *t);
-
-static long countdown = -1; /* allocations left before one fails; -1: never */
-static long live = 0;       /* blocks allocated and not freed while counting */
-static int counting = 0;    /* only the operation under test is counted: Check
-                               itself allocates and frees across assertions */
-
-static int fail_now(void)
-{
-    if (countdown < 0)
-        return 0;
-    if (countdown == 0) {
-        countdown = -1; /* one failure per run: later cleanup may allocate */
-        return 1;
-    }
-    countdown--;
-    return 0;
-}
-
-void *__wrap_malloc(size_t n)
-{
-    if (fail_now())
-        return NULL;
-    void *p = __real_malloc(n);
-    live += counting && p != NULL;
-    return p;
-}
-
-void *__wrap_calloc(size_t k, size_t n)
-{
-    if (fail_now())
-        return NULL;
-    void *p = __real_calloc(k, n);
-    live += counting && p != NULL;
-    return p;
-}
-
-void *__wrap_realloc(void *p, size_t n)
-{
-    if (fail_now())
-        return NULL;
-    void *q = __real_realloc(p, n);
-    live += counting && p == NULL && q != NULL;
-    return q;
-}
-
-void __wrap_free(void *p)
-{
-    live -= counting && p != NULL;
-    __real_free(p);
-}
 
 /* gsl_rng_alloc allocates inside libgsl, where the wrappers do not reach: its
  * failure is injected as a whole. */
 gsl_rng *__wrap_gsl_rng_alloc(const gsl_rng_type *t)
 {
-    if (fail_now())
+    if (ts_fail_now())
         return NULL;
     return __real_gsl_rng_alloc(t);
 }
@@ -97,21 +40,18 @@ typedef ft_error (*operation)(void *ctx);
 static long exhaust_from(operation op, void *ctx, const char *name, long every)
 {
     for (long k = 0;; k = k < every ? k + 1 : k + 97) {
-        long before = live;
-        countdown = k;
-        counting = 1;
+        long before = ts_fail_live();
+        ts_fail_arm(k);
         ft_error err = op(ctx);
-        counting = 0;
-        int injected = countdown == -1;
-        countdown = -1;
+        int injected = ts_fail_disarm();
         if (err == FT_OK) {
             ck_assert_msg(!injected, "%s: allocation %ld failed but the call reported success",
                           name, k);
             return k;
         }
         ck_assert_msg(injected && err == FT_ERR_NOMEM, "%s: allocation %ld: error %d", name, k, err);
-        ck_assert_msg(live == before, "%s: allocation %ld failed and %ld blocks leaked", name, k,
-                      live - before);
+        ck_assert_msg(ts_fail_live() == before, "%s: allocation %ld failed and %ld blocks leaked", name,
+                      k, ts_fail_live() - before);
     }
 }
 
@@ -273,15 +213,12 @@ START_TEST(R1_allocation_failures_in_the_program)
     silence();
     for (size_t r = 0; r < 3; r++) {
         for (long k = 0;; k++) {
-            long before = live;
-            countdown = k;
-            counting = 1;
+            long before = ts_fail_live();
+            ts_fail_arm(k);
             int status = ft_cli_main(3, runs[r]);
-            counting = 0;
-            int injected = countdown == -1;
-            countdown = -1;
-            ck_assert_msg(live == before, "%s: allocation %ld: %ld blocks leaked", runs[r][1], k,
-                          live - before);
+            int injected = ts_fail_disarm();
+            ck_assert_msg(ts_fail_live() == before, "%s: allocation %ld: %ld blocks leaked", runs[r][1],
+                          k, ts_fail_live() - before);
             if (!injected) {
                 ck_assert_int_eq(status, 0);
                 break;

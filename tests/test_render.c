@@ -8,9 +8,11 @@
  * byte-identical from one run to the next; the refusals (options, caps),
  * write failures and every allocation failure (FT_ERR_NOMEM, no leak).
  *
- * The binary is linked with -Wl,--wrap for malloc, calloc and free, so that
- * every allocation of render.c, including libpng's and zlib's (which go
- * through render.c's allocator), can be made to fail. */
+ * The binary is linked with tests/failalloc.c and -Wl,--wrap for malloc,
+ * calloc, realloc and free, so that every allocation of render.c, including
+ * libpng's and zlib's (which go through render.c's allocator), can be made
+ * to fail. */
+#include "failalloc.h"
 #include "support.h"
 
 #include "frictris.h"
@@ -20,55 +22,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* ------------------------------------------------- allocation failures */
-
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t k, size_t n);
-void __real_free(void *p);
-void *__wrap_malloc(size_t n);
-void *__wrap_calloc(size_t k, size_t n);
-void __wrap_free(void *p);
-
-static long countdown = -1; /* allocations left before one fails; -1: never */
-static long live = 0;       /* blocks allocated and not freed while counting */
-static int counting = 0;
-
-static int fail_now(void)
-{
-    if (countdown < 0)
-        return 0;
-    if (countdown == 0) {
-        countdown = -1;
-        return 1;
-    }
-    countdown--;
-    return 0;
-}
-
-void *__wrap_malloc(size_t n)
-{
-    if (fail_now())
-        return NULL;
-    void *p = __real_malloc(n);
-    live += counting && p != NULL;
-    return p;
-}
-
-void *__wrap_calloc(size_t k, size_t n)
-{
-    if (fail_now())
-        return NULL;
-    void *p = __real_calloc(k, n);
-    live += counting && p != NULL;
-    return p;
-}
-
-void __wrap_free(void *p)
-{
-    live -= counting && p != NULL;
-    __real_free(p);
-}
 
 /* Assertions for the pixel loops: Check's ck_assert marks a point (a write
  * to a pipe) on every call, which is too slow for millions of pixels. */
@@ -764,12 +717,12 @@ START_TEST(too_large_images_refused)
     ck_assert_int_eq(ft_render_size(c, &o, &w, &h), FT_ERR_SIZE);
     require(w == 131072 && h == 704);
     uint8_t sentinel = 0, *px = &sentinel; /* must become NULL */
-    long before = live;
-    counting = 1; /* no assertion inside: Check allocates too */
+    long before = ts_fail_live();
+    ts_fail_arm(-1); /* count, fail nothing; no assertion inside: Check allocates too */
     ft_error err = ft_render_rgb(c, &o, &px, &w, &h);
-    counting = 0;
+    (void)ts_fail_disarm();
     ck_assert_int_eq(err, FT_ERR_SIZE);
-    ck_assert_int_eq(live, before);
+    ck_assert_int_eq(ts_fail_live(), before);
     ck_assert_ptr_null(px);
     FILE *f = tmpfile();
     ck_assert_int_eq(ft_render_png(c, &o, f), FT_ERR_SIZE);
@@ -809,12 +762,12 @@ START_TEST(write_failures_are_io_errors)
     ft_render_options o = opts(FT_VIEW_GRAINS, 8, 12, 0.5);
     FILE *ro = fopen(FT_TEST_DATA "/worked-example.map", "rb"); /* read-only */
     ck_assert_ptr_nonnull(ro);
-    long before = live;
-    counting = 1; /* no assertion inside: Check allocates too */
+    long before = ts_fail_live();
+    ts_fail_arm(-1); /* count, fail nothing; no assertion inside: Check allocates too */
     ft_error err = ft_render_png(c, &o, ro);
-    counting = 0;
+    (void)ts_fail_disarm();
     ck_assert_int_eq(err, FT_ERR_IO);
-    ck_assert_int_eq(live, before);
+    ck_assert_int_eq(ts_fail_live(), before);
     fclose(ro);
     FILE *full = fopen("/dev/full", "wb");
     if (full != NULL) {
@@ -838,16 +791,13 @@ START_TEST(every_allocation_failure_is_nomem)
             png_bytes b = {NULL, 0};
             FILE *f = open_memstream(&b.data, &b.len);
             ck_assert_ptr_nonnull(f);
-            long before = live;
-            countdown = k;
-            counting = 1;
+            long before = ts_fail_live();
+            ts_fail_arm(k);
             ft_error err = ft_render_png(c, &o, f);
-            counting = 0;
-            int injected = countdown == -1;
-            countdown = -1;
+            int injected = ts_fail_disarm();
             ck_assert_int_eq(fclose(f), 0);
-            require_msg(live == before, "view %d, allocation %ld: %ld blocks leaked", v, k,
-                          live - before);
+            require_msg(ts_fail_live() == before, "view %d, allocation %ld: %ld blocks leaked", v, k,
+                        ts_fail_live() - before);
             if (!injected) {
                 ck_assert_int_eq(err, FT_OK);
                 require(b.len == ref.len && memcmp(b.data, ref.data, b.len) == 0);
