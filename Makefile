@@ -1,9 +1,11 @@
 # A thin front to CMake for the README's commands.  Each target installs any
 # missing Debian packages first (.ci/install-deps), then configures, builds
 # and runs through the presets of CMakePresets.json.
-.PHONY: all deps build demo test sanitize sanitize-clang valgrind coverage fuzz vectors mutations paper paper-full bench accuracy clean
+.PHONY: all deps build demo test install format format-check sanitize sanitize-clang valgrind coverage fuzz vectors mutations paper paper-full bench accuracy clean
 
 FUZZ_SECONDS ?= 60
+PREFIX ?= /usr/local
+FORMATTED = $(shell git ls-files 'src/*.c' 'src/*.h' 'src/*.h.in' 'tests/*.c' 'tests/*.h' 'fuzz/*.c' 'fuzz/*.h' 2>/dev/null)
 
 all: build
 
@@ -18,9 +20,24 @@ build: deps
 demo: build
 	./build/frictris run
 
-# The whole test suite (unit, property, reference, cli, fuzz replay).
+# The whole test suite (unit, property, reference, cli, install, fuzz replay).
 test: build
 	ctest --preset default
+
+# The libraries, headers, CMake and pkg-config files, vectors and the program
+# into PREFIX (default /usr/local), from the default (static) build; for
+# shared libraries configure with -DBUILD_SHARED_LIBS=ON (README, "Install").
+install: build
+	cmake --install build --prefix $(PREFIX)
+
+# The style of .clang-format: format rewrites the files, format-check (CI)
+# fails on any difference.
+format:
+	clang-format -i $(FORMATTED)
+
+format-check:
+	@.ci/install-deps clang-format
+	clang-format --dry-run --Werror $(FORMATTED)
 
 # The whole test suite under ASan + UBSan, with gcc and with clang.
 sanitize: deps
@@ -77,8 +94,8 @@ accuracy: build
 vectors: build
 	cmake -DFRICTRIS=$(CURDIR)/build/frictris -DVECTORS=$(CURDIR)/spec/vectors -DMODE=update -P tests/vectors.cmake
 
-# Does each of 31 single-rule changes (8 of them in the fast engine) make the
-# vectors or the fast engine's tests fail?  (~4 minutes)
+# Does each of 31 single-rule changes (8 of them in the fast engine alone)
+# make the vectors or the fast engine's tests fail?  (~4 minutes)
 mutations: deps
 	tests/mutations.sh
 

@@ -7,13 +7,16 @@
 set(FRICTRIS_FUZZ_TARGETS scene map loads dynamics)
 
 add_library(frictris_fuzzsupport STATIC fuzz_data_producer.c)
-target_link_libraries(frictris_fuzzsupport PUBLIC frictris_core)
+frictris_target(frictris_fuzzsupport)
+target_link_libraries(frictris_fuzzsupport PUBLIC frictris_model frictris_io)
 
 foreach(t IN LISTS FRICTRIS_FUZZ_TARGETS)
   add_executable(replay_${t} fuzz_${t}.c replay.c)
+  frictris_target(replay_${t})
   target_link_libraries(replay_${t} PRIVATE frictris_fuzzsupport)
   if(FRICTRIS_FUZZ)
     add_executable(fuzz_${t} fuzz_${t}.c)
+    frictris_target(fuzz_${t})
     target_link_libraries(fuzz_${t} PRIVATE frictris_fuzzsupport)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endif()

@@ -23,26 +23,27 @@ typedef struct watch {
     const char *what;
 } watch;
 
-static void on_step(void *ctx, const ft_config *cfg, const char *what, int64_t grain)
+static void on_step(void *ctx, const ft_config *cfg, ft_step what, int64_t grain)
 {
     watch *w = ctx;
     const char *why = NULL;
-    FUZZ_ASSERT(ft_config_check(cfg, &why) == FT_OK, "after %s of grain %lld: %s", what,
-                (long long)grain, why);
+    FUZZ_ASSERT(ft_config_check(cfg, &why) == FT_OK, "after %s of grain %lld: %s",
+                ft_step_name(what), (long long)grain, why);
     if (w->expected_n != SIZE_MAX)
-        FUZZ_ASSERT(ft_config_grain_count(cfg) == w->expected_n, "grain count changed by %s", what);
+        FUZZ_ASSERT(ft_config_grain_count(cfg) == w->expected_n, "grain count changed by %s",
+                    ft_step_name(what));
 }
 
 /* Runs sc (checked step by step) and returns its trace text; *map gets the
  * final map's text. */
-static char *run(const ft_scene *sc, const ft_config *initial, char **map)
+static char *run(const ft_params *sc, const ft_config *initial, char **map)
 {
     watch w = {SIZE_MAX, NULL};
     ft_sim *sim = NULL;
-    ft_sim_options opt = {on_step, &w, NULL, NULL};
+    ft_sim_options opt = {on_step, &w, NULL, NULL, NULL};
     if (sc->engine == FT_ENGINE_FAST) /* it shows no steps: checked after each tap */
         opt.hook = NULL;
-    FUZZ_ASSERT(ft_sim_new_with(sc, initial, &opt, &sim) == FT_OK, "sim");
+    FUZZ_ASSERT(ft_sim_new(sc, initial, &opt, &sim) == FT_OK, "sim");
     const ft_config *c = ft_sim_config(sim);
     FUZZ_ASSERT(ft_config_unstable_count(c) == 0, "initial packing not relaxed");
     w.expected_n = ft_config_grain_count(c);
@@ -52,7 +53,7 @@ static char *run(const ft_scene *sc, const ft_config *initial, char **map)
     FUZZ_ASSERT(f != NULL, "open_memstream");
     ft_trace_write_header(sc->record, f);
     for (uint64_t t = 0;; t++) {
-        ft_obs o = ft_sim_observe(sim);
+        ft_obs o = *ft_sim_observe(sim);
         FUZZ_ASSERT(o.rho >= 0 && o.rho <= 1 && o.mu >= 0 && o.mu <= 1 && o.R >= 0 && o.R <= 1 &&
                         o.phi >= 0 && o.phi <= 1 && o.N == w.expected_n && o.t == t,
                     "observables at t = %llu", (unsigned long long)t);
@@ -79,8 +80,8 @@ static char *run(const ft_scene *sc, const ft_config *initial, char **map)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fdp p = {data, size};
-    ft_scene sc;
-    ft_scene_default(&sc);
+    ft_params sc;
+    ft_params_init(&sc);
     sc.width = (int32_t)fdp_u32(&p, 2, 10);
     sc.height = (int32_t)fdp_u32(&p, 1, 10);
     sc.w_c = fdp_bool(&p) ? fdp_pick(&p, wcs, 8) : fdp_unit(&p) * 20.0;

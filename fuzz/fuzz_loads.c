@@ -22,7 +22,7 @@ static ft_loads loads_of(const ft_config *c, double w_c, double q)
 {
     ft_loads ld;
     FUZZ_ASSERT(ft_loads_init(&ld, c) == FT_OK, "init");
-    ft_loads_compute(c, w_c, q, &ld);
+    FUZZ_ASSERT(ft_loads_compute(c, w_c, q, &ld) == FT_OK, "compute");
     return ld;
 }
 
@@ -33,9 +33,11 @@ static ft_config *make_config(fdp *p)
     if (mode == 1) { /* the rain's packing: relaxed */
         ft_config *cfg = NULL;
         ft_rng *rng = NULL;
-        FUZZ_ASSERT(ft_config_new(L, H, &cfg) == FT_OK && ft_rng_new(fdp_u32(p, 1, UINT32_MAX), &rng) == FT_OK, "new");
+        FUZZ_ASSERT(ft_config_new(L, H, &cfg) == FT_OK &&
+                        ft_rng_new(fdp_u32(p, 1, UINT32_MAX), &rng) == FT_OK,
+                    "new");
         uint64_t cap = fdp_bool(p) ? fdp_u32(p, 0, 300) : FT_NO_CAP;
-        FUZZ_ASSERT(ft_rain(cfg, cap, rng, NULL, NULL) == FT_OK, "rain");
+        FUZZ_ASSERT(ft_deposit_rain(cfg, cap, rng, NULL, NULL) == FT_OK, "rain");
         ft_rng_free(rng);
         ft_config_renumber(cfg);
         return cfg;
@@ -44,14 +46,14 @@ static ft_config *make_config(fdp *p)
     if (mode == 0)
         return drawn;
     /* drawn, then relaxed by R11(d) as init = map does */
-    ft_scene sc;
-    ft_scene_default(&sc);
+    ft_params sc;
+    ft_params_init(&sc);
     sc.init = FT_INIT_MAP;
     sc.seed = fdp_u32(p, 1, UINT32_MAX);
     sc.record = FT_REC_RHO;
     sc.w_c = INFINITY;
     ft_sim *sim = NULL;
-    FUZZ_ASSERT(ft_sim_new(&sc, drawn, &sim) == FT_OK, "sim");
+    FUZZ_ASSERT(ft_sim_new(&sc, drawn, NULL, &sim) == FT_OK, "sim");
     ft_config *relaxed = NULL;
     FUZZ_ASSERT(ft_config_copy(ft_sim_config(sim), &relaxed) == FT_OK, "copy");
     ft_sim_free(sim);
@@ -74,13 +76,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ft_loads free_ld = loads_of(c, INFINITY, q);
         ft_grain g = ft_config_grain(c, fdp_u32(&p, 0, (uint32_t)(n - 1)));
         w_c = free_ld.load[ft_config_site_index(c, g.x, g.y)];
-        ft_loads_release(&free_ld);
+        ft_loads_clear(&free_ld);
     } else {
         w_c = fdp_unit(&p) * (double)(n + 2);
     }
 
     ft_loads ld = loads_of(c, w_c, q);
-    double bound = ft_conservation_bound(n);
+    double bound = ft_loads_conservation_bound(n);
     double sum = ld.totals.F + ld.totals.WL + ld.totals.WR + ld.totals.U;
     FUZZ_ASSERT(fabs(sum - (double)n) <= bound, "sum %.17g N %zu bound %g", sum, n, bound);
     FUZZ_ASSERT(ld.totals.F >= 0 && ld.totals.WL >= 0 && ld.totals.WR >= 0 && ld.totals.U >= 0,
@@ -92,8 +94,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (size_t i = 0; i < n; i++) {
         ft_grain g = ft_config_grain(c, i);
         size_t s = ft_config_site_index(c, g.x, g.y);
-        FUZZ_ASSERT(!isnan(ld.load[s]) && ld.load[s] >= 1.0, "load %g at (%d,%d)", ld.load[s],
-                    g.x, g.y);
+        FUZZ_ASSERT(!isnan(ld.load[s]) && ld.load[s] >= 1.0, "load %g at (%d,%d)", ld.load[s], g.x,
+                    g.y);
         FUZZ_ASSERT(ld.frozen[s] == (ld.load[s] >= w_c), "frozen flag at (%d,%d)", g.x, g.y);
         frozen += ld.frozen[s];
     }
@@ -119,13 +121,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                         g.x, g.y, ld.load[sa], lm.load[sb]);
             FUZZ_ASSERT(ld.frozen[sa] == lm.frozen[sb], "mirror frozen at (%d,%d)", g.x, g.y);
         }
-        FUZZ_ASSERT(fabs(ld.totals.WL - lm.totals.WR) <= tol &&
-                        fabs(ld.totals.WR - lm.totals.WL) <= tol &&
-                        fabs(ld.totals.F - lm.totals.F) <= tol && fabs(ld.totals.U - lm.totals.U) <= tol,
-                    "mirror totals");
+        FUZZ_ASSERT(
+            fabs(ld.totals.WL - lm.totals.WR) <= tol && fabs(ld.totals.WR - lm.totals.WL) <= tol &&
+                fabs(ld.totals.F - lm.totals.F) <= tol && fabs(ld.totals.U - lm.totals.U) <= tol,
+            "mirror totals");
     }
-    ft_loads_release(&lm);
-    ft_loads_release(&ld);
+    ft_loads_clear(&lm);
+    ft_loads_clear(&ld);
     ft_config_free(m);
     ft_config_free(c);
     return 0;

@@ -26,7 +26,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     ft_error err = ft_map_parse((const char *)data, size, "fuzz.map", &cfg, &diag);
     if (err != FT_OK) {
         FUZZ_ASSERT(cfg == NULL && diag.code == err && diag.text[0] != '\0', "refusal");
-        FUZZ_ASSERT(ft_error_exit_status(err) == 2, "a refusal exits 2");
+        FUZZ_ASSERT(err != FT_ERR_NOMEM && err != FT_ERR_IO, "a refusal is an input error");
         return 0;
     }
     const char *why = NULL;

@@ -10,12 +10,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void check_ranges(const ft_scene *sc)
+static void check_ranges(const ft_scene *scene)
 {
+    const ft_params *sc = &scene->params;
     size_t sites = 0;
     FUZZ_ASSERT(sc->width >= 2 && sc->width <= FT_MAX_WIDTH, "width %d", sc->width);
     FUZZ_ASSERT(sc->height >= 1 && sc->height <= FT_MAX_HEIGHT, "height %d", sc->height);
-    FUZZ_ASSERT(ft_box_check(sc->width, sc->height, &sites) == FT_OK && sites <= FT_MAX_SITES,
+    FUZZ_ASSERT(ft_config_check_box(sc->width, sc->height, &sites) == FT_OK &&
+                    sites <= FT_MAX_SITES,
                 "box %d x %d", sc->width, sc->height);
     FUZZ_ASSERT(!isnan(sc->w_c) && sc->w_c >= 0.0, "w_c %g", sc->w_c);
     FUZZ_ASSERT(sc->p_up >= 0.0 && sc->p_up <= 1.0, "p_up %g", sc->p_up);
@@ -29,14 +31,16 @@ static void check_ranges(const ft_scene *sc)
                 "init");
     FUZZ_ASSERT(sc->schedule == FT_SCHEDULE_TAP || sc->schedule == FT_SCHEDULE_MOVE, "schedule");
     if (sc->init == FT_INIT_MAP)
-        FUZZ_ASSERT(sc->init_map[0] != '\0' && strlen(sc->init_map) < FT_PATH_MAX, "map path");
+        FUZZ_ASSERT(scene->init_map != NULL && scene->init_map[0] != '\0' &&
+                        strlen(scene->init_map) < FT_PATH_MAX,
+                    "map path");
 }
 
 static void check_refusal(ft_error err, const ft_diag *diag)
 {
     FUZZ_ASSERT(diag->code == err && err != FT_OK, "code %d vs %d", diag->code, err);
     FUZZ_ASSERT(diag->text[0] != '\0', "empty message");
-    FUZZ_ASSERT(ft_error_exit_status(err) == 2, "a refusal exits 2");
+    FUZZ_ASSERT(err != FT_ERR_NOMEM && err != FT_ERR_IO, "a refusal is an input error");
     char buf[1200];
     ft_diag_format(diag, buf, sizeof buf);
     FUZZ_ASSERT(strstr(buf, "error: ") != NULL, "formatted: %s", buf);
@@ -52,11 +56,12 @@ static void check_round_trip(const ft_scene *sc)
     FUZZ_ASSERT(ft_scene_write(sc, f) == FT_OK, "write");
     fclose(f);
     ft_scene back;
-    ft_scene_default(&back);
+    ft_scene_init(&back);
     ft_diag diag;
-    ft_error err = ft_scene_parse(&back, text, len, "written", NULL, &diag);
+    ft_error err = ft_scene_parse(&back, text, len, "written", NULL, NULL, &diag);
     FUZZ_ASSERT(err == FT_OK, "the written scene is refused: %s\n%s", diag.text, text);
     FUZZ_ASSERT(ft_scene_equal(sc, &back), "parse(write(scene)) differs:\n%s", text);
+    ft_scene_clear(&back);
     free(text);
 }
 
@@ -65,28 +70,32 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size == 0)
         return 0;
     ft_scene sc;
-    ft_scene_default(&sc);
+    ft_scene_init(&sc);
     ft_diag diag;
     ft_error err;
     if (data[0] & 1) {
-        err = ft_scene_parse(&sc, (const char *)data + 1, size - 1, "fuzz.scene", NULL, &diag);
+        err = ft_scene_parse(&sc, (const char *)data + 1, size - 1, "fuzz.scene", NULL, NULL,
+                             &diag);
     } else {
         /* One --set argument: the bytes up to the first NUL. */
         char *arg = malloc(size);
-        if (arg == NULL)
+        if (arg == NULL) {
+            ft_scene_clear(&sc);
             return 0;
+        }
         memcpy(arg, data + 1, size - 1);
         arg[size - 1] = '\0';
-        err = ft_scene_set(&sc, arg, &diag);
+        err = ft_scene_set(&sc, arg, "--set", NULL, &diag);
         if (err == FT_OK)
-            err = ft_scene_validate(&sc, &diag);
+            err = ft_scene_check(&sc, &diag);
         free(arg);
     }
-    if (err != FT_OK) {
+    if (err != FT_OK)
         check_refusal(err, &diag);
-        return 0;
+    else {
+        check_ranges(&sc);
+        check_round_trip(&sc);
     }
-    check_ranges(&sc);
-    check_round_trip(&sc);
+    ft_scene_clear(&sc);
     return 0;
 }

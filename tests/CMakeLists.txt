@@ -1,80 +1,147 @@
-# The test suite: Check unit and property tests, the independent reference
-# files, and program-level tests, all under ctest with labels.
+# The test suite under ctest, with labels (README, "Tests"):
+#   unit/      one Check suite per module; they may use the private headers
+#              of the module they test (src/), as support/ does
+#   property/  invariants over random scenes; determinism across processes
+#   engines/   the fast engine against the reference one (R14)
+#   cli/       the program: commands, messages, exit statuses, files
+#   api/       the installed headers alone, and three consumers (install.sh)
+#   reference/ the outputs of an independent implementation, byte for byte
+#   and the vectors, the layers' dependencies (layers.sh), the fuzz corpora
+#   (fuzz/), the benchmark's smoke run.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
-add_library(frictris_testsupport STATIC support.c)
-target_link_libraries(frictris_testsupport PUBLIC frictris_core PkgConfig::CHECK)
+add_library(frictris_testsupport STATIC support/support.c support/fast_support.c)
+frictris_target(frictris_testsupport)
+target_include_directories(frictris_testsupport PUBLIC support ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(frictris_testsupport PUBLIC frictris_model frictris_exact frictris_io
+                      frictris_analysis frictris_render frictris_conformance PkgConfig::CHECK)
 target_compile_definitions(frictris_testsupport PUBLIC
   FT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# frictris_check_test(NAME LABEL): tests/NAME.c is one Check suite.
-function(frictris_check_test name label)
-  add_executable(${name} ${name}.c)
+# frictris_check_test(DIR/NAME LABEL [LIBS...]): tests/DIR/NAME.c is one
+# Check suite.
+function(frictris_check_test path label)
+  get_filename_component(name ${path} NAME)
+  add_executable(${name} ${path}.c)
+  frictris_target(${name})
   target_link_libraries(${name} PRIVATE frictris_testsupport ${ARGN})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT 300)
 endfunction()
 
-frictris_check_test(test_lattice unit)
-frictris_check_test(test_rng unit)
-frictris_check_test(test_deposit unit)
-frictris_check_test(test_loads unit)
-frictris_check_test(test_tap unit)
-frictris_check_test(test_scene unit)
-frictris_check_test(test_map unit)
-frictris_check_test(test_properties property)
-frictris_check_test(test_cli cli frictris_cli)
-frictris_check_test(test_verify vectors)
-frictris_check_test(test_fit unit)
-frictris_check_test(test_analysis unit)
-frictris_check_test(test_fast "fast;property")
-frictris_check_test(test_precision unit)
-frictris_check_test(test_extremes property)
+frictris_check_test(unit/test_lattice unit)
+frictris_check_test(unit/test_rng unit)
+frictris_check_test(unit/test_deposit unit)
+frictris_check_test(unit/test_loads unit)
+frictris_check_test(unit/test_tap unit)
+frictris_check_test(unit/test_scene unit)
+frictris_check_test(unit/test_map unit)
+frictris_check_test(unit/test_io unit)
+frictris_check_test(unit/test_fit unit)
+frictris_check_test(unit/test_analysis unit)
+frictris_check_test(unit/test_precision unit)
+frictris_check_test(unit/test_verify vectors)
+frictris_check_test(property/test_properties property)
+frictris_check_test(property/test_extremes property)
+frictris_check_test(engines/test_fast "fast;property")
+frictris_check_test(cli/test_cli cli frictris_cli)
 
-# Every file of tests/reference/ (computed by an independent implementation,
-# see tests/reference/PROVENANCE.md) reproduced byte for byte.
-file(GLOB reference_outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/reference
-     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.csv
-     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.map
-     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.loads-*.txt)
-foreach(f IN LISTS reference_outputs)
-  add_test(NAME reference/${f}
-    COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris>
-            -DREF=${CMAKE_CURRENT_SOURCE_DIR}/reference
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference-out -DFILE=${f}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
-  set_tests_properties(reference/${f} PROPERTIES LABELS "reference" TIMEOUT 300)
-  # the same file from the fast engine (MODEL.md R14)
-  add_test(NAME reference-fast/${f}
-    COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris>
-            -DREF=${CMAKE_CURRENT_SOURCE_DIR}/reference
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference-fast-out -DFILE=${f} -DENGINE=fast
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
-  set_tests_properties(reference-fast/${f} PROPERTIES LABELS "reference;fast" TIMEOUT 300)
-endforeach()
+# R6: the project's MT19937 against GSL's gsl_rng_mt19937; the one test
+# that links GSL itself.
+find_package(GSL REQUIRED)
+frictris_check_test(unit/test_rng_gsl unit GSL::gsl)
 
-# Program-level checks of the issue's "Done when" and of exit statuses.
-add_test(NAME cli/program COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_program.sh
-         $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(cli/program PROPERTIES LABELS "cli" TIMEOUT 300)
+# Error paths, with allocation failures injected through link-time wrappers.
+frictris_check_test(unit/test_errors unit frictris_cli)
+target_sources(test_errors PRIVATE support/failalloc.c)
+target_link_options(test_errors PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 
-# Every rule R1..R13 of spec/MODEL.md is named by at least one test.
+# Pictures (render.h), with allocation failures injected as in test_errors
+# (libpng's and zlib's allocations go through render.c).
+frictris_check_test(unit/test_render unit)
+target_sources(test_render PRIVATE support/failalloc.c)
+target_link_options(test_render PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
+
+# The fits under allocation failure with GSL's default error handler (which
+# aborts): GSL linked statically, so that the wrappers reach its mallocs.
+find_library(GSL_STATIC NAMES libgsl.a)
+find_library(GSLCBLAS_STATIC NAMES libgslcblas.a)
+if(GSL_STATIC AND GSLCBLAS_STATIC)
+  add_executable(test_fit_nomem unit/test_fit_nomem.c support/failalloc.c)
+  frictris_target(test_fit_nomem)
+  target_include_directories(test_fit_nomem PRIVATE support)
+  target_link_libraries(test_fit_nomem PRIVATE
+    $<TARGET_FILE:frictris_analysis> $<TARGET_FILE:frictris_io> $<TARGET_FILE:frictris_model>
+    ${GSL_STATIC} ${GSLCBLAS_STATIC} PkgConfig::CHECK m)
+  add_dependencies(test_fit_nomem frictris_analysis frictris_io frictris_model)
+  target_include_directories(test_fit_nomem PRIVATE ${PROJECT_SOURCE_DIR}/src/include
+                             ${PROJECT_BINARY_DIR}/include)
+  target_link_options(test_fit_nomem PRIVATE
+    -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=gsl_matrix_alloc
+    -Wl,--wrap=gsl_multifit_nlinear_alloc,--wrap=gsl_multifit_nlinear_covar)
+  add_test(NAME test_fit_nomem COMMAND test_fit_nomem)
+  # GSL leaks inside its own constructors when an allocation fails (the
+  # test tells those apart and counts frictris's blocks itself): no
+  # LeakSanitizer report at exit.
+  set_tests_properties(test_fit_nomem PROPERTIES LABELS unit TIMEOUT 300
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+# Every rule R1-R15 of spec/MODEL.md is named by at least one test.
 add_test(NAME spec/rules-have-tests
   COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/MODEL.md
           -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/spec_coverage.cmake)
 set_tests_properties(spec/rules-have-tests PROPERTIES LABELS "unit")
 
-# Error paths, with allocation failures injected through link-time wrappers.
-frictris_check_test(test_errors unit frictris_cli)
-target_sources(test_errors PRIVATE failalloc.c)
-target_link_options(test_errors PRIVATE
-  -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=gsl_rng_alloc)
+# The layers' dependency rules, from the libraries' symbols (nm).
+add_test(NAME layers/symbols
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_C_COMPILER})
+set_tests_properties(layers/symbols PROPERTIES LABELS "unit" TIMEOUT 120)
 
-# The catalogue of bad inputs: exact exit status and stderr for each
-# (tests/bad-inputs/CATALOGUE).
-add_test(NAME cli/bad-inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/bad-inputs)
-set_tests_properties(cli/bad-inputs PROPERTIES LABELS "cli" TIMEOUT 300)
+# Every file of tests/reference/ (computed by an independent implementation,
+# see tests/reference/PROVENANCE.md) reproduced byte for byte, by both engines.
+file(GLOB reference_outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/reference
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.csv
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.map
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.loads-*.txt)
+foreach(f IN LISTS reference_outputs)
+  foreach(engine ref fast)
+    set(test reference/${f})
+    set(labels reference)
+    if(engine STREQUAL "fast")
+      set(test reference-fast/${f})
+      set(labels "reference;fast")
+    endif()
+    add_test(NAME ${test}
+      COMMAND ${CMAKE_COMMAND} -DFRICTRIS=$<TARGET_FILE:frictris>
+              -DREF=${CMAKE_CURRENT_SOURCE_DIR}/reference
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${test}-out -DFILE=${f} -DENGINE=${engine}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/reference.cmake)
+    set_tests_properties(${test} PROPERTIES LABELS "${labels}" TIMEOUT 300)
+  endforeach()
+endforeach()
+
+# frictris_script_test(NAME LABEL TIMEOUT SCRIPT ARGS...): a program-level
+# script, run with the program first.
+function(frictris_script_test name label timeout script)
+  add_test(NAME ${name} COMMAND ${script} $<TARGET_FILE:frictris> ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT ${timeout})
+endfunction()
+
+set(T ${CMAKE_CURRENT_SOURCE_DIR})
+frictris_script_test(cli/program cli 300 ${T}/cli/cli_program.sh ${T}/data)
+frictris_script_test(cli/bad-inputs cli 300 ${T}/cli/bad_inputs.sh ${T}/bad-inputs)
+frictris_script_test(cli/render cli 300 ${T}/cli/render_program.sh ${T}/data)
+frictris_script_test(cli/sweep cli 600 ${T}/cli/sweep.sh)
+frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
+frictris_script_test(cli/help cli 60 ${T}/cli/help.sh)
+frictris_script_test(paper/tiny paper 600 ${T}/cli/paper.sh)
+frictris_script_test(property/determinism property 300 ${T}/property/determinism.sh)
+frictris_script_test(vectors/verify vectors 300 ${T}/verify.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
+frictris_script_test(vectors/verify-fast "vectors;fast" 300 ${T}/verify.sh
+                     ${PROJECT_SOURCE_DIR}/spec/vectors fast)
 
 # The test vectors of spec/vectors/: regenerated and compared byte for byte.
 add_test(NAME vectors/regenerate
@@ -82,38 +149,23 @@ add_test(NAME vectors/regenerate
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/vectors-out -DMODE=check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/vectors.cmake)
 set_tests_properties(vectors/regenerate PROPERTIES LABELS "vectors" TIMEOUT 300)
-add_test(NAME vectors/verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
-         $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors)
-set_tests_properties(vectors/verify PROPERTIES LABELS "vectors" TIMEOUT 300)
-add_test(NAME vectors/verify-fast COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify.sh
-         $<TARGET_FILE:frictris> ${PROJECT_SOURCE_DIR}/spec/vectors fast)
-set_tests_properties(vectors/verify-fast PROPERTIES LABELS "vectors;fast" TIMEOUT 300)
 
-# Pictures (src/render.h), with allocation failures injected as in
-# test_errors (libpng's and zlib's allocations go through render.c).
-frictris_check_test(test_render unit)
-target_sources(test_render PRIVATE failalloc.c)
-target_link_options(test_render PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
-add_test(NAME cli/render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_program.sh
-         $<TARGET_FILE:frictris> ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(cli/render PROPERTIES LABELS "cli" TIMEOUT 300)
-
-# Sweeps: the seed rule, resuming after a kill, shards and merge.
-add_test(NAME cli/sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:frictris>)
-set_tests_properties(cli/sweep PROPERTIES LABELS "cli" TIMEOUT 600)
-
-# frictris fit on a small real sweep (tests/fit.sh).
-add_test(NAME cli/fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit.sh $<TARGET_FILE:frictris>)
-set_tests_properties(cli/fit PROPERTIES LABELS cli)
-
-# The paper's reproduction, end to end on its tiny preset.
-add_test(NAME paper/tiny COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper.sh $<TARGET_FILE:frictris>)
-set_tests_properties(paper/tiny PROPERTIES LABELS "paper" TIMEOUT 600)
+# Installed, static and shared: the headers alone compile the API suite, and
+# three consumers (find_package, pkg-config, plain cc) run the default scene
+# and write the trace `frictris run` writes (tests/install.sh).
+foreach(kind static shared)
+  add_test(NAME install/${kind}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${kind} ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-${kind} ${CMAKE_C_COMPILER})
+  set_tests_properties(install/${kind} PROPERTIES LABELS "install" TIMEOUT 900
+                       RUN_SERIAL TRUE)
+endforeach()
 
 # The benchmark (make bench): not a test of speed.  Its --quick smoke run
 # keeps it building and running (label bench).
 add_executable(frictris_bench bench.c)
-target_link_libraries(frictris_bench PRIVATE frictris_core)
+frictris_target(frictris_bench)
+target_link_libraries(frictris_bench PRIVATE frictris_testsupport)
 add_test(NAME bench/quick COMMAND frictris_bench --quick)
 set_tests_properties(bench/quick PROPERTIES LABELS "bench" TIMEOUT 300)
 # tests/accuracy.sh on tiny boxes (its numbers mean nothing): the script runs,

@@ -19,7 +19,10 @@
  * against exact arithmetic on deep piles; 4. the counts behind schedule =
  * move's cost; 5. the work and time per grain-tap by box size. */
 #define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
-#include "ft_internal.h"
+#include "frictris/frictris.h"
+#include "model/engine_fast.h"
+#include "model/model_internal.h"
+#include "model/precision.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -58,9 +61,9 @@ typedef struct run_spec {
 
 typedef struct run_result {
     int ok;
-    double seconds;   /* the timed taps */
-    double grains;    /* N during the timed taps */
-    double rss_kib;   /* the child's peak resident memory */
+    double seconds; /* the timed taps */
+    double grains;  /* N during the timed taps */
+    double rss_kib; /* the child's peak resident memory */
     double build_seconds;
 } run_result;
 
@@ -68,14 +71,14 @@ typedef struct run_result {
  * (the engines agree bit for bit, so either would do). */
 static ft_config *warmed(const run_spec *rs)
 {
-    ft_scene sc;
-    ft_scene_default(&sc);
+    ft_params sc;
+    ft_params_init(&sc);
     sc.width = sc.height = rs->L;
     sc.w_c = rs->w_c;
     sc.engine = FT_ENGINE_FAST;
     sc.record = FT_REC_RHO;
     ft_sim *sim = NULL;
-    if (ft_sim_new(&sc, NULL, &sim) != FT_OK)
+    if (ft_sim_new(&sc, NULL, NULL, &sim) != FT_OK)
         die("cannot build the pile");
     for (uint64_t t = 0; t < rs->warm; t++)
         ft_sim_tap(sim);
@@ -91,25 +94,24 @@ static run_result child_run(const run_spec *rs)
 {
     run_result r = {0, 0, 0, 0, 0};
     ft_config *cfg = warmed(rs);
-    ft_scene sc;
-    ft_scene_default(&sc);
+    ft_params sc;
+    ft_params_init(&sc);
     sc.width = sc.height = rs->L;
     sc.w_c = rs->w_c;
     sc.engine = rs->engine;
     sc.schedule = rs->schedule;
     sc.record = rs->record;
     sc.init = FT_INIT_MAP;
-    strcpy(sc.init_map, "warm.map");
     /* every repetition times the same taps (taps warm + 1 ... warm + taps
      * of the pile), so that every box is timed at the same age: young
      * piles move more than old ones */
     for (uint64_t k = 0; k < rs->reps; k++) {
         ft_sim *sim = NULL;
         double t0 = now();
-        if (ft_sim_new(&sc, cfg, &sim) != FT_OK)
+        if (ft_sim_new(&sc, cfg, NULL, &sim) != FT_OK)
             die("cannot start the run");
         r.build_seconds += now() - t0;
-        r.grains = (double)ft_sim_observe(sim).N;
+        r.grains = (double)ft_sim_observe(sim)->N;
         t0 = now();
         for (uint64_t t = 0; t < rs->taps; t++)
             ft_sim_tap(sim);
@@ -169,7 +171,7 @@ typedef struct row {
     double n;
     double ns[2][2]; /* [engine][schedule] ns per grain-tap; NAN: not run */
     double tps[2][2];
-    double mem[2];   /* bytes per grain, schedule = tap, per engine */
+    double mem[2]; /* bytes per grain, schedule = tap, per engine */
 } row;
 
 static double baseline_kib;
@@ -181,7 +183,10 @@ static double baseline_kib;
 /* Grain-taps per measurement: about a second of the fast engine's taps
  * (a tenth of a second is within this machine's noise), less for the
  * reference path, which is slower. */
-static double grain_taps_budget(int quick, ft_engine engine) { return quick ? 2e4 : engine == FT_ENGINE_FAST ? 2e7 : 5e6; }
+static double grain_taps_budget(int quick, ft_engine engine)
+{
+    return quick ? 2e4 : engine == FT_ENGINE_FAST ? 2e7 : 5e6;
+}
 
 static void measure_row(row *rw, int32_t L, int quick)
 {
@@ -201,7 +206,8 @@ static void measure_row(row *rw, int32_t L, int quick)
             if (s == FT_SCHEDULE_MOVE)
                 budget /= e == FT_ENGINE_REF ? 0.002 * n_est : 20; /* fewer taps: they cost more */
             uint64_t reps = (uint64_t)ceil(budget / (WINDOW * n_est));
-            run_spec rs = {L, 0.45 * L, (ft_engine)e, (ft_schedule)s, FT_REC_ALL, quick ? 3 : WARM, WINDOW, reps};
+            run_spec rs = {L,          0.45 * L,         (ft_engine)e, (ft_schedule)s,
+                           FT_REC_ALL, quick ? 3 : WARM, WINDOW,       reps};
             /* schedule = tap: the best of 3 (noise only ever adds time);
              * schedule = move, slower, once */
             int best_of = quick || s == FT_SCHEDULE_MOVE ? 1 : 3;
@@ -262,7 +268,7 @@ static ft_config *rain(int32_t L, int32_t H)
     ft_config *cfg = NULL;
     ft_rng *r = NULL;
     if (ft_config_new(L, H, &cfg) != FT_OK || ft_rng_new(1, &r) != FT_OK ||
-        ft_rain(cfg, FT_NO_CAP, r, NULL, NULL) != FT_OK)
+        ft_deposit_rain(cfg, FT_NO_CAP, r, NULL, NULL) != FT_OK)
         die("cannot rain");
     ft_rng_free(r);
     return cfg;
@@ -272,16 +278,17 @@ static double pass_ms(const ft_config *cfg, double w_c, double q, ft_precision p
 {
     ft_precision_work *w = NULL;
     ft_loads ld;
-    if (ft_precision_work_new(cfg, p, &w) != FT_OK || ft_loads_init(&ld, cfg) != FT_OK)
+    if (ft_precision_work_new(cfg, p, ft_exact_backend(), &w) != FT_OK ||
+        ft_loads_init(&ld, cfg) != FT_OK)
         die("out of memory");
     int reps = 0;
     double t0 = now(), t = 0;
     do { /* at least 0.2 s (0.02 with --quick) of passes */
-        ft_loads_compute_work(w, cfg, w_c, q, &ld);
+        ft_precision_work_compute(w, cfg, w_c, q, &ld);
         reps++;
         t = now() - t0;
     } while (t < (quick ? 0.02 : 0.2));
-    ft_loads_release(&ld);
+    ft_loads_clear(&ld);
     ft_precision_work_free(w);
     return 1e3 * t / reps;
 }
@@ -298,7 +305,7 @@ static double median_exact_load(const ft_config *cfg, double q)
 {
     ft_loads ld;
     if (ft_loads_init(&ld, cfg) != FT_OK ||
-        ft_loads_compute_in(cfg, INFINITY, q, FT_PRECISION_EXACT, &ld) != FT_OK)
+        ft_loads_compute_in(cfg, INFINITY, q, FT_PRECISION_EXACT, ft_exact_backend(), &ld) != FT_OK)
         die("out of memory");
     double *v = malloc((cfg->n ? cfg->n : 1) * sizeof *v);
     if (v == NULL)
@@ -310,11 +317,18 @@ static double median_exact_load(const ft_config *cfg, double q)
     qsort(v, k, sizeof *v, by_value);
     double m = v[k / 2];
     free(v);
-    ft_loads_release(&ld);
+    ft_loads_clear(&ld);
     return m;
 }
 
 /* ------------------------------------------------------- section 4 */
+
+/* One tap of the bare fast engine, its counts unused. */
+static void bare_tap(ft_fast *f, const ft_fast_params *p)
+{
+    size_t in_region = 0, moved = 0;
+    ft_fast_tap(f, p, &in_region, &moved);
+}
 
 /* The bare fast engine on the rain of seed 1 in an L x L box, after `warm`
  * taps with the parameters p. */
@@ -325,7 +339,7 @@ static ft_fast *warmed_fast(int32_t L, const ft_fast_params *p, unsigned warm)
         die("cannot rain");
     ft_fast_clear_candidates(f);
     for (unsigned t = 0; t < warm; t++)
-        (void)ft_fast_tap(f, p);
+        bare_tap(f, p);
     return f;
 }
 
@@ -336,24 +350,24 @@ typedef struct move_counts {
 static move_counts count_move(int32_t L, int quick)
 {
     move_counts mc = {0, 0, 0, 0, 0};
-    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true, NULL, NULL};
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true};
     int taps = quick ? 2 : 20;
     ft_fast *f = warmed_fast(L, &p, quick ? 2u : 10u);
     double t0 = now();
     for (int t = 0; t < taps; t++)
-        (void)ft_fast_tap(f, &p);
+        bare_tap(f, &p);
     mc.ns_tap = (now() - t0) / taps;
     p.move_schedule = true;
     ft_fast_stats before = ft_fast_get_stats(f);
     t0 = now();
     for (int t = 0; t < taps; t++)
-        (void)ft_fast_tap(f, &p);
+        bare_tap(f, &p);
     mc.ns_move = (now() - t0) / taps;
     ft_fast_stats after = ft_fast_get_stats(f);
     mc.grains = (double)ft_fast_count(f);
     mc.changes_per_tap = (double)(after.changes - before.changes) / taps;
-    mc.updates_per_change =
-        (double)(after.load_updates - before.load_updates) / (double)(after.changes - before.changes);
+    mc.updates_per_change = (double)(after.load_updates - before.load_updates) /
+                            (double)(after.changes - before.changes);
     ft_fast_free(f);
     return mc;
 }
@@ -375,12 +389,12 @@ static size_work work_of_size(int32_t L, int quick)
     uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / (WINDOW * n_est));
     ft_fast_stats d = {0, 0, 0};
     for (uint64_t r = 0; r < reps; r++) {
-        ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, NULL, NULL};
+        ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
         ft_fast *f = warmed_fast(L, &p, quick ? 3u : WARM);
         ft_fast_stats a = ft_fast_get_stats(f);
         double t0 = now();
         for (unsigned t = 0; t < WINDOW; t++)
-            (void)ft_fast_tap(f, &p);
+            bare_tap(f, &p);
         seconds += now() - t0;
         ft_fast_stats b = ft_fast_get_stats(f);
         d.changes += b.changes - a.changes;
@@ -429,10 +443,12 @@ int main(int argc, char **argv)
             }
         fclose(ci);
     }
-    printf("# frictris benchmark%s\n\n", quick ? " (--quick: a smoke test, numbers meaningless)" : "");
-    printf("frictris %s (spec/MODEL.md %s), %s; %s %s, %s, %ld cores online. "
-           "One run of `make bench`; every ratio compares measurements of this run.\n\n",
-           FT_VERSION, FT_SPEC_VERSION, date, un.sysname, un.machine, cpu, sysconf(_SC_NPROCESSORS_ONLN));
+    printf("# frictris benchmark%s\n\n",
+           quick ? " (--quick: a smoke test, numbers meaningless)" : "");
+    printf("frictris %s (spec/MODEL.md %s), %s; %s %s, %s, %ld cores online. One run of `make "
+           "bench`; every ratio compares measurements of this run.\n\n",
+           FT_VERSION, FT_SPEC_VERSION, date, un.sysname, un.machine, cpu,
+           sysconf(_SC_NPROCESSORS_ONLN));
 
     baseline_kib = in_child(baseline_fn, NULL).rss_kib;
 
@@ -444,16 +460,17 @@ int main(int argc, char **argv)
     }
     printf("## 1. Throughput\n\n");
     printf("L = H, rain then %d warm-up taps, then taps %d to %d of that pile, timed and repeated "
-           "from the same pile to about %.0g grain-taps (the fast engine; %.0g for the reference path; "
-           "schedule = move: a twentieth, and for the reference path fewer still); the best of 3 for "
-           "schedule = tap. Every box is timed at the same age, as young piles move more. w_c = 0.45 L, "
-           "near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds per grain-tap "
-           "(time / (taps x N)). Memory: the run's peak resident memory, less a bare process's, per "
-           "grain (schedule = tap).\n\n",
+           "from the same pile to about %.0g grain-taps (the fast engine; %.0g for the reference "
+           "path; schedule = move: a twentieth, and for the reference path fewer still); the best "
+           "of 3 for schedule = tap. Every box is timed at the same age, as young piles move more. "
+           "w_c = 0.45 L, near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds "
+           "per grain-tap (time / (taps x N)). Memory: the run's peak resident memory, less a bare "
+           "process's, per grain (schedule = tap).\n\n",
            WARM, WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST),
            grain_taps_budget(quick, FT_ENGINE_REF));
-    printf("| L | N | ref tap taps/s | ref ns/gt | fast tap taps/s | fast ns/gt | fast/ref | ref move "
-           "ns/gt | fast move ns/gt | fast/ref move | move/tap (fast) | ref B/grain | fast B/grain |\n");
+    printf("| L | N | ref tap taps/s | ref ns/gt | fast tap taps/s | fast ns/gt | fast/ref | ref "
+           "move ns/gt | fast move ns/gt | fast/ref move | move/tap (fast) | ref B/grain | fast "
+           "B/grain |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t k = 0; k < n_sizes; k++) {
         row *r = &rows[k];
@@ -507,19 +524,20 @@ int main(int argc, char **argv)
     double map_ns = 1e9 * (now() - t0) / maps / (double)ft_config_grain_count(pile);
     ft_config_free(pile);
     printf("## 2. Work a scene does not ask for\n\n");
-    printf("L = H = %d, schedule = tap, ns per grain-tap. frictris computes the loads only when w_c "
-           "is finite or R or phi is recorded (R13), keeps mu's bookkeeping only when mu is "
-           "recorded, and writes a map only when asked; each row shows what the skipped part would "
-           "cost.\n\n",
-           (int)L2);
-    printf("| scene | ref ns/gt | fast ns/gt | vs the first row (ref) | vs the first row (fast) |\n");
+    printf(
+        "L = H = %d, schedule = tap, ns per grain-tap. frictris computes the loads only when w_c "
+        "is finite or R or phi is recorded (R13), keeps mu's bookkeeping only when mu is recorded, "
+        "and writes a map only when asked; each row shows what the skipped part would cost.\n\n",
+        (int)L2);
+    printf(
+        "| scene | ref ns/gt | fast ns/gt | vs the first row (ref) | vs the first row (fast) |\n");
     printf("|---|---|---|---|---|\n");
     for (int c = 0; c < 5; c++) {
         char what[96];
         snprintf(what, sizeof what, "%s", cases[c].what);
         if (cases[c].w_c == 45) {
-            snprintf(what, sizeof what, "w_c = %g, everything recorded (the loads decide the dynamics)",
-                     0.45 * L2);
+            snprintf(what, sizeof what,
+                     "w_c = %g, everything recorded (the loads decide the dynamics)", 0.45 * L2);
         }
         printf("| %s | %.1f | %.1f | %.2fx | %.2fx |\n", what, skip[c][0], skip[c][1],
                skip[c][0] / skip[0][0], skip[c][1] / skip[0][1]);
@@ -538,8 +556,8 @@ int main(int argc, char **argv)
            "mode's totals, fz = grains whose frozen flag differs from exact. w_c: integer 10, "
            "non-integer 10.3, and a tie (the binary64 nearest to the median exact load). Time: one "
            "load pass, w_c = inf.\n\n");
-    printf("| H | N | q | w_c | float rel | float cons | float fz | double rel | double cons | double fz "
-           "| long double rel | long double cons | long double fz |\n");
+    printf("| H | N | q | w_c | float rel | float cons | float fz | double rel | double cons | "
+           "double fz | long double rel | long double cons | long double fz |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     double times[2][4][4];
     size_t grains[2];
@@ -551,15 +569,17 @@ int main(int argc, char **argv)
             double q = qs[k];
             double wcs[3] = {10.0, 10.3, median_exact_load(cfg, q)};
             for (int w = 0; w < 3; w++) {
-                printf("| %d | %zu | %g | %s%.17g |", (int)H, grains[d], q, w == 2 ? "tie " : "", wcs[w]);
+                printf("| %d | %zu | %g | %s%.17g |", (int)H, grains[d], q, w == 2 ? "tie " : "",
+                       wcs[w]);
                 for (int p = FT_PRECISION_FLOAT; p >= FT_PRECISION_DOUBLE;) {
-                    ft_precision_error e;
-                    if (ft_precision_compare(cfg, wcs[w], q, (ft_precision)p, &e) != FT_OK)
+                    ft_exact_error e;
+                    if (ft_exact_compare(cfg, wcs[w], q, (ft_precision)p, &e) != FT_OK)
                         die("out of memory");
                     printf(" %.2g | %.2g | %zu |", e.max_rel, e.conservation, e.frozen_differ);
                     /* float, double, long double */
-                    p = p == FT_PRECISION_FLOAT ? FT_PRECISION_DOUBLE
-                        : p == FT_PRECISION_DOUBLE ? FT_PRECISION_LONG_DOUBLE : -1;
+                    p = p == FT_PRECISION_FLOAT    ? FT_PRECISION_DOUBLE
+                        : p == FT_PRECISION_DOUBLE ? FT_PRECISION_LONG_DOUBLE
+                                                   : -1;
                     if (p < 0)
                         break;
                 }
@@ -576,8 +596,8 @@ int main(int argc, char **argv)
         for (int k = 0; k < 4; k++) {
             double *t = times[d][k];
             printf("| %d | %zu | %g | %.3f | %.3f (%.2fx) | %.3f (%.2fx) | %.2f (%.0fx) |\n",
-                   quick ? depths[d] / 10 : depths[d], grains[d], qs[k], t[0], t[1], t[1] / t[0], t[2],
-                   t[2] / t[0], t[3], t[3] / t[0]);
+                   quick ? depths[d] / 10 : depths[d], grains[d], qs[k], t[0], t[1], t[1] / t[0],
+                   t[2], t[2] / t[0], t[3], t[3] / t[0]);
         }
     printf("\n(The double pass here is the reference loads.c reached through the precision module; "
            "the fast engine's pass is faster still: section 1.)\n\n");
@@ -598,17 +618,19 @@ int main(int argc, char **argv)
 
     /* 5 */
     fprintf(stderr, "section 5\n");
-    printf("## 5. Work and time per grain-tap by box size (the bare fast engine, schedule = tap)\n\n");
+    printf(
+        "## 5. Work and time per grain-tap by box size (the bare fast engine, schedule = tap)\n\n");
     printf("The engine alone (no observations), taps %u to %u of the rain of seed 1, repeated to "
-           "about %.0g grain-taps. Per grain-tap: the excitation steps that moved or turned a grain, "
-           "and the one-site falls of the relaxations; the state the engine keeps is section 1's "
-           "bytes per grain.\n\n",
+           "about %.0g grain-taps. Per grain-tap: the excitation steps that moved or turned a "
+           "grain, and the one-site falls of the relaxations; the state the engine keeps is "
+           "section 1's bytes per grain.\n\n",
            WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST));
-    printf("| L | N | changes per grain-tap | falls per grain-tap | ns/gt | state (MB) |\n|---|---|---|---|---|---|\n");
+    printf("| L | N | changes per grain-tap | falls per grain-tap | ns/gt | state (MB) "
+           "|\n|---|---|---|---|---|---|\n");
     for (size_t k = 0; k < n_sizes; k++) {
         size_work w = work_of_size(sizes[k], quick);
-        printf("| %d | %.0f | %.4f | %.4f | %.1f | %.1f |\n", (int)sizes[k], w.grains, w.changes, w.falls,
-               w.ns, rows[k].mem[1] * w.grains / 1e6);
+        printf("| %d | %.0f | %.4f | %.4f | %.1f | %.1f |\n", (int)sizes[k], w.grains, w.changes,
+               w.falls, w.ns, rows[k].mem[1] * w.grains / 1e6);
     }
     printf("\n");
 

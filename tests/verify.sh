@@ -138,5 +138,18 @@ expect_fail "altered draw log" "FAIL draws" "alt.draws:10" "$(sed -n 10p "$V/tra
 "$F" verify loads/$c --vectors "$V" --trace "$tmp/alt.csv" >/dev/null 2>&1
 [ $? -eq 2 ] && ok "wrong kind of file for the vector: exit 2" || fail "wrong kind"
 
+# --- where the vectors are found ------------------------------------------
+# without --vectors: $FRICTRIS_VECTORS, else beside the program
+# (BINDIR/../share/frictris/vectors, which the build tree mirrors)
+out=$(env -u FRICTRIS_VECTORS "$F" verify trajectories/$t --trace "$tmp/short.csv" 2>&1)
+[ $? -eq 1 ] && echo "$out" | grep -q "FAIL trace" && ok "vectors found beside the program" ||
+    fail "vectors beside the program: $out"
+mkdir -p "$tmp/empty"
+err=$(FRICTRIS_VECTORS="$tmp/empty" "$F" verify trajectories/$t --trace "$tmp/short.csv" 2>&1 >/dev/null)
+[ $? -eq 2 ] && [ "$err" = "frictris: error: no vector 'trajectories/$t' in $tmp/empty (see $tmp/empty/index.json) (see frictris --help)" ] &&
+    ok "FRICTRIS_VECTORS names the folder" || fail "FRICTRIS_VECTORS: $err"
+out=$(FRICTRIS_VECTORS="$tmp/empty" "$F" verify trajectories/$t --vectors "$V" --trace "$tmp/short.csv" 2>&1)
+[ $? -eq 1 ] && ok "--vectors wins over FRICTRIS_VECTORS" || fail "--vectors over the environment: $out"
+
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
 echo "all checks passed"

@@ -1,0 +1,386 @@
+/* cmd_paper.c - frictris paper: the paper's nine figures and its numbers,
+ * from one command (spec/ANALYSIS.md, "The reproduction").
+ *
+ * It writes sweep files, runs them (frictris sweep), analyses them
+ * (frictris fit), draws the configurations and the plots
+ * (paper_figures.c) and writes report.md (paper_report.c).  Everything goes
+ * under one folder; a second run resumes the sweeps where they stopped. */
+#include "cmd.h"
+#include "paper.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const paper_preset QUICK = {"quick", {20, 40, 60}, 3, 5000, 3, 60, 0.6, 40, 10000, ""};
+static const paper_preset FULL = {
+    "full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40, 10000, " --full"};
+/* a smoke test of the whole chain in seconds (tests/cli/paper.sh), not physics */
+static const paper_preset TINY = {"tiny", {12, 16, 20}, 3, 400, 2, 20, 0.2, 12, 300, ""};
+static const double FRACTIONS[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 3.0};
+static const int FIG3_WC[] = {32, 38, 44, 50, 56, 64, 6400};
+const int PAPER_FIG2_WC[6] = {2, 4, 12, 16, 32, 64};
+
+/* ------------------------------------------------------------ tables */
+
+void paper_table_free(paper_table *t)
+{
+    free(t->text);
+    free(t->cell);
+    memset(t, 0, sizeof *t);
+}
+
+/* One line of a table: the header when it is the first, else a row. */
+static int table_line(paper_table *t, char *line, size_t lines, const char *path)
+{
+    char *f[64];
+    size_t n = ft_csv_split(line, f, 64);
+    if (n == 0 || n > 64) {
+        cli_say("%s: error: not a table of at most 64 CSV fields a line", path);
+        return EXIT_INPUT;
+    }
+    if (t->n_cols == 0) {
+        t->n_cols = n;
+        memcpy(t->head, f, n * sizeof *f);
+        t->cell = calloc(lines * n + 1, sizeof *t->cell);
+        return t->cell == NULL ? EXIT_RUNTIME : 0;
+    }
+    if (n != t->n_cols) {
+        cli_say("%s: error: a row with %zu fields, the header has %zu", path, n, t->n_cols);
+        return EXIT_INPUT;
+    }
+    memcpy(t->cell + t->n_rows * t->n_cols, f, n * sizeof *f);
+    t->n_rows++;
+    return 0;
+}
+
+int paper_table_read(const char *path, paper_table *t)
+{
+    memset(t, 0, sizeof *t);
+    size_t len = 0;
+    int st = cli_read_file(path, (size_t)256 << 20, NULL, &t->text, &len);
+    size_t lines = 0;
+    for (size_t i = 0; st == 0 && i < len; i++)
+        lines += t->text[i] == '\n';
+    for (char *p = t->text, *end = t->text + len; st == 0 && p < end;) {
+        char *nl = memchr(p, '\n', (size_t)(end - p));
+        if (nl != NULL)
+            *nl = '\0';
+        char *line = p;
+        p = nl ? nl + 1 : end;
+        if (*line != '\0')
+            st = table_line(t, line, lines, path);
+    }
+    return st;
+}
+
+int paper_col(const paper_table *t, const char *name)
+{
+    for (size_t c = 0; c < t->n_cols; c++)
+        if (strcmp(t->head[c], name) == 0)
+            return (int)c;
+    return -1;
+}
+
+double paper_num(const paper_table *t, size_t r, int c)
+{
+    if (c < 0)
+        return NAN;
+    const char *s = t->cell[r * t->n_cols + (size_t)c];
+    if (*s == '\0')
+        return NAN;
+    return strcmp(s, "inf") == 0 ? INFINITY : strtod(s, NULL);
+}
+
+const char *paper_str(const paper_table *t, size_t r, int c)
+{
+    return c < 0 ? "" : t->cell[r * t->n_cols + (size_t)c];
+}
+
+int paper_tables_read(const char *dir, paper_table *pts, paper_table *th, paper_table *p3)
+{
+    char path[2 * PATH_MAX];
+    memset(th, 0, sizeof *th);
+    memset(p3, 0, sizeof *p3);
+    snprintf(path, sizeof path, "%s/analysis/points.csv", dir);
+    int st = paper_table_read(path, pts);
+    snprintf(path, sizeof path, "%s/analysis/thresholds.csv", dir);
+    if (st == 0)
+        st = paper_table_read(path, th);
+    snprintf(path, sizeof path, "%s/analysis-fig3/points.csv", dir);
+    if (st == 0)
+        st = paper_table_read(path, p3);
+    return st;
+}
+
+void paper_read_summary(const char *dir, const char *const *keys, double *vals, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        vals[k] = NAN;
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%s/analysis/summary.txt", dir);
+    char *text = NULL;
+    size_t len = 0;
+    if (cli_read_file(path, (size_t)1 << 20, NULL, &text, &len) != 0)
+        return;
+    for (size_t k = 0; k < n; k++) {
+        size_t klen = strlen(keys[k]);
+        for (const char *at = text; (at = strstr(at, keys[k])) != NULL; at += klen)
+            if ((at == text || at[-1] == '\n') && at[klen] == ' ') {
+                vals[k] = strtod(at + klen + 1, NULL);
+                break;
+            }
+    }
+    free(text);
+}
+
+/* ------------------------------------------------------------ sweeps */
+
+/* Runs a command of ours (argv[0] unused) with stdout appended to log. */
+static int run_quiet(int (*cmd)(int, char **), char **argv, const char *log)
+{
+    int argc = 0;
+    while (argv[argc] != NULL)
+        argc++;
+    fflush(stdout);
+    int saved = dup(STDOUT_FILENO);
+    int fd = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    if (fd < 0 || saved < 0) {
+        cli_say("%s: error: cannot write the log: %s", log, strerror(errno));
+        return EXIT_INPUT;
+    }
+    dup2(fd, STDOUT_FILENO);
+    close(fd);
+    int st = cmd(argc, argv);
+    fflush(stdout);
+    dup2(saved, STDOUT_FILENO);
+    close(saved);
+    return st;
+}
+
+/* The box sweep of L: w_c = round(L f) for f in FRACTIONS (each once), inf. */
+static int write_box_sweep(const char *sweeps, const paper_preset *p, int L)
+{
+    char name[32];
+    snprintf(name, sizeof name, "L%d.sweep", L);
+    cli_output t;
+    int st = cli_output_open_in(&t, sweeps, name, "paper");
+    if (st != 0)
+        return st;
+    fprintf(t.f,
+            "# frictris paper (%s): box L = H = %d, w_c = round(L f) for f in the grid of\n"
+            "# spec/ANALYSIS.md, and inf\nscene = base.scene\nout = ../runs/L%d\nwidth = "
+            "%d\nheight = @width\nw_c =",
+            p->name, L, L, L);
+    int last = -1;
+    for (size_t k = 0; k < sizeof FRACTIONS / sizeof FRACTIONS[0]; k++) {
+        int w = (int)lround(L * FRACTIONS[k]);
+        if (w < 1)
+            w = 1;
+        if (w != last)
+            fprintf(t.f, " %d", w);
+        last = w;
+    }
+    fprintf(t.f, " inf\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
+    return cli_output_close(&t, true);
+}
+
+/* Figure 3's sweep (also figures 8, 9) and figure 2's. */
+static int write_figure_sweeps(const char *sweeps, const paper_preset *p)
+{
+    cli_output t;
+    int st = cli_output_open_in(&t, sweeps, "fig3.sweep", "paper");
+    if (st != 0)
+        return st;
+    fprintf(t.f,
+            "# frictris paper (%s): figures 3, 8, 9; the paper's w_c = 32 ... 6400 at L = 100,\n"
+            "# scaled by %g for L = %d\nscene = base.scene\nout = ../runs/fig3\nwidth = %d\nheight "
+            "= @width\nw_c =",
+            p->name, p->fig3_scale, p->fig3_box, p->fig3_box);
+    for (size_t k = 0; k < sizeof FIG3_WC / sizeof FIG3_WC[0]; k++)
+        fprintf(t.f, " %ld", lround(FIG3_WC[k] * p->fig3_scale));
+    fprintf(t.f, "\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
+    if ((st = cli_output_close(&t, true)) != 0)
+        return st;
+    if ((st = cli_output_open_in(&t, sweeps, "fig2.sweep", "paper")) != 0)
+        return st;
+    fprintf(t.f,
+            "# frictris paper: figure 2, configurations after %u taps, L = %d\n"
+            "scene = base.scene\nout = ../runs/fig2\nwidth = %d\nheight = %d\nw_c =",
+            p->fig2_taps, p->fig2_box, p->fig2_box, p->fig2_box);
+    for (size_t k = 0; k < 6; k++)
+        fprintf(t.f, " %d", PAPER_FIG2_WC[k]);
+    fprintf(t.f, "\ntaps = %u\nmaps = yes\n", p->fig2_taps);
+    return cli_output_close(&t, true);
+}
+
+static int write_sweeps(const char *dir, const paper_preset *p)
+{
+    char sweeps[PATH_MAX + 16];
+    snprintf(sweeps, sizeof sweeps, "%s/sweeps", dir);
+    int st = cli_mkdirs(sweeps);
+    /* every sweep starts from base.scene: the fast engine, whose results are
+     * those of the reference path bit for bit (MODEL.md R14) */
+    cli_output b;
+    if (st == 0 && (st = cli_output_open_in(&b, sweeps, "base.scene", "paper")) == 0) {
+        fputs("# frictris paper: the scene every sweep starts from\nengine = fast\n", b.f);
+        st = cli_output_close(&b, true);
+    }
+    for (size_t k = 0; k < p->n_boxes && st == 0; k++)
+        st = write_box_sweep(sweeps, p, p->boxes[k]);
+    return st == 0 ? write_figure_sweeps(sweeps, p) : st;
+}
+
+static int run_sweep(const char *dir, const char *name, const char *jobs, const char *log)
+{
+    char path[PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/sweeps/%s", dir, name);
+    char a0[] = "frictris", a1[] = "sweep", aj[] = "-j";
+    char *argv[] = {a0, a1, path, aj, (char *)jobs, NULL};
+    fprintf(stderr, "frictris: paper: sweep %s\n", name);
+    return run_quiet(cmd_sweep, argv, log);
+}
+
+static int run_sweeps(const char *dir, const paper_preset *p, const char *jobs, const char *log)
+{
+    int st = 0;
+    for (size_t b = 0; b < p->n_boxes && st == 0; b++) {
+        char name[32];
+        snprintf(name, sizeof name, "L%d.sweep", p->boxes[b]);
+        st = run_sweep(dir, name, jobs, log);
+    }
+    if (st == 0)
+        st = run_sweep(dir, "fig3.sweep", jobs, log);
+    if (st == 0)
+        st = run_sweep(dir, "fig2.sweep", jobs, log);
+    return st;
+}
+
+/* fit --sweep of every box's sweep into analysis/, and of figure 3's into
+ * analysis-fig3/. */
+static int run_fits(const char *dir, const paper_preset *p, const char *log)
+{
+    fprintf(stderr, "frictris: paper: fits\n");
+    char a0[] = "frictris", a1[] = "fit", as[] = "--sweep", ao[] = "--out";
+    char *argv_fit[2 * 8 + 5];
+    char runs[8][PATH_MAX + 32], an[PATH_MAX + 32];
+    int k = 0;
+    argv_fit[k++] = a0;
+    argv_fit[k++] = a1;
+    for (size_t b = 0; b < p->n_boxes; b++) {
+        snprintf(runs[b], sizeof runs[b], "%s/runs/L%d", dir, p->boxes[b]);
+        argv_fit[k++] = as;
+        argv_fit[k++] = runs[b];
+    }
+    snprintf(an, sizeof an, "%s/analysis", dir);
+    argv_fit[k++] = ao;
+    argv_fit[k++] = an;
+    argv_fit[k] = NULL;
+    int st = run_quiet(cmd_fit, argv_fit, log);
+    char r3[PATH_MAX + 32], a3[PATH_MAX + 32];
+    snprintf(r3, sizeof r3, "%s/runs/fig3", dir);
+    snprintf(a3, sizeof a3, "%s/analysis-fig3", dir);
+    char *argv3[] = {a0, a1, as, r3, ao, a3, NULL};
+    return st == 0 ? run_quiet(cmd_fit, argv3, log) : st;
+}
+
+/* ------------------------------------------------------------ command */
+
+/* A resumed invocation does not redo finished runs, so its own time says
+ * little: the report gives the time summed over the invocations that made
+ * the folder, kept in DIR/seconds.txt. */
+static double add_seconds(const char *dir, double seconds)
+{
+    char sp[PATH_MAX + 16];
+    snprintf(sp, sizeof sp, "%s/seconds.txt", dir);
+    FILE *sf = fopen(sp, "r");
+    double before = 0;
+    if (sf != NULL) {
+        if (fscanf(sf, "%lf", &before) != 1 || !(before >= 0))
+            before = 0;
+        fclose(sf);
+    }
+    seconds += before;
+    sf = fopen(sp, "w");
+    if (sf != NULL) {
+        fprintf(sf, "%.1f\n", seconds);
+        fclose(sf);
+    }
+    return seconds;
+}
+
+static int parse_args(int argc, char **argv, const paper_preset **p, const char **out, char *jobs,
+                      size_t size)
+{
+    *p = &QUICK;
+    *out = NULL;
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    snprintf(jobs, size, "%ld", ncpu > 0 ? ncpu : 1);
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--full") == 0)
+            *p = &FULL;
+        else if (strcmp(argv[i], "--tiny") == 0)
+            *p = &TINY;
+        else if (strcmp(argv[i], "--quick") == 0)
+            *p = &QUICK;
+        else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
+            *out = argv[++i];
+        else if (strcmp(argv[i], "-j") == 0 && i + 1 < argc) {
+            char *end;
+            long j = strtol(argv[++i], &end, 10);
+            if (*end != '\0' || j < 1 || j > 1024)
+                return cli_usage_error("-j %s: expected a number of processes in [1, 1024]",
+                                       argv[i]);
+            snprintf(jobs, size, "%ld", j);
+        } else
+            return cli_usage_error("usage: frictris paper [--quick | --full] [--out DIR] [-j N]");
+    }
+    return 0;
+}
+
+int cmd_paper(int argc, char **argv)
+{
+    const paper_preset *p;
+    const char *out;
+    char jobs[24];
+    int st = parse_args(argc, argv, &p, &out, jobs, sizeof jobs);
+    if (st != 0)
+        return st;
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s",
+             out          ? out
+             : p == &FULL ? "paper-full"
+             : p == &TINY ? "paper-tiny"
+                          : "paper-quick");
+    double start = cli_now();
+    char fig[PATH_MAX + 16], log[PATH_MAX + 16];
+    snprintf(fig, sizeof fig, "%s/figures", dir);
+    snprintf(log, sizeof log, "%s/log.txt", dir);
+    st = cli_mkdirs(fig);
+    if (st == 0)
+        st = write_sweeps(dir, p);
+    if (st == 0)
+        st = run_sweeps(dir, p, jobs, log);
+    if (st == 0)
+        st = run_fits(dir, p, log);
+    double fill = NAN, fill_sd = NAN;
+    char note[64] = "";
+    if (st == 0) {
+        fprintf(stderr, "frictris: paper: figures\n");
+        st = paper_figure1(fig, &fill, &fill_sd);
+    }
+    if (st == 0)
+        st = paper_figure2(dir, fig, p);
+    if (st == 0)
+        st = paper_plots(dir, fig, p, note, sizeof note);
+    if (st == 0)
+        st = paper_gnuplot(fig);
+    if (st == 0)
+        st = paper_report(dir, p, fill, fill_sd, add_seconds(dir, cli_now() - start), note);
+    if (st == 0)
+        printf("report: %s/report.md (%.0f s)\n", dir, cli_now() - start);
+    return st;
+}

@@ -1,0 +1,171 @@
+/* cmd_verify.c - frictris vectors and frictris verify: the test vectors of
+ * spec/vectors/ written, and another implementation's outputs compared with
+ * them (frictris/conformance.h).
+ *
+ * verify finds the vectors in --vectors DIR, else in $FRICTRIS_VECTORS,
+ * else beside the program: FT_VECTORS_FROM_BINDIR (the installed layout,
+ * bin/../share/frictris/vectors; the build tree has the same layout) from
+ * the folder that holds the running executable.  No source path is built
+ * into the program. */
+#include "cmd.h"
+#include "util.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#ifndef FT_VECTORS_FROM_BINDIR
+#define FT_VECTORS_FROM_BINDIR "../share/frictris/vectors"
+#endif
+
+#define VERIFY_MAX_BYTES ((size_t)256 << 20)
+
+int cmd_vectors(int argc, char **argv)
+{
+    if (argc != 3 || argv[2][0] == '-')
+        return cli_usage_error("usage: frictris vectors DIR");
+    ft_diag diag;
+    ft_error err = ft_vectors_generate(argv[2], &diag);
+    if (err != FT_OK)
+        return cli_report(&diag);
+    return 0;
+}
+
+/* The folder of the vectors: option, environment, or beside the program. */
+static void vectors_dir(const char *option, char *dir, size_t size)
+{
+    const char *env = getenv("FRICTRIS_VECTORS");
+    if (option != NULL || (env != NULL && env[0] != '\0')) {
+        snprintf(dir, size, "%s", option != NULL ? option : env);
+        return;
+    }
+    char exe[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) {
+        snprintf(dir, size, "%s", FT_VECTORS_FROM_BINDIR); /* relative to here */
+        return;
+    }
+    exe[n] = '\0';
+    char bindir[PATH_MAX];
+    cli_dirname(exe, bindir, sizeof bindir);
+    int k = snprintf(dir, size, "%s/%s", bindir, FT_VECTORS_FROM_BINDIR);
+    if (k < 0 || (size_t)k >= size)
+        snprintf(dir, size, "%s", FT_VECTORS_FROM_BINDIR); /* too long: relative to here */
+}
+
+typedef enum kind { TRAJ, LOADS, RAIN } kind;
+
+/* The vector's kind from its name's folder; name is left pointing past it. */
+static kind vector_kind(const char **name)
+{
+    static const struct {
+        const char *prefix;
+        kind k;
+    } prefixes[3] = {{"trajectories/", TRAJ}, {"loads/", LOADS}, {"rain/", RAIN}};
+    for (int i = 0; i < 3; i++)
+        if (strncmp(*name, prefixes[i].prefix, strlen(prefixes[i].prefix)) == 0) {
+            *name += strlen(prefixes[i].prefix);
+            return prefixes[i].k;
+        }
+    return TRAJ;
+}
+
+/* Compares check k (trace, map, loads, draws) of the files expected and
+ * actual; prints the verdict. */
+static int compare(int k, kind kd, const char *expected, const char *actual, bool *failed)
+{
+    ft_verify_file e = {expected, NULL, 0}, a = {actual, NULL, 0};
+    char *etext = NULL, *atext = NULL;
+    int status = cli_read_file(expected, VERIFY_MAX_BYTES, NULL, &etext, &e.len);
+    if (status == 0)
+        status = cli_read_file(actual, VERIFY_MAX_BYTES, NULL, &atext, &a.len);
+    e.text = etext;
+    a.text = atext;
+    ft_verdict v;
+    ft_diag diag;
+    ft_diag_clear(&diag);
+    ft_error err = FT_OK;
+    static const char *const what[4] = {"trace", "map", "loads", "draws"};
+    if (status == 0) {
+        switch (k) {
+        case 0: err = ft_verify_trace(&e, &a, &v); break;
+        case 1:
+            err = ft_verify_map(&e, &a,
+                                kd == RAIN ? "the rain (R8, with R6's draws and R7's falls)"
+                                           : "the final configuration after the last tap (R11: "
+                                             "excitation (c), relaxation (d) with R7's falls)",
+                                &v, &diag);
+            break;
+        case 2: err = ft_verify_loads(&e, &a, &v); break;
+        default: err = ft_verify_draws(&e, &a, &v); break;
+        }
+        if (err != FT_OK)
+            status = diag.code != FT_OK ? cli_report(&diag) : cli_exit_status(err);
+        else {
+            ft_verdict_print(&v, what[k], stdout);
+            *failed |= !v.pass;
+        }
+    }
+    free(etext);
+    free(atext);
+    return status;
+}
+
+/* The options that go with each kind of vector. */
+static int check_usage(const cli_options *op, kind kd)
+{
+    bool any = op->trace || op->map || op->loads || op->draws;
+    if (!any || (kd == LOADS && (op->trace || op->map || op->draws)) ||
+        (kd == RAIN && (op->trace || op->loads || op->draws)) || (kd == TRAJ && op->loads))
+        return cli_usage_error("verify %s takes %s", op->positional,
+                               kd == TRAJ    ? "--trace, --map and/or --draws"
+                               : kd == LOADS ? "--loads"
+                                             : "--map");
+    return 0;
+}
+
+int cmd_verify(int argc, char **argv)
+{
+    cli_options op;
+    int status = cli_parse_options(argc, argv, 2, "trace map loads draws vectors", &op);
+    if (status != 0)
+        return status;
+    if (op.vectors != NULL && op.vectors[0] == '\0')
+        return cli_usage_error("option '--vectors' needs a folder, not an empty string");
+    if (op.positional == NULL)
+        return cli_usage_error("verify needs a vector's name, e.g. trajectories/tap-wc12, "
+                               "loads/worked-example.wc3-q0.5 or rain/L10-H10-seed1-maxnone");
+    const char *name = op.positional;
+    kind kd = vector_kind(&name);
+    if (name[0] == '\0' || strchr(name, '/') != NULL)
+        return cli_usage_error("'%s' is not a vector's name", op.positional);
+    if ((status = check_usage(&op, kd)) != 0)
+        return status;
+    char dir[PATH_MAX], path[2 * PATH_MAX];
+    vectors_dir(op.vectors, dir, sizeof dir);
+    const char *sub = kd == TRAJ ? "trajectories" : kd == LOADS ? "loads" : "rain";
+    /* The vector must exist, whatever is compared. */
+    snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name,
+             kd == TRAJ    ? "csv"
+             : kd == LOADS ? "loads"
+                           : "map");
+    if (access(path, R_OK) != 0)
+        return cli_usage_error("no vector '%s' in %s (see %s/index.json)", op.positional, dir, dir);
+    const char *actual[4] = {op.trace, op.map, op.loads, op.draws};
+    static const char *const ext[4] = {"csv", "map", "loads", "draws"};
+    static const char *const what[4] = {"trace", "map", "loads", "draws"};
+    bool failed = false;
+    for (int k = 0; k < 4 && status == 0; k++) {
+        if (actual[k] == NULL)
+            continue;
+        snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name, ext[k]);
+        if (access(path, R_OK) != 0)
+            return cli_usage_error("vector '%s' has no %s (%s)", op.positional, what[k], path);
+        status = compare(k, kd, path, actual[k], &failed);
+    }
+    if (status != 0)
+        return status;
+    if (fflush(stdout) != 0)
+        return EXIT_RUNTIME;
+    return failed ? EXIT_RUNTIME : 0;
+}

@@ -1,0 +1,449 @@
+/* paper_figures.c - the figures of frictris paper: pictures of
+ * configurations (figures 1, 2), and for figures 3-9 the plots' data as CSV
+ * beside their gnuplot scripts (the templates of paper/, filled in), so
+ * that users can replot; gnuplot draws them. */
+#include "gnuplot.h"
+#include "paper.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* ------------------------------------------------------------ pictures */
+
+static int render_to(const char *dir, const char *name, const ft_config *cfg, ft_render_view view,
+                     double w_c)
+{
+    cli_output o;
+    int st = cli_output_open_in(&o, dir, name, "paper");
+    if (st != 0)
+        return st;
+    ft_render_options opt;
+    ft_render_options_init(&opt);
+    opt.view = view;
+    opt.cell = 6;
+    opt.w_c = w_c;
+    ft_error err = ft_render_png(cfg, &opt, o.f);
+    if (err != FT_OK)
+        cli_say("%s/%s: error: %s", dir, name, ft_error_message(err));
+    return cli_output_close(&o, err == FT_OK) | (err != FT_OK ? EXIT_RUNTIME : 0);
+}
+
+/* The rain's fill fraction N / sites over seeds 1-5 (mean, sd). */
+static int fill_fraction(ft_params *p, double *fill, double *fill_sd)
+{
+    double s = 0, s2 = 0;
+    for (uint32_t seed = 1; seed <= 5; seed++) {
+        p->seed = seed;
+        ft_sim *sim = NULL;
+        if (ft_sim_new(p, NULL, NULL, &sim) != FT_OK)
+            return EXIT_RUNTIME;
+        const ft_config *cfg = ft_sim_config(sim);
+        double v = (double)ft_config_grain_count(cfg) / (double)ft_config_site_count(cfg);
+        s += v;
+        s2 += v * v;
+        ft_sim_free(sim);
+    }
+    *fill = s / 5;
+    *fill_sd = sqrt((s2 / 5 - *fill * *fill) * 5 / 4);
+    return 0;
+}
+
+int paper_figure1(const char *fig, double *fill, double *fill_sd)
+{
+    /* the initial rain of L = 40, seed 1; its frozen grains for w_c = 12 */
+    ft_params p;
+    ft_params_init(&p);
+    p.taps = 0;
+    ft_sim *sim = NULL;
+    if (ft_sim_new(&p, NULL, NULL, &sim) != FT_OK)
+        return EXIT_RUNTIME;
+    const ft_config *cfg = ft_sim_config(sim);
+    int st = render_to(fig, "fig1-rain-grains.png", cfg, FT_VIEW_GRAINS, 12.0);
+    if (st == 0)
+        st = render_to(fig, "fig1-rain-frozen-wc12.png", cfg, FT_VIEW_FROZEN, 12.0);
+    cli_output t;
+    if (st == 0 && (st = cli_output_open_in(&t, fig, "fig1-rain.map", "paper")) == 0) {
+        (void)ft_map_write(cfg, t.f);
+        st = cli_output_close(&t, true);
+    }
+    ft_sim_free(sim);
+    return st == 0 ? fill_fraction(&p, fill, fill_sd) : st;
+}
+
+int paper_figure2(const char *dir, const char *fig, const paper_preset *p)
+{
+    int st = 0;
+    for (size_t k = 0; k < 6 && st == 0; k++) {
+        char path[PATH_MAX + 128], png[64];
+        int wc = PAPER_FIG2_WC[k];
+        snprintf(path, sizeof path,
+                 "%s/runs/fig2/runs/width=%d_height=%d_w_c=%d_taps=%u_seed=1.map", dir, p->fig2_box,
+                 p->fig2_box, wc, p->fig2_taps);
+        ft_config *cfg = NULL;
+        st = cli_load_map(path, NULL, &cfg);
+        if (st != 0)
+            break;
+        snprintf(png, sizeof png, "fig2-wc%d.png", wc);
+        st = render_to(fig, png, cfg, FT_VIEW_GRAINS, wc);
+        snprintf(png, sizeof png, "fig2-wc%d-frozen.png", wc);
+        if (st == 0)
+            st = render_to(fig, png, cfg, FT_VIEW_FROZEN, wc);
+        ft_config_free(cfg);
+    }
+    return st;
+}
+
+/* ------------------------------------------------------------ scripts */
+
+/* A value of a template's @NAME@. */
+typedef struct var {
+    const char *name, *value;
+} var;
+
+/* Writes fig/name: the head, then body with every @NAME@ of vars replaced
+ * by its value. */
+static int write_script(const char *fig, const char *name, const char *body, const var *vars,
+                        size_t n)
+{
+    cli_output o;
+    int st = cli_output_open_in(&o, fig, name, "paper");
+    if (st != 0)
+        return st;
+    fputs(paper_gp_head, o.f);
+    for (const char *p = body; *p;) {
+        const char *at = strchr(p, '@'), *end = at ? strchr(at + 1, '@') : NULL;
+        size_t k = n;
+        for (size_t j = 0; end != NULL && j < n; j++)
+            if (strlen(vars[j].name) == (size_t)(end - at - 1) &&
+                strncmp(at + 1, vars[j].name, (size_t)(end - at - 1)) == 0)
+                k = j;
+        if (k == n) { /* no variable here: the text as it is */
+            size_t len = at ? (size_t)(at - p) + 1 : strlen(p);
+            fwrite(p, 1, len, o.f);
+            p += len;
+            continue;
+        }
+        fwrite(p, 1, (size_t)(at - p), o.f);
+        fputs(vars[k].value, o.f);
+        p = end + 1;
+    }
+    return cli_output_close(&o, true);
+}
+
+/* A growing string for the plot lines. */
+typedef struct text {
+    char *s;
+    size_t len;
+    FILE *f;
+} text;
+
+static int text_open(text *t)
+{
+    t->s = NULL;
+    t->len = 0;
+    t->f = open_memstream(&t->s, &t->len);
+    return t->f != NULL ? 0 : EXIT_RUNTIME;
+}
+
+/* Closes t's stream: t->s is the text (free it). */
+static const char *text_close(text *t)
+{
+    fclose(t->f);
+    return t->s != NULL ? t->s : "";
+}
+
+/* One plot line per point of p3 (data: PREFIX-data-R.csv): its points with
+ * error bars (columns `points`) and its fitted curve (columns `curve`). */
+static void plot_points(FILE *gp, const paper_table *p3, const char *prefix, const char *points,
+                        const char *curve)
+{
+    int c_wc = paper_col(p3, "w_c");
+    for (size_t r = 0; r < p3->n_rows; r++)
+        fprintf(gp,
+                "%s'%s-data-%zu.csv' using %s with yerrorbars pt 7 ps 0.6 lc %zu title 'w_c = %s', "
+                "'%s-data-%zu.csv' using %s with lines lc %zu notitle",
+                r ? ", \\\n     " : "", prefix, r, points, r + 1, paper_str(p3, r, c_wc), prefix, r,
+                curve, r + 1);
+}
+
+/* Copies every point's analysis table SUB/NAME.csv into PREFIX-data-R.csv. */
+static int copy_point_tables(const char *dir, const char *fig, const paper_table *p3,
+                             const char *sub, const char *prefix)
+{
+    int st = 0, c_name = paper_col(p3, "point");
+    for (size_t r = 0; r < p3->n_rows && st == 0; r++) {
+        char src[2 * PATH_MAX], dst[64];
+        snprintf(src, sizeof src, "%s/analysis-fig3/%s/%s.csv", dir, sub, paper_str(p3, r, c_name));
+        snprintf(dst, sizeof dst, "%s-data-%zu.csv", prefix, r);
+        char *content = NULL;
+        size_t len = 0;
+        st = cli_read_file(src, (size_t)64 << 20, NULL, &content, &len);
+        cli_output t;
+        if (st == 0 && (st = cli_output_open_in(&t, fig, dst, "paper")) == 0) {
+            fwrite(content, 1, len, t.f);
+            st = cli_output_close(&t, true);
+        }
+        free(content);
+    }
+    return st;
+}
+
+/* Figures 3 and 8: rho(t) with F1, mu(rho) with F5, for figure 3's box;
+ * each point's table copied beside its script. */
+static int figure_points(const char *dir, const char *fig, const paper_table *p3, int box,
+                         const char *file, const char *body, const char *prefix, const char *sub,
+                         const char *points, const char *curve)
+{
+    text plot;
+    if (text_open(&plot) != 0)
+        return EXIT_RUNTIME;
+    plot_points(plot.f, p3, prefix, points, curve);
+    char b[16];
+    snprintf(b, sizeof b, "%d", box);
+    var vars[2] = {{"BOX", b}, {"PLOT", text_close(&plot)}};
+    int st = write_script(fig, file, body, vars, 2);
+    free(plot.s);
+    return st == 0 ? copy_point_tables(dir, fig, p3, sub, prefix) : st;
+}
+
+/* One plot line per box: fmt is printed with the arguments (L, colour, L,
+ * L, colour) of each box, and takes the first ones it needs. */
+static int per_box(const paper_preset *p, const char *fmt, char **out)
+{
+    text t;
+    if (text_open(&t) != 0)
+        return EXIT_RUNTIME;
+    for (size_t b = 0; b < p->n_boxes; b++) {
+        fputs(b ? ", \\\n     " : "", t.f);
+        fprintf(t.f, fmt, p->boxes[b], b + 1, p->boxes[b], p->boxes[b], b + 1);
+    }
+    text_close(&t);
+    *out = t.s;
+    return t.s != NULL ? 0 : EXIT_RUNTIME;
+}
+
+/* ------------------------------------------------------------ plot data */
+
+/* A column of a plot's data file: its name there, the table column it
+ * copies, and its format ("%s": the table's text as it stands). */
+typedef struct data_col {
+    const char *name, *from, *fmt;
+} data_col;
+
+/* Writes fig/name: the names of cols[0 .. n) as its header, then a line
+ * for every row of tab where the table columns `need` (NULL-ended) are
+ * finite numbers. */
+static int data_table(const char *fig, const char *name, const paper_table *tab,
+                      const data_col *cols, size_t n, const char *const *need)
+{
+    cli_output t;
+    int st = cli_output_open_in(&t, fig, name, "paper");
+    if (st != 0)
+        return st;
+    for (size_t k = 0; k < n; k++)
+        fprintf(t.f, "%s%s", k ? "," : "", cols[k].name);
+    fputc('\n', t.f);
+    for (size_t r = 0; r < tab->n_rows; r++) {
+        bool keep = true;
+        for (const char *const *c = need; *c != NULL; c++)
+            keep &= isfinite(paper_num(tab, r, paper_col(tab, *c))) != 0;
+        for (size_t k = 0; keep && k < n; k++) {
+            int c = paper_col(tab, cols[k].from);
+            fputs(k ? "," : "", t.f);
+            if (strcmp(cols[k].fmt, "%s") == 0)
+                fputs(paper_str(tab, r, c), t.f);
+            else
+                fprintf(t.f, cols[k].fmt, paper_num(tab, r, c));
+        }
+        if (keep)
+            fputc('\n', t.f);
+    }
+    return cli_output_close(&t, true);
+}
+
+/* Figures 4 and 6: rho_inf against w_c per L with F2, and against
+ * w_c / w_c*; their data fig4-data.csv and the F2 curves fig4-fit.csv. */
+static int figure4(const char *fig, const paper_preset *p, const paper_table *pts,
+                   const paper_table *th)
+{
+    static const data_col cols[5] = {{"L", "width", "%g"},
+                                     {"w_c", "w_c", "%g"},
+                                     {"rho_inf", "rho_inf", "%.10g"},
+                                     {"rho_inf_err", "rho_inf_err", "%.4g"},
+                                     {"x", "x", "%.6g"}};
+    static const char *const need[2] = {"w_c", NULL};
+    cli_output t;
+    int st = data_table(fig, "fig4-data.csv", pts, cols, 5, need);
+    if (st != 0 || (st = cli_output_open_in(&t, fig, "fig4-fit.csv", "paper")) != 0)
+        return st;
+    int t_w = paper_col(th, "width"), t_a = paper_col(th, "a"), t_b = paper_col(th, "b"),
+        t_ws = paper_col(th, "wc_star"), t_s = paper_col(th, "s");
+    fputs("L,w_c,F2,x\n", t.f);
+    for (size_t r = 0; r < th->n_rows; r++) {
+        double f2[4] = {paper_num(th, r, t_a), paper_num(th, r, t_b), paper_num(th, r, t_ws),
+                        paper_num(th, r, t_s)}; /* a, b, w_c*, s */
+        if (!isfinite(f2[2]))
+            continue;
+        for (int k = 0; k <= 60; k++) { /* F2 on 0.5 .. 500 */
+            double w = 0.5 * pow(10.0, 3.0 * k / 60.0);
+            fprintf(t.f, "%g,%.6g,%.8g,%.6g\n", paper_num(th, r, t_w), w, ft_fit_tanh_at(f2, w),
+                    w / f2[2]);
+        }
+        fputs("\n\n", t.f);
+    }
+    if ((st = cli_output_close(&t, true)) != 0)
+        return st;
+    char *plot4 = NULL, *plot6 = NULL;
+    st = per_box(p,
+                 "'fig4-data.csv' using ($1==%d?$2:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L = "
+                 "%d', 'fig4-fit.csv' using ($1==%d?$2:1/0):3 with lines lc %zu notitle",
+                 &plot4);
+    if (st == 0)
+        st = per_box(
+            p,
+            "'fig4-data.csv' using ($1==%d?$5:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L = %d'",
+            &plot6);
+    var v4[1] = {{"PLOT", plot4}}, v6[1] = {{"PLOT", plot6}};
+    if (st == 0)
+        st = write_script(fig, "fig4-rho-inf.gp", paper_gp_fig4_rho_inf, v4, 1);
+    if (st == 0)
+        st = write_script(fig, "fig6-collapse.gp", paper_gp_fig6_collapse, v6, 1);
+    free(plot4);
+    free(plot6);
+    return st;
+}
+
+/* Figure 5: w_c* against L with F3 (a fit that could not be made is left
+ * out of the plot). */
+static int figure5(const char *dir, const char *fig, const paper_table *th)
+{
+    static const char *const keys[3] = {"F3_slope_origin", "F3_intercept", "F3_slope"};
+    double v[3];
+    paper_read_summary(dir, keys, v, 3);
+    double slope = v[0], c0 = v[1], c1 = v[2];
+    int t_w = paper_col(th, "width"), t_ws = paper_col(th, "wc_star"),
+        t_we = paper_col(th, "wc_star_err");
+    cli_output t;
+    int st = cli_output_open_in(&t, fig, "fig5-data.csv", "paper");
+    if (st != 0)
+        return st;
+    fputs("L,wc_star,wc_star_err,F3_origin,F3_intercept\n", t.f);
+    for (size_t r = 0; r < th->n_rows; r++)
+        if (isfinite(paper_num(th, r, t_ws))) {
+            double L = paper_num(th, r, t_w);
+            fprintf(t.f, "%g,%.6g,%.4g,%.6g,%.6g\n", L, paper_num(th, r, t_ws),
+                    paper_num(th, r, t_we), slope * L, c0 + c1 * L);
+        }
+    if ((st = cli_output_close(&t, true)) != 0)
+        return st;
+    char fits[256] = "";
+    if (isfinite(slope))
+        snprintf(fits, sizeof fits, ", %.6g * x with lines title 'slope %.3f (through 0)'", slope,
+                 slope);
+    if (isfinite(c0) && isfinite(c1)) {
+        size_t used = strlen(fits);
+        snprintf(fits + used, sizeof fits - used,
+                 ", %.6g + %.6g * x with lines dt 2 title 'with intercept'", c0, c1);
+    }
+    var vars[1] = {{"FITS", fits}};
+    return write_script(fig, "fig5-wcstar.gp", paper_gp_fig5_wcstar, vars, 1);
+}
+
+/* Figure 7: R against w_c / w_c* with F4's curve for each box. */
+static int figure7(const char *dir, const char *fig, const paper_preset *p, const paper_table *pts)
+{
+    static const char *const keys[1] = {"F4_chi0"};
+    double chi0;
+    paper_read_summary(dir, keys, &chi0, 1);
+    static const data_col cols[4] = {{"L", "width", "%g"},
+                                     {"x", "x", "%.6g"},
+                                     {"R", "R_late", "%.6g"},
+                                     {"R_err", "R_late_err", "%.4g"}};
+    static const char *const need[2] = {"x", NULL};
+    int st = data_table(fig, "fig7-data.csv", pts, cols, 4, need);
+    if (st != 0)
+        return st;
+    text plot;
+    if (text_open(&plot) != 0)
+        return EXIT_RUNTIME;
+    for (size_t b = 0; b < p->n_boxes; b++)
+        fprintf(plot.f,
+                "%s'fig7-data.csv' using ($1==%d?$2:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L "
+                "= %d'",
+                b ? ", \\\n     " : "", p->boxes[b], b + 1, p->boxes[b]);
+    for (size_t b = 0; isfinite(chi0) && b < p->n_boxes; b++)
+        fprintf(plot.f, ", \\\n     [1:3] R(x, %d) with lines lc %zu notitle", p->boxes[b], b + 1);
+    char c[32];
+    snprintf(c, sizeof c, "%.6g", isfinite(chi0) ? chi0 : 1.0);
+    var vars[2] = {{"CHI0", c}, {"PLOT", text_close(&plot)}};
+    st = write_script(fig, "fig7-janssen.gp", paper_gp_fig7_janssen, vars, 2);
+    free(plot.s);
+    return st;
+}
+
+/* Figure 9: beta against w_c / w_c* for figure 3's box. */
+static int figure9(const char *fig, const paper_preset *p, const paper_table *p3)
+{
+    static const data_col cols[4] = {{"w_c", "w_c", "%s"},
+                                     {"x", "x", "%.6g"},
+                                     {"beta", "beta", "%.6g"},
+                                     {"beta_err", "beta_err", "%.4g"}};
+    static const char *const need[3] = {"beta", "x", NULL};
+    int st = data_table(fig, "fig9-data.csv", p3, cols, 4, need);
+    if (st != 0)
+        return st;
+    char b[16];
+    snprintf(b, sizeof b, "%d", p->fig3_box);
+    var vars[1] = {{"BOX", b}};
+    return write_script(fig, "fig9-beta.gp", paper_gp_fig9_beta, vars, 1);
+}
+
+int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *note, size_t size)
+{
+    paper_table pts, th, p3;
+    int st = paper_tables_read(dir, &pts, &th, &p3);
+    snprintf(note, size, "L = %d", p->fig3_box);
+    if (st == 0)
+        st = figure_points(dir, fig, &p3, p->fig3_box, "fig3-rho-t.gp", paper_gp_fig3_rho_t, "fig3",
+                           "windows", "($1+1):2:3", "($1+1):4");
+    if (st == 0)
+        st = figure4(fig, p, &pts, &th);
+    if (st == 0)
+        st = figure5(dir, fig, &th);
+    if (st == 0)
+        st = figure7(dir, fig, p, &pts);
+    if (st == 0)
+        st = figure_points(dir, fig, &p3, p->fig3_box, "fig8-mobility.gp", paper_gp_fig8_mobility,
+                           "fig8", "mobility", "1:2:3", "1:4");
+    if (st == 0)
+        st = figure9(fig, p, &p3);
+    paper_table_free(&pts);
+    paper_table_free(&th);
+    paper_table_free(&p3);
+    return st;
+}
+
+int paper_gnuplot(const char *fig)
+{
+    static const char *const scripts[] = {"fig3-rho-t.gp",    "fig4-rho-inf.gp", "fig5-wcstar.gp",
+                                          "fig6-collapse.gp", "fig7-janssen.gp", "fig8-mobility.gp",
+                                          "fig9-beta.gp"};
+    if (!cli_on_path("gnuplot")) {
+        cli_say("error: gnuplot not found (install Debian's gnuplot-nox); the plots' data and "
+                "scripts are in %s",
+                fig);
+        return EXIT_RUNTIME;
+    }
+    char log[PATH_MAX + 32];
+    snprintf(log, sizeof log, "%s/gnuplot.log", fig);
+    (void)unlink(log); /* this run's messages only */
+    for (size_t k = 0; k < sizeof scripts / sizeof scripts[0]; k++)
+        if (cli_gnuplot(fig, scripts[k], "gnuplot.log") != 0) {
+            cli_say("%s/%s: error: gnuplot failed (see %s/gnuplot.log)", fig, scripts[k], fig);
+            return EXIT_RUNTIME;
+        }
+    return 0;
+}

@@ -1,0 +1,144 @@
+/* util.h - what the frictris program's commands share: one-line messages
+ * and exit statuses, input files read with caps, outputs written through a
+ * temporary and renamed into place, scenes loaded with the places of their
+ * keys, options.  The program uses the libraries' public headers only. */
+#ifndef FT_CLI_UTIL_H
+#define FT_CLI_UTIL_H
+
+#include "frictris/frictris.h"
+
+#include <limits.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdio.h>
+
+#define EXIT_RUNTIME 1 /* a runtime failure: an output device, memory */
+#define EXIT_INPUT 2   /* bad usage or bad input */
+
+/* ------------------------------------------------------------ messages */
+
+/* "frictris: " and the text as one line on stderr (control characters
+ * shown as \xNN). */
+void cli_say_v(const char *fmt, va_list ap);
+void cli_say(const char *fmt, ...) FT_PRINTF(1, 2);
+/* A usage error, "frictris: error: TEXT (see frictris --help)"; returns
+ * EXIT_INPUT. */
+int cli_usage_error(const char *fmt, ...) FT_PRINTF(1, 2);
+/* The exit status of an error: 0 for FT_OK, 1 for the runtime failures
+ * (FT_ERR_NOMEM, FT_ERR_IO), 2 for everything the input or the usage
+ * caused (spec/FORMATS.md section 6). */
+int cli_exit_status(ft_error err);
+/* Prints a diagnostic; returns its exit status. */
+int cli_report(const ft_diag *diag);
+
+/* --------------------------------------------------------------- input */
+
+/* Reads a whole file of at most cap bytes (NUL-terminated, malloc'ed; free
+ * it).  ref (may be NULL) is where the path came from, for messages.
+ * Returns 0, or an exit status after a message. */
+int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len);
+/* Reads and checks a map file. */
+int cli_load_map(const char *path, const ft_diag *ref, ft_config **cfg);
+/* A reader of one of io's formats: parses text[0 .. len) of the file named
+ * file (paths in it relative to base_dir, the file's folder) into out. */
+typedef ft_error (*cli_parser)(const char *text, size_t len, const char *file, const char *base_dir,
+                               void *out, ft_diag *diag);
+/* Reads the file at path (at most cap bytes; ref as cli_read_file) and
+ * parses it with parse into out; 0, or the exit status after the message. */
+int cli_parse_file(const char *path, size_t cap, const ft_diag *ref, cli_parser parse, void *out);
+
+/* -------------------------------------------------------------- output */
+
+/* An output destination: stdout, a device written in place, or a regular
+ * file written through a temporary and renamed on success. */
+typedef struct cli_output {
+    const char *path; /* NULL: stdout; else points to path_copy */
+    char path_copy[PATH_MAX];
+    char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
+    char tmp[PATH_MAX + 32];
+    FILE *f;
+} cli_output;
+
+/* Opens o for path (NULL or "-": stdout; option names the option that gave
+ * the path, for messages); finish flushes and closes (a write error is
+ * reported: EXIT_RUNTIME); commit renames the temporary into place (keep)
+ * or removes it; close = finish + commit.  Each returns 0 or an exit
+ * status after a message. */
+int cli_output_open(cli_output *o, const char *path, const char *option);
+int cli_output_finish(cli_output *o);
+int cli_output_commit(cli_output *o, bool keep);
+int cli_output_close(cli_output *o, bool keep);
+/* dir/name through a cli_output; the option name in messages is `what`. */
+int cli_output_open_in(cli_output *o, const char *dir, const char *name, const char *what);
+
+/* Removes the program's unfinished temporaries when a signal ends it. */
+void cli_install_signal_cleanup(void);
+
+/* The folder of path ("." if none), and mkdir -p (a message and
+ * EXIT_INPUT for the folder that cannot be made). */
+void cli_dirname(const char *path, char *dir, size_t size);
+int cli_mkdirs(const char *path);
+
+/* ------------------------------------------------------------- scenes */
+
+/* Where a scene's width, height and init were set: a FILE:LINE:COLUMN of
+ * the scene file or the --set argument (file "" if not set), for the
+ * messages about the map of init = map:PATH and the box it defines; and
+ * the keys set by either. */
+typedef struct cli_scene_origin {
+    ft_diag at[3];  /* [0] width, [1] height, [2] init; only the place is used */
+    unsigned given; /* FT_KEY_* bits set by the file or a --set */
+} cli_scene_origin;
+
+/* A scene from a file (NULL: the embedded default scene); scene is
+ * initialised here (clear it). */
+int cli_load_scene(const char *path, ft_scene *scene, cli_scene_origin *origin);
+/* For init = map: reads the map, checks that a width or height the scene
+ * sets agrees with it, and takes the box from it; *initial is NULL for the
+ * other inits. */
+int cli_load_initial(ft_scene *scene, const cli_scene_origin *origin, ft_config **initial);
+
+/* ------------------------------------------------------------ options */
+
+typedef struct cli_options {
+    const char *positional;
+    const char *trace, *final_map, *final_loads, *draws; /* run's outputs */
+    const char *map, *loads, *vectors;                   /* verify's inputs */
+    const char *sets[256];
+    size_t n_sets;
+} cli_options;
+
+/* argv[first..]: at most one positional argument and the options named in
+ * allowed (space-separated: set trace final-map final-loads draws map
+ * loads vectors). */
+int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli_options *op);
+/* The --set options applied in order (only: the FT_KEY_* bits allowed, 0
+ * for all), then the scene checked.  origin (may be NULL) learns where
+ * width, height and init were set last. */
+int cli_apply_sets(const cli_options *op, ft_scene *scene, unsigned only, cli_scene_origin *origin);
+
+/* The scene of a command's arguments: argv[2..] parsed with the options
+ * allowed (cli_parse_options), the scene file named (or the embedded
+ * default scene) read and the --set options applied.  scene is initialised
+ * in every case (clear it). */
+int cli_scene_of_args(int argc, char **argv, const char *allowed, cli_options *op, ft_scene *scene,
+                      cli_scene_origin *origin);
+
+/* ---------------------------------------------------------------- runs */
+
+/* The outputs of a run: the trace (NULL: stdout) and those with a path. */
+typedef struct cli_run_outputs {
+    const char *trace, *map, *loads, *draws;
+} cli_run_outputs;
+
+/* Runs scene (with its initial map when init = map) and writes its
+ * outputs, every one replaced only if all succeed, the trace renamed into
+ * place last.  progress: a progress line on stderr.  Returns the exit
+ * status. */
+int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
+            bool progress);
+
+/* Seconds on a monotonic clock. */
+double cli_now(void);
+
+#endif /* FT_CLI_UTIL_H */

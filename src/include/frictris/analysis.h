@@ -1,0 +1,200 @@
+/* analysis.h - the paper's analyses, spec/ANALYSIS.md (libfrictris_analysis, GSL).
+ *
+ * Fits F1-F5, the analysis of one point (a scene run with several seeds:
+ * A1-A3), and the analysis of whole sweeps: their runs pooled into points,
+ * F2 per box, F3 over boxes and F4, with the tables `frictris fit --sweep`
+ * writes.  Traces come in through a loader the caller gives, so that the
+ * caller decides how files are read.  The conventions are common.h's.
+ *
+ * GSL: every function here installs its own GSL error handler while it
+ * calls GSL (errors become statuses, as with gsl_set_error_handler_off())
+ * and puts the host's handler back before it returns, so that a failure
+ * inside GSL (an allocation, say) is an error code (FT_ERR_NOMEM) and never
+ * an abort, whatever handler the host has, GSL's default one included.
+ * GSL's handler is process-wide and these functions swap it on every call:
+ * call them from one thread at a time, and not while another thread calls
+ * GSL. */
+#ifndef FRICTRIS_ANALYSIS_H
+#define FRICTRIS_ANALYSIS_H
+
+#include "frictris/io.h"
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------- fits (spec/ANALYSIS.md F1-F5) */
+
+#define FT_FIT_MAX_PARAMS 6
+
+/* A fit's outcome: value[j] and error[j] (one standard error) of the
+ * parameter names[j], j < p.  With data errors sigma given, errors come
+ * from the covariance; without, they are scaled by sqrt(chi2_dof).
+ * converged = 0 and message say why a fit failed; a converged fit may
+ * still carry a message (a parameter the data do not determine). */
+typedef struct ft_fit_result {
+    int converged;
+    size_t n, p;
+    const char *names[FT_FIT_MAX_PARAMS];
+    double value[FT_FIT_MAX_PARAMS], error[FT_FIT_MAX_PARAMS];
+    double chi2, chi2_dof; /* (weighted) sum of squared residuals, per dof */
+    double covariance01;   /* F3 with intercept: cov(intercept, slope) */
+    size_t iterations;
+    char message[160];
+} ft_fit_result;
+
+/* Every fit takes n points (x[i], y[i]) with optional errors sigma[i] > 0
+ * (NULL: unknown, equal), n greater than its number of parameters, and
+ * returns FT_OK with finite values and errors, or: FT_ERR_RANGE for data it
+ * cannot be made on (too few or non-finite points, an error <= 0, fewer
+ * distinct x than parameters (F1, F2, F5), every x equal (F3 with an
+ * intercept; every x = 0 through the origin), every R = 0 (F4), a value
+ * outside the model's domain, values or errors that come out infinite),
+ * FT_ERR_CONVERGE when no start converges, FT_ERR_NOMEM; r->message says
+ * which.  r is filled in every case. */
+
+/* F1: rho(t) = rho_inf - drho / (1 + B ln(1 + t/tau)); parameters rho_inf,
+ * drho, B > 0, tau > 0 (taps). */
+FT_EXPORT ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *sigma,
+                                      size_t n, ft_fit_result *r);
+/* F2: rho_inf(w_c) = a + b tanh((ln w_c - ln w_c*) / s); parameters a, b,
+ * w_c* > 0, s > 0.  Every w_c must be finite and positive. */
+FT_EXPORT ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma,
+                               size_t n, ft_fit_result *r);
+/* F3: y = slope x (through_origin) or y = intercept + slope x. */
+FT_EXPORT ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size_t n,
+                               int through_origin, ft_fit_result *r);
+/* F4: R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x with x = w_c / w_c*
+ * (> 0) and h[i] the pile's height (rows) at each point; parameter
+ * chi_0 > 0 (rows). */
+FT_EXPORT ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n,
+                                  const double *h, ft_fit_result *r);
+/* F5: mu = mu_0 + c (rho_inf - rho)^beta, every rho < rho_inf; parameters
+ * mu_0, c > 0, beta. */
+FT_EXPORT ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma,
+                                   size_t n, double rho_inf, ft_fit_result *r);
+
+/* The laws at a point, from the parameters as a fit reports them
+ * (ft_fit_result.value, in the order of its names): F1 at t, F2 at w_c, F5
+ * at rho for the point's rho_inf. */
+FT_EXPORT double ft_fit_inverse_log_at(const double *value, double t);
+FT_EXPORT double ft_fit_tanh_at(const double *value, double w_c);
+FT_EXPORT double ft_fit_mobility_at(const double *value, double rho_inf, double rho);
+
+/* Splits increasing times t[0..n) into log-spaced windows, per_decade of
+ * them per factor 10 (t < 1 each alone), each holding at least one point:
+ * start[k] is the first index of window k, start[count] = n.  start has
+ * room for max + 1 entries.  Returns count (<= max). */
+FT_EXPORT size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t max,
+                                    size_t *start);
+
+/* Prints "LABEL: name = value +- error, ... (chi2/dof X, N points)" and the
+ * message, or "LABEL: not fitted: MESSAGE", as one line. */
+FT_EXPORT void ft_fit_print(const ft_fit_result *r, const char *label, FILE *out);
+
+/* ------------------------------------- points (spec/ANALYSIS.md A1-A3) */
+
+/* A point: one scene's runs for several seeds, analysed.  Caller-owned:
+ * filled by ft_point_analyze, released by ft_point_analysis_clear. */
+typedef struct ft_point_analysis {
+    size_t seeds, taps;
+    /* A1: log windows (10 a decade) of the seed-mean rho(t), with errors
+     * from the seeds' spread (weighted = 1 when every error is > 0) */
+    size_t windows;
+    double *window_t, *window_rho, *window_sigma;
+    int weighted;
+    ft_fit_result f1; /* F1 on the windows; for a flat trace (rho_late within
+                         2 errors of the first window) rho_inf = rho_late,
+                         drho = 0, B = tau = NaN; when the fit's rho_inf
+                         lies outside [rho_late, 1] or its error is wider
+                         than that interval, rho_inf is the interval's
+                         midpoint, its error half its width */
+    int flat, bounded;
+    /* A2: means over the last tenth of the taps, with errors over seeds */
+    double rho_late, rho_late_err, R_late, R_late_err, phi_late, phi_late_err, mu_late, mu_late_err;
+    /* A3: mobility: (rho, mu) of the windows with t >= 1 and rho < rho_inf,
+     * and F5 on them (f5.converged = 0 if it could not be fitted) */
+    size_t mobility_points;
+    double *mobility_rho, *mobility_mu, *mobility_sigma;
+    ft_fit_result f5;
+} ft_point_analysis;
+
+/* Analyses the traces tr[0..seeds) of one point (the same taps each).
+ * FT_ERR_RANGE if there are none or they differ in length, FT_ERR_NOMEM;
+ * the fits' own failures are in f1 and f5 (converged, message). */
+FT_EXPORT ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *pa);
+FT_EXPORT void ft_point_analysis_clear(ft_point_analysis *pa);
+
+/* -------------------------------- sweeps (spec/ANALYSIS.md, `frictris fit`) */
+
+/* Reads the trace that sweep folder number `folder` names `trace` (a path
+ * relative to the folder, as its index has it) into tr, which is empty: the
+ * taps to analyse (a loader may cut them: ANALYSIS.md's --taps).  Returns
+ * FT_OK, or an error with diag (which the loader may leave empty when it
+ * has reported the problem itself). */
+typedef ft_error (*ft_trace_loader)(void *ctx, size_t folder, const char *trace, ft_trace *tr,
+                                    ft_diag *diag);
+
+/* The analysis of one sweep or of several pooled: runs of the same point in
+ * different folders are replicates of one point. */
+typedef struct ft_sweep_analysis ft_sweep_analysis;
+
+/* Pools the runs of the n indexes (index k read from the sweep folder
+ * folder[k]; every index with the same columns) into points, in index
+ * order: a point is every run with the same values of the key columns (all
+ * but run, seed, trace and map), its replicates in the order of the
+ * indexes, then of their rows.  The indexes and folder names must outlive
+ * the analysis.  Errors, with diag: FT_ERR_ARG (n = 0), FT_ERR_SYNTAX (an
+ * index with other columns), FT_ERR_RANGE (a seed twice in a point),
+ * FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_sweep_analysis_new(const ft_sweep_index *const *index,
+                                         const char *const *folder, size_t n,
+                                         ft_sweep_analysis **out, ft_diag *diag);
+FT_EXPORT void ft_sweep_analysis_free(ft_sweep_analysis *a);
+
+/* Counts: points, runs (rows of the indexes), replicates of point p. */
+FT_EXPORT size_t ft_sweep_analysis_points(const ft_sweep_analysis *a);
+FT_EXPORT size_t ft_sweep_analysis_runs(const ft_sweep_analysis *a);
+FT_EXPORT size_t ft_sweep_analysis_replicates(const ft_sweep_analysis *a, size_t p);
+/* Point p's name: its key values joined as run names are (FORMATS.md 8). */
+FT_EXPORT void ft_sweep_analysis_point_name(const ft_sweep_analysis *a, size_t p, char *buf,
+                                            size_t size);
+
+/* Loads the replicates first .. first + count - 1 of every point (count 0:
+ * all; every point must have them, else FT_ERR_RANGE) through load, and
+ * analyses every point (A1-A3), every box (F2, when the indexes have width
+ * and w_c columns), the boxes together (F3) and the walls (F4).  Errors,
+ * with diag: the loader's, FT_ERR_RANGE (runs of a point with different
+ * taps), FT_ERR_NOMEM, FT_ERR_STATE when called a second time (once only,
+ * whatever the first call returned). */
+FT_EXPORT ft_error ft_sweep_analysis_run(ft_sweep_analysis *a, size_t first, size_t count,
+                                         ft_trace_loader load, void *load_ctx, ft_diag *diag);
+
+/* After ft_sweep_analysis_run: */
+/* Whether the sweep has boxes (width and w_c columns: thresholds.csv). */
+FT_EXPORT int ft_sweep_analysis_has_boxes(const ft_sweep_analysis *a);
+/* Point p's analysis (valid while a lives). */
+FT_EXPORT const ft_point_analysis *ft_sweep_analysis_point(const ft_sweep_analysis *a, size_t p);
+
+/* The fit summaries `frictris fit --sweep` prints (ft_fit_print lines):
+ * F2 for every box, then F3 and F4. */
+FT_EXPORT void ft_sweep_analysis_print_boxes(const ft_sweep_analysis *a, FILE *out);
+FT_EXPORT void ft_sweep_analysis_print_summary(const ft_sweep_analysis *a, FILE *out);
+
+/* The tables of spec/ANALYSIS.md: points.csv, thresholds.csv (needs boxes),
+ * summary.txt, and point p's windows/NAME.csv and mobility/NAME.csv.  FT_OK
+ * or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_analysis_write_points(const ft_sweep_analysis *a, FILE *out);
+FT_EXPORT ft_error ft_sweep_analysis_write_thresholds(const ft_sweep_analysis *a, FILE *out);
+FT_EXPORT ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, FILE *out);
+FT_EXPORT ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, FILE *out);
+FT_EXPORT ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p,
+                                                    FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FRICTRIS_ANALYSIS_H */

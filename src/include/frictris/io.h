@@ -1,0 +1,271 @@
+/* io.h - every byte format of spec/FORMATS.md (libfrictris_io).
+ *
+ * One module per format, its reader beside its writer: scenes (section 1),
+ * maps (2), traces (3), loads dumps (4), draw logs (7), sweep files and
+ * sweep indexes (8), and CSV fields.  Readers take text already in memory
+ * (the caller reads files, with its own caps and messages) and refuse
+ * anything the format does not allow with a diagnostic naming the file,
+ * line and column; writers take a stdio stream and report FT_ERR_IO when
+ * writing fails.  Nothing here opens, creates or renames files.  The
+ * conventions are common.h's.
+ */
+#ifndef FRICTRIS_IO_H
+#define FRICTRIS_IO_H
+
+#include "frictris/model.h"
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------ scenes (FORMATS.md 1) */
+
+#define FT_SCENE_MAX_BYTES (16u << 20) /* largest scene (and sweep) file */
+#define FT_SCENE_MAX_LINE 8192u        /* longest line */
+#define FT_PATH_MAX 4096               /* a map path has at most FT_PATH_MAX - 1 bytes */
+
+/* One run's description: the model's parameters and, for init = map, the
+ * map's path.  Caller-owned: ft_scene_init, ft_scene_clear. */
+typedef struct ft_scene {
+    ft_params params;
+    char *init_map; /* the map's path when params.init == FT_INIT_MAP, else NULL */
+} ft_scene;
+
+/* The defaults of spec/MODEL.md (ft_params_init), no map. */
+FT_EXPORT void ft_scene_init(ft_scene *scene);
+FT_EXPORT void ft_scene_clear(ft_scene *scene);
+/* Replaces dst (initialised) by a copy of src: FT_OK or FT_ERR_NOMEM (dst
+ * unchanged). */
+FT_EXPORT ft_error ft_scene_copy(ft_scene *dst, const ft_scene *src);
+/* init = map:path (at most FT_PATH_MAX - 1 bytes, else FT_ERR_RANGE), or
+ * path NULL for init = rain.  FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_scene_set_map(ft_scene *scene, const char *path);
+
+/* The scene keys, in the order of FORMATS.md section 1, and their bits. */
+enum {
+    FT_KEY_WIDTH = 1u << 0,
+    FT_KEY_HEIGHT = 1u << 1,
+    FT_KEY_W_C = 1u << 2,
+    FT_KEY_P_UP = 1u << 3,
+    FT_KEY_Q = 1u << 4,
+    FT_KEY_SEED = 1u << 5,
+    FT_KEY_TAPS = 1u << 6,
+    FT_KEY_INIT = 1u << 7,
+    FT_KEY_MAX_GRAINS = 1u << 8,
+    FT_KEY_SCHEDULE = 1u << 9,
+    FT_KEY_RECORD = 1u << 10,
+    FT_KEY_ENGINE = 1u << 11,
+    FT_KEY_PRECISION = 1u << 12
+};
+#define FT_SCENE_KEY_COUNT 13
+/* The name of key k (its bit is 1u << k); NULL for k >= FT_SCENE_KEY_COUNT. */
+FT_EXPORT const char *ft_scene_key_name(size_t k);
+/* The k of the key spelled name[0 .. len), or -1. */
+FT_EXPORT int ft_scene_key_find(const char *name, size_t len);
+
+/* Which keys a scene file sets, and where their values stand (1-based line
+ * and column; 0 for a key not set). */
+typedef struct ft_scene_keys {
+    unsigned given; /* FT_KEY_* bits */
+    size_t line[FT_SCENE_KEY_COUNT];
+    size_t column[FT_SCENE_KEY_COUNT];
+} ft_scene_keys;
+
+/* Parses scene text (len bytes, need not be NUL-terminated) over *scene:
+ * keys given replace what it holds.  file names the source in diagnostics
+ * (may be NULL); a relative map path is joined to base_dir when base_dir is
+ * neither NULL, "" nor ".".  keys (may be NULL) learns what the text sets.
+ * Errors: FT_ERR_SYNTAX, FT_ERR_KEY, FT_ERR_RANGE, FT_ERR_SIZE with diag;
+ * FT_ERR_NOMEM.  On error *scene may be partly updated. */
+FT_EXPORT ft_error ft_scene_parse(ft_scene *scene, const char *text, size_t len, const char *file,
+                                  const char *base_dir, ft_scene_keys *keys, ft_diag *diag);
+
+/* Sets one key from "KEY=VALUE", one word (a program's option).  origin
+ * (may be NULL) says where the word came from, as messages name it:
+ * "--set" gives "--set KEY=VALUE: error: ..." and "expected --set
+ * KEY=VALUE".  A relative map path is kept as given.  *key (may be NULL)
+ * receives the key's FT_KEY_* bit.  Errors as ft_scene_parse. */
+FT_EXPORT ft_error ft_scene_set(ft_scene *scene, const char *assignment, const char *origin,
+                                unsigned *key, ft_diag *diag);
+
+/* ft_params_check on the scene's parameters, and init = map has a path. */
+FT_EXPORT ft_error ft_scene_check(const ft_scene *scene, ft_diag *diag);
+
+/* The keys of the combination ft_scene_check refuses when every value is
+ * valid alone (FT_KEY_* bits): width and height when the box has more
+ * sites than the cap, engine and precision when they do not go together;
+ * 0 if none is refused.  A reader reports the refusal at the one of them
+ * it was given last. */
+FT_EXPORT unsigned ft_scene_conflict(const ft_scene *scene);
+
+/* Writes scene as a scene file that ft_scene_parse reads back to an equal
+ * scene (every key but engine = ref and precision = double, which change
+ * no result).  FT_OK or FT_ERR_IO. */
+FT_EXPORT ft_error ft_scene_write(const ft_scene *scene, FILE *out);
+
+/* 1 if the two scenes are equal key by key (doubles bitwise, map paths as
+ * strings). */
+FT_EXPORT int ft_scene_equal(const ft_scene *a, const ft_scene *b);
+
+/* -------------------------------------------------- maps (FORMATS.md 2) */
+
+#define FT_MAP_MAX_BYTES ((size_t)64 << 20) /* the largest map a reader need accept */
+
+/* Reads a map from len bytes of text: every character, the sizes and R3
+ * are checked, grains numbered in site order.  Errors FT_ERR_SYNTAX,
+ * FT_ERR_RANGE, FT_ERR_SIZE, FT_ERR_NOT_SITE, FT_ERR_EXCLUSION with diag;
+ * FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config **out,
+                                ft_diag *diag);
+
+/* Writes cfg as a map (trailing spaces omitted).  FT_OK, FT_ERR_IO or
+ * FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_map_write(const ft_config *cfg, FILE *out);
+
+/* Row y of cfg as the map format spells it ('/', '\', '.', ' '), trailing
+ * spaces omitted, NUL-terminated: buf has room for 2 L bytes.  Returns its
+ * length. */
+FT_EXPORT size_t ft_map_row(const ft_config *cfg, int32_t y, char *buf);
+
+/* ------------------------------------------------ traces (FORMATS.md 3) */
+
+/* Writes the header "t,rho,mu,R,phi,N" restricted to record (FT_REC_*). */
+FT_EXPORT ft_error ft_trace_write_header(unsigned record, FILE *out);
+/* Writes one line for obs: integers in decimal, reals with "%.17g". */
+FT_EXPORT ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out);
+
+/* A trace read back: n observations; columns it does not record are NaN.
+ * Caller-owned: filled by ft_trace_parse, released by ft_trace_clear. */
+typedef struct ft_trace {
+    size_t n;
+    double *t, *rho, *mu, *R, *phi;
+} ft_trace;
+
+/* Parses a trace into *tr (any content replaced, not released: clear it
+ * first).  At least t = 0 and one tap.  FT_ERR_SYNTAX with diag, or
+ * FT_ERR_NOMEM; *tr is empty on error. */
+FT_EXPORT ft_error ft_trace_parse(const char *text, size_t len, const char *file, ft_trace *tr,
+                                  ft_diag *diag);
+FT_EXPORT void ft_trace_clear(ft_trace *tr);
+
+/* -------------------------------------------- loads dumps (FORMATS.md 4) */
+
+/* Writes the loads dump of cfg and its loads (exact "%a" values). */
+FT_EXPORT ft_error ft_loads_dump_write(const ft_config *cfg, const ft_loads *loads, FILE *out);
+
+/* One grain of a dump read back. */
+typedef struct ft_loads_dump_grain {
+    int32_t x, y;
+    ft_orient o;
+    double load;
+} ft_loads_dump_grain;
+
+/* A loads dump read back.  Caller-owned: ft_loads_dump_parse,
+ * ft_loads_dump_clear. */
+typedef struct ft_loads_dump {
+    size_t n;                   /* N */
+    ft_totals totals;           /* F, WL, WR, U (n_frozen is not in the format: 0) */
+    ft_loads_dump_grain *grain; /* n entries, in site order */
+} ft_loads_dump;
+
+/* Parses a dump: the five totals, then one line per grain in site order,
+ * N of them.  FT_ERR_SYNTAX with diag, or FT_ERR_NOMEM; *dump is empty on
+ * error. */
+FT_EXPORT ft_error ft_loads_dump_parse(const char *text, size_t len, const char *file,
+                                       ft_loads_dump *dump, ft_diag *diag);
+FT_EXPORT void ft_loads_dump_clear(ft_loads_dump *dump);
+
+/* --------------------------------------------- draw logs (FORMATS.md 7) */
+
+/* A draw log: one line per raw output naming what it decided, and one per
+ * change to the configuration. */
+typedef struct ft_drawlog ft_drawlog;
+
+/* A log writing to out (not owned) for a run of p; writes the header.
+ * FT_OK or FT_ERR_NOMEM (write errors show in ferror(out)). */
+FT_EXPORT ft_error ft_drawlog_new(FILE *out, const ft_params *p, ft_drawlog **log);
+FT_EXPORT void ft_drawlog_free(ft_drawlog *log);
+/* Routes a run's draws and steps to log: sets options' hook and observer
+ * (and their contexts), leaving its other fields. */
+FT_EXPORT void ft_drawlog_attach(ft_drawlog *log, ft_sim_options *options);
+
+/* ------------------------------------- sweeps and indexes (FORMATS.md 8) */
+
+/* A sweep: a grid of scenes. */
+typedef struct ft_sweep ft_sweep;
+
+/* Parses a sweep file.  Paths in it (scene, out, init = map:) are relative
+ * to base_dir (the sweep file's folder; may be NULL).  Every value is
+ * checked as a scene key would be; errors (FT_ERR_SYNTAX, FT_ERR_KEY,
+ * FT_ERR_RANGE, FT_ERR_SIZE) name file, line and column; FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_sweep_parse(const char *text, size_t len, const char *file,
+                                  const char *base_dir, ft_sweep **out, ft_diag *diag);
+FT_EXPORT void ft_sweep_free(ft_sweep *sw);
+
+/* The base scene file ("" if none), the output folder, whether final maps
+ * are kept, and the number of runs (grid points x seeds). */
+FT_EXPORT const char *ft_sweep_base_scene(const ft_sweep *sw);
+FT_EXPORT const char *ft_sweep_out_dir(const ft_sweep *sw);
+FT_EXPORT int ft_sweep_maps(const ft_sweep *sw);
+FT_EXPORT size_t ft_sweep_runs(const ft_sweep *sw);
+
+/* The index columns: the keys the sweep lists, in order, then "seed";
+ * column k's name (NULL for k >= ft_sweep_columns). */
+FT_EXPORT size_t ft_sweep_columns(const ft_sweep *sw);
+FT_EXPORT const char *ft_sweep_column(const ft_sweep *sw, size_t k);
+/* Run i's value of column k, as the sweep file spells it (NUL-terminated,
+ * truncated to size; "" for a run or a column that does not exist; size 0
+ * writes nothing). */
+FT_EXPORT void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t size);
+/* Run i's name: its "key=value" pairs joined by '_', every byte other than
+ * letters, digits and . + - = _ replaced by '_' (a file name); truncated to
+ * size as ft_sweep_value. */
+FT_EXPORT void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size);
+/* The rule of run names, in place: every byte of name other than letters,
+ * digits and . + - = _ becomes '_'. */
+FT_EXPORT void ft_sweep_name_sanitize(char *name);
+/* Run i's scene: base with the run's values set, into scene (initialised;
+ * replaced).  FT_ERR_SIZE or FT_ERR_RANGE with diag when the combination is
+ * not a valid scene; FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base,
+                                  ft_scene *scene, ft_diag *diag);
+
+/* Writes the sweep folder's index.csv: run, the sweep's columns, trace and
+ * (with maps) map, one line per run.  FT_OK or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_index_write(const ft_sweep *sw, FILE *out);
+
+/* A sweep folder's index read back: a header of at most
+ * FT_SWEEP_INDEX_MAX_COLUMNS columns, starting with run and holding seed
+ * and trace, and rows of as many fields. */
+#define FT_SWEEP_INDEX_MAX_COLUMNS 24
+typedef struct ft_sweep_index ft_sweep_index;
+
+/* Parses an index (the text is copied).  Empty lines are skipped; a line
+ * number in a diagnostic counts the lines that are not empty.  Errors
+ * FT_ERR_SYNTAX, FT_ERR_SIZE with diag; FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_sweep_index_parse(const char *text, size_t len, const char *file,
+                                        ft_sweep_index **out, ft_diag *diag);
+FT_EXPORT void ft_sweep_index_free(ft_sweep_index *idx);
+FT_EXPORT size_t ft_sweep_index_columns(const ft_sweep_index *idx);
+FT_EXPORT size_t ft_sweep_index_rows(const ft_sweep_index *idx);
+/* Column c's name, and the field of row r in column c: NULL outside the
+ * index. */
+FT_EXPORT const char *ft_sweep_index_header(const ft_sweep_index *idx, size_t c);
+FT_EXPORT const char *ft_sweep_index_cell(const ft_sweep_index *idx, size_t r, size_t c);
+/* The column named name, or -1. */
+FT_EXPORT int ft_sweep_index_find(const ft_sweep_index *idx, const char *name);
+
+/* ------------------------------------------------------------------ CSV */
+
+/* Writes value as one CSV field (RFC 4180): in double quotes, its quotes
+ * doubled, when it holds a comma or a double quote; as it is otherwise.
+ * FT_OK or FT_ERR_IO.  The reader is ft_csv_split (common.h). */
+FT_EXPORT ft_error ft_csv_write_field(const char *value, FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FRICTRIS_IO_H */

@@ -1,0 +1,23 @@
+/* io_internal.h - what the format modules of io share (not installed). */
+#ifndef FT_IO_INTERNAL_H
+#define FT_IO_INTERNAL_H
+
+#include "frictris/io.h"
+
+#include <stddef.h>
+
+/* A path named in a file is relative to the file's folder: joins path to
+ * base_dir into dst (size bytes, always NUL-terminated).  An absolute path,
+ * or a base_dir that is NULL, "" or ".", leaves path as it is; no second
+ * slash follows a base_dir ending in one (POSIX leaves a leading "//"
+ * implementation-defined).  Returns the length the result needs: size or
+ * more means it was cut. */
+size_t ft_io_join_path(char *dst, size_t size, const char *base_dir, const char *path);
+
+/* ft_io_join_path into dst (FT_PATH_MAX bytes), refusing a result that does
+ * not fit: FT_ERR_RANGE with diag at file:line:column, "WHAT: path longer
+ * than 4095 bytes". */
+ft_error ft_io_join_checked(char *dst, const char *base_dir, const char *path, const char *what,
+                            const char *file, size_t line, size_t column, ft_diag *diag);
+
+#endif /* FT_IO_INTERNAL_H */

@@ -1,0 +1,425 @@
+/* sweep_file.c - sweep files: grids of scenes (spec/FORMATS.md section 8).
+ *
+ * A sweep lists values for scene keys; its runs are every combination, in
+ * the order the keys are listed (the first varies slowest), each repeated
+ * for `seeds` consecutive seeds.  A run is known by a name made of its
+ * values, so that a sweep can be resumed, split into shards and merged, and
+ * any run redone alone with `frictris run --set ...`. */
+#include "frictris/io.h"
+#include "io_internal.h"
+
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_COLUMNS 16
+#define MAX_VALUES 256
+#define MAX_RUNS 1000000u
+
+typedef struct column {
+    char key[32];
+    size_t n; /* values listed (0 for a tie) */
+    char *value[MAX_VALUES];
+    int tie;          /* index of the column it copies, or -1 */
+    size_t line, col; /* where it was set, for messages */
+} column;
+
+struct ft_sweep {
+    char file[FT_PATH_MAX];
+    char base_scene[FT_PATH_MAX]; /* "" if none */
+    char out[FT_PATH_MAX];
+    uint32_t seed;
+    uint32_t seeds;
+    int maps;
+    column col[MAX_COLUMNS];
+    size_t n_cols;
+    size_t runs;
+};
+
+void ft_sweep_free(ft_sweep *sw)
+{
+    if (sw == NULL)
+        return;
+    for (size_t c = 0; c < sw->n_cols; c++)
+        for (size_t v = 0; v < sw->col[c].n; v++)
+            free(sw->col[c].value[v]);
+    free(sw);
+}
+
+static int find_column(const ft_sweep *sw, const char *key, size_t len)
+{
+    for (size_t c = 0; c < sw->n_cols; c++)
+        if (strlen(sw->col[c].key) == len && strncmp(sw->col[c].key, key, len) == 0)
+            return (int)c;
+    return -1;
+}
+
+/* One value of a scene key, checked as `--set key=value` would be. */
+static ft_error check_value(const char *key, const char *v, size_t vlen, const char *file,
+                            size_t line, size_t col, ft_diag *diag)
+{
+    char arg[FT_SCENE_MAX_LINE + 40];
+    snprintf(arg, sizeof arg, "%s=%.*s", key, (int)vlen, v);
+    ft_scene sc;
+    ft_scene_init(&sc);
+    ft_diag d;
+    ft_error err = ft_scene_set(&sc, arg, NULL, NULL, &d);
+    if (err != FT_OK)
+        ft_diag_set(diag, err, file, line, col, "%s", d.text);
+    ft_scene_clear(&sc);
+    return err;
+}
+
+static ft_error parse_uint_value(const char *v, size_t len, uint64_t lo, uint64_t hi, uint64_t *out)
+{
+    uint64_t n = 0;
+    if (len == 0 || len > 12)
+        return FT_ERR_RANGE;
+    for (size_t i = 0; i < len; i++) {
+        if (v[i] < '0' || v[i] > '9')
+            return FT_ERR_SYNTAX;
+        n = n * 10 + (uint64_t)(v[i] - '0');
+    }
+    if (n < lo || n > hi)
+        return FT_ERR_RANGE;
+    *out = n;
+    return FT_OK;
+}
+
+/* One of the sweep's own keys (k: scene, out, seed, seeds, maps), its
+ * value val[0 .. vlen) at column col. */
+static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, size_t line,
+                        size_t col, const char *base_dir, ft_diag *diag)
+{
+    static const char *const own[] = {"scene", "out", "seed", "seeds", "maps"};
+    const char *file = sw->file;
+    uint64_t n = 0;
+    char buf[FT_PATH_MAX];
+    if (vlen >= sizeof buf) {
+        ft_diag_set(diag, FT_ERR_RANGE, file, line, col, "%s: value too long", own[k]);
+        return FT_ERR_RANGE;
+    }
+    memcpy(buf, val, vlen);
+    buf[vlen] = '\0';
+    switch (k) {
+    case 0:
+        return ft_io_join_checked(sw->base_scene, base_dir, buf, "scene", file, line, col, diag);
+    case 1: return ft_io_join_checked(sw->out, base_dir, buf, "out", file, line, col, diag);
+    case 2:
+        if (parse_uint_value(val, vlen, 1, UINT32_MAX, &n) != FT_OK) {
+            ft_diag_set(diag, FT_ERR_RANGE, file, line, col,
+                        "seed = %s: expected the first seed, an integer in [1, 4294967295]", buf);
+            return FT_ERR_RANGE;
+        }
+        sw->seed = (uint32_t)n;
+        break;
+    case 3:
+        if (parse_uint_value(val, vlen, 1, 100000, &n) != FT_OK) {
+            ft_diag_set(diag, FT_ERR_RANGE, file, line, col,
+                        "seeds = %s: expected a number of seeds in [1, 100000]", buf);
+            return FT_ERR_RANGE;
+        }
+        sw->seeds = (uint32_t)n;
+        break;
+    default:
+        if (strcmp(buf, "yes") != 0 && strcmp(buf, "no") != 0) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col, "maps = %s: expected yes or no", buf);
+            return FT_ERR_SYNTAX;
+        }
+        sw->maps = strcmp(buf, "yes") == 0;
+        break;
+    }
+    return FT_OK;
+}
+
+/* The index of the sweep's own key key[0 .. klen), or -1. */
+static int own_key(const char *key, size_t klen)
+{
+    static const char *const own[] = {"scene", "out", "seed", "seeds", "maps"};
+    for (int k = 0; k < 5; k++)
+        if (strlen(own[k]) == klen && strncmp(own[k], key, klen) == 0)
+            return k;
+    return -1;
+}
+
+/* A scene key a sweep may list: every one but seed, which `seed` and
+ * `seeds` rule.  Refused with the list of the keys a sweep takes. */
+static ft_error check_scene_key(const char *key, size_t klen, const char *file, size_t line,
+                                size_t col, ft_diag *diag)
+{
+    int k = ft_scene_key_find(key, klen);
+    if (k >= 0 && k != 5 /* seed */)
+        return FT_OK;
+    char keys[256] = "";
+    for (size_t j = 0; j < FT_SCENE_KEY_COUNT; j++) {
+        size_t used = strlen(keys);
+        if (j != 5)
+            snprintf(keys + used, sizeof keys - used, "%s%s", used ? ", " : "",
+                     ft_scene_key_name(j));
+    }
+    ft_diag_set(
+        diag, FT_ERR_KEY, file, line, col,
+        "unknown key '%.*s' (a sweep takes scene, out, seed, seeds, maps and the scene keys %s)",
+        (int)(klen > 40 ? 40 : klen), key, keys);
+    return FT_ERR_KEY;
+}
+
+/* One value of column c, val[0 .. vlen): checked as a scene key's, kept as
+ * the sweep spells it (a relative map path joined to the sweep's folder). */
+static ft_error add_value(ft_sweep *sw, column *c, const char *val, size_t vlen, size_t line,
+                          size_t col, const char *base_dir, ft_diag *diag)
+{
+    if (c->n == MAX_VALUES) {
+        ft_diag_set(diag, FT_ERR_RANGE, sw->file, line, col, "more than %d values", MAX_VALUES);
+        return FT_ERR_RANGE;
+    }
+    ft_error err = check_value(c->key, val, vlen, sw->file, line, col, diag);
+    if (err != FT_OK)
+        return err;
+    char text[FT_PATH_MAX + 8];
+    if (strcmp(c->key, "init") == 0 && vlen > 4 && strncmp(val, "map:", 4) == 0) {
+        char path[FT_PATH_MAX], joined[FT_PATH_MAX];
+        snprintf(path, sizeof path, "%.*s", (int)(vlen - 4), val + 4);
+        err = ft_io_join_checked(joined, base_dir, path, "init = map", sw->file, line, col + 4,
+                                 diag);
+        if (err != FT_OK)
+            return err;
+        snprintf(text, sizeof text, "map:%s", joined);
+    } else {
+        snprintf(text, sizeof text, "%.*s", (int)vlen, val);
+    }
+    size_t n = strlen(text) + 1;
+    if ((c->value[c->n] = malloc(n)) == NULL)
+        return FT_ERR_NOMEM;
+    memcpy(c->value[c->n++], text, n);
+    return FT_OK;
+}
+
+/* A scene key's column: @KEY (a tie to a column above), or its values
+ * separated by spaces (a record list has no spaces here). */
+static ft_error add_column(ft_sweep *sw, const char *key, size_t klen, const char *val, size_t vlen,
+                           size_t line, size_t key_col, size_t col, const char *base_dir,
+                           ft_diag *diag)
+{
+    const char *file = sw->file;
+    if (find_column(sw, key, klen) >= 0) {
+        ft_diag_set(diag, FT_ERR_KEY, file, line, key_col, "duplicate key '%.*s'", (int)klen, key);
+        return FT_ERR_KEY;
+    }
+    if (sw->n_cols == MAX_COLUMNS - 1) {
+        ft_diag_set(diag, FT_ERR_RANGE, file, line, key_col, "too many keys");
+        return FT_ERR_RANGE;
+    }
+    column *c = &sw->col[sw->n_cols];
+    memset(c, 0, sizeof *c);
+    snprintf(c->key, sizeof c->key, "%.*s", (int)klen, key);
+    c->tie = -1;
+    c->line = line;
+    c->col = col;
+    /* the column counts from here, so that ft_sweep_free releases the
+     * values kept whichever value is refused */
+    sw->n_cols++;
+    if (val[0] == '@') {
+        int t = find_column(sw, val + 1, vlen - 1);
+        if (t < 0 || sw->col[t].tie >= 0) {
+            ft_diag_set(diag, FT_ERR_KEY, file, line, col,
+                        "%s = %.*s: '@' names a key listed (with values) above", c->key, (int)vlen,
+                        val);
+            sw->n_cols--;
+            return FT_ERR_KEY;
+        }
+        c->tie = t;
+        return FT_OK;
+    }
+    for (size_t p = 0; p < vlen;) {
+        size_t q = p;
+        while (q < vlen && val[q] != ' ')
+            q++;
+        ft_error err = add_value(sw, c, val + p, q - p, line, col + p, base_dir, diag);
+        if (err != FT_OK)
+            return err;
+        while (q < vlen && val[q] == ' ')
+            q++;
+        p = q;
+    }
+    return FT_OK;
+}
+
+static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line,
+                           const char *base_dir, ft_diag *diag, unsigned *seen)
+{
+    ft_text_kv kv;
+    ft_text_kv_lex(ln, len, &kv);
+    if (kv.blank)
+        return FT_OK;
+    size_t i = kv.start, v = kv.value;
+    if (kv.eq == kv.end || kv.key_end == i || v >= kv.end) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, sw->file, line, i + 1,
+                    kv.eq == kv.end   ? "expected 'key = values' (no '=' on this line)"
+                    : kv.key_end == i ? "missing key before '='"
+                                      : "a key without values");
+        return FT_ERR_SYNTAX;
+    }
+    const char *key = ln + i, *val = ln + v;
+    size_t klen = kv.key_end - i, vlen = kv.end - v;
+    int own = own_key(key, klen);
+    if (own >= 0) {
+        if (*seen & (1u << own)) {
+            ft_diag_set(diag, FT_ERR_KEY, sw->file, line, i + 1, "duplicate key '%.*s'", (int)klen,
+                        key);
+            return FT_ERR_KEY;
+        }
+        *seen |= 1u << own;
+        return set_own(sw, (unsigned)own, val, vlen, line, v + 1, base_dir, diag);
+    }
+    ft_error err = check_scene_key(key, klen, sw->file, line, i + 1, diag);
+    if (err != FT_OK)
+        return err;
+    return add_column(sw, key, klen, val, vlen, line, i + 1, v + 1, base_dir, diag);
+}
+
+ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const char *base_dir,
+                        ft_sweep **out, ft_diag *diag)
+{
+    ft_diag_clear(diag);
+    *out = NULL;
+    ft_sweep *sw = calloc(1, sizeof *sw);
+    if (sw == NULL)
+        return FT_ERR_NOMEM;
+    snprintf(sw->file, sizeof sw->file, "%s", file ? file : "");
+    sw->seed = 1;
+    sw->seeds = 1;
+    unsigned seen = 0;
+    size_t pos = 0, number = 0;
+    ft_text_line ln;
+    ft_error err = FT_OK;
+    while (err == FT_OK && ft_text_next_line(text, len, &pos, &number, &ln)) {
+        err = ft_text_check_line(ln.start, ln.len, sw->file, ln.number, FT_SCENE_MAX_LINE, diag);
+        if (err == FT_OK)
+            err = parse_line(sw, ln.start, ln.len, ln.number, base_dir, diag, &seen);
+    }
+    if (err == FT_OK && (uint64_t)sw->seed + sw->seeds - 1 > UINT32_MAX) {
+        ft_diag_set(diag, FT_ERR_RANGE, sw->file, 0, 0,
+                    "seed + seeds - 1 = %llu: the last seed must be at most 4294967295",
+                    (unsigned long long)sw->seed + sw->seeds - 1);
+        err = FT_ERR_RANGE;
+    }
+    if (err == FT_OK && sw->out[0] == '\0') {
+        /* default: FILE.out beside the sweep file */
+        snprintf(sw->out, sizeof sw->out, "%.*s.out", FT_PATH_MAX - 8,
+                 sw->file[0] ? sw->file : "sweep");
+    }
+    uint64_t runs = sw->seeds;
+    for (size_t c = 0; c < sw->n_cols && err == FT_OK; c++)
+        if (sw->col[c].tie < 0) {
+            runs *= sw->col[c].n;
+            if (runs > MAX_RUNS) {
+                ft_diag_set(diag, FT_ERR_SIZE, sw->file, sw->col[c].line, sw->col[c].col,
+                            "the sweep has more than %u runs", MAX_RUNS);
+                err = FT_ERR_SIZE;
+            }
+        }
+    if (err != FT_OK) {
+        ft_sweep_free(sw);
+        return err;
+    }
+    sw->runs = (size_t)runs;
+    *out = sw;
+    return FT_OK;
+}
+
+const char *ft_sweep_base_scene(const ft_sweep *sw) { return sw->base_scene; }
+const char *ft_sweep_out_dir(const ft_sweep *sw) { return sw->out; }
+int ft_sweep_maps(const ft_sweep *sw) { return sw->maps; }
+size_t ft_sweep_runs(const ft_sweep *sw) { return sw->runs; }
+size_t ft_sweep_columns(const ft_sweep *sw) { return sw->n_cols + 1; }
+
+const char *ft_sweep_column(const ft_sweep *sw, size_t k)
+{
+    return k < sw->n_cols ? sw->col[k].key : k == sw->n_cols ? "seed" : NULL;
+}
+
+/* The value index of column c at run i (c not a tie). */
+static size_t coordinate(const ft_sweep *sw, size_t i, size_t c)
+{
+    size_t stride = sw->seeds;
+    for (size_t d = sw->n_cols; d-- > c + 1;)
+        if (sw->col[d].tie < 0)
+            stride *= sw->col[d].n;
+    return (i / stride) % sw->col[c].n;
+}
+
+void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t size)
+{
+    if (size == 0)
+        return;
+    if (i >= sw->runs || k > sw->n_cols) {
+        buf[0] = '\0';
+        return;
+    }
+    if (k == sw->n_cols) {
+        snprintf(buf, size, "%lu", (unsigned long)(sw->seed + (uint32_t)(i % sw->seeds)));
+        return;
+    }
+    size_t c = sw->col[k].tie >= 0 ? (size_t)sw->col[k].tie : k;
+    snprintf(buf, size, "%s", sw->col[c].value[coordinate(sw, i, c)]);
+}
+
+void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size)
+{
+    /* key=value pairs joined by '_'; characters other than letters, digits
+     * and . + - = become '_' (a map path's slashes, say). */
+    size_t used = 0;
+    if (size == 0)
+        return;
+    buf[0] = '\0';
+    for (size_t k = 0; k < ft_sweep_columns(sw) && used + 1 < size; k++) {
+        char v[FT_PATH_MAX];
+        ft_sweep_value(sw, i, k, v, sizeof v);
+        int n = snprintf(buf + used, size - used, "%s%s=%s", k ? "_" : "", ft_sweep_column(sw, k),
+                         v);
+        if (n < 0)
+            break;
+        used += (size_t)n < size - used ? (size_t)n : size - used - 1;
+    }
+    ft_sweep_name_sanitize(buf);
+}
+
+void ft_sweep_name_sanitize(char *name)
+{
+    for (char *p = name; *p; p++) {
+        char ch = *p;
+        int ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                 ch == '.' || ch == '+' || ch == '-' || ch == '=' || ch == '_';
+        if (!ok)
+            *p = '_';
+    }
+}
+
+ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base, ft_scene *scene,
+                        ft_diag *diag)
+{
+    ft_error err = ft_scene_copy(scene, base);
+    if (err != FT_OK)
+        return err;
+    for (size_t k = 0; k < ft_sweep_columns(sw); k++) {
+        char v[FT_PATH_MAX], arg[FT_PATH_MAX + 40];
+        ft_sweep_value(sw, i, k, v, sizeof v);
+        snprintf(arg, sizeof arg, "%s=%s", ft_sweep_column(sw, k), v);
+        ft_diag d;
+        err = ft_scene_set(scene, arg, NULL, NULL, &d);
+        if (err != FT_OK) {
+            size_t line = k < sw->n_cols ? sw->col[k].line : 0;
+            ft_diag_set(diag, err, sw->file, line, 0, "run %zu (%s): %s", i, arg, d.text);
+            return err;
+        }
+    }
+    ft_diag d;
+    err = ft_scene_check(scene, &d);
+    if (err != FT_OK) {
+        char name[512];
+        ft_sweep_name(sw, i, name, sizeof name);
+        ft_diag_set(diag, err, sw->file, 0, 0, "run %s: %s", name, d.text);
+    }
+    return err;
+}

@@ -1,0 +1,135 @@
+/* rng.c - the one random stream of R6: a portable MT19937, written in the
+ * project (rng_internal.h), and its draw primitives.
+ *
+ * The generator is Matsumoto and Nishimura's MT19937 with init_genrand's
+ * seeding, which is GSL's gsl_rng_mt19937 seeded by gsl_rng_set(), raw
+ * output for raw output (tests/unit/test_rng_gsl.c compares the two on
+ * millions of outputs; that test alone links GSL).  U(), I(n) and coin() are
+ * written out from raw outputs as GSL's gsl_rng_uniform and
+ * gsl_rng_uniform_int compute them, so that every raw output passes through
+ * one place: the count and the observer that draw logs use see all of them,
+ * and I(n) never divides by zero. */
+#include "rng_internal.h"
+
+#include <stdlib.h>
+
+void ft_mt_seed(ft_mt *m, uint32_t seed)
+{
+    /* R6: mt[0] = seed; mt[i] = 1812433253 (mt[i-1] ^ (mt[i-1] >> 30)) + i,
+     * modulo 2^32 */
+    m->s[0] = seed;
+    for (uint32_t k = 1; k < FT_MT_N; k++)
+        m->s[k] = 1812433253u * (m->s[k - 1] ^ (m->s[k - 1] >> 30)) + k;
+    m->i = FT_MT_N;
+}
+
+/* The word made of the top bit of a and the low 31 bits of b, twisted. */
+static inline uint32_t twist(uint32_t a, uint32_t b, uint32_t far)
+{
+    uint32_t y = (a & 0x80000000u) | (b & 0x7fffffffu);
+    return far ^ (y >> 1) ^ ((y & 1u) ? 0x9908b0dfu : 0u);
+}
+
+void ft_mt_twist(ft_mt *m)
+{
+    /* R6: mt[k] = mt[(k + 397) mod 624] ^ twist(mt[k], mt[(k + 1) mod 624]),
+     * k = 0..623, in three runs so that no index needs a modulo. */
+    uint32_t *s = m->s;
+    int k;
+    for (k = 0; k < FT_MT_N - FT_MT_M; k++)
+        s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M]);
+    for (; k < FT_MT_N - 1; k++)
+        s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M - FT_MT_N]);
+    s[FT_MT_N - 1] = twist(s[FT_MT_N - 1], s[0], s[FT_MT_M - 1]);
+    m->i = 0;
+}
+
+ft_error ft_rng_new(uint32_t seed, ft_rng **out)
+{
+    *out = NULL;
+    /* R6: seed 0 is refused; gsl_rng_set would silently replace it by 4357. */
+    if (seed == 0)
+        return FT_ERR_RANGE;
+    ft_rng *rng = calloc(1, sizeof *rng);
+    if (rng == NULL)
+        return FT_ERR_NOMEM;
+    ft_mt_seed(&rng->mt, seed);
+    *out = rng;
+    return FT_OK;
+}
+
+void ft_rng_free(ft_rng *rng) { free(rng); }
+
+void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx)
+{
+    rng->observer = fn;
+    rng->observer_ctx = ctx;
+}
+
+uint64_t ft_rng_count(const ft_rng *rng) { return rng->count; }
+
+void ft_rng_set_purpose(ft_rng *rng, ft_purpose what, uint64_t tap, uint64_t step, int64_t grain,
+                        int frozen)
+{
+    rng->purpose = (ft_draw_purpose){what, tap, step, grain, frozen};
+}
+
+const ft_draw_purpose *ft_rng_purpose(const ft_rng *rng) { return &rng->purpose; }
+
+const char *ft_purpose_name(ft_purpose what)
+{
+    switch (what) {
+    case FT_PURPOSE_RAIN_SITE: return "rain-site";
+    case FT_PURPOSE_RAIN_ORIENTATION: return "rain-orientation";
+    case FT_PURPOSE_FALL: return "fall";
+    case FT_PURPOSE_PICK: return "pick";
+    case FT_PURPOSE_U1: return "u1";
+    case FT_PURPOSE_U2: return "u2";
+    case FT_PURPOSE_U3: return "u3";
+    case FT_PURPOSE_NONE: break;
+    }
+    return "";
+}
+
+const char *ft_primitive_name(ft_primitive p)
+{
+    switch (p) {
+    case FT_PRIMITIVE_RAW: return "raw";
+    case FT_PRIMITIVE_U: return "U";
+    case FT_PRIMITIVE_I: return "I";
+    case FT_PRIMITIVE_COIN: return "coin";
+    }
+    return "?";
+}
+
+static uint32_t next_raw(ft_rng *rng, ft_primitive primitive, uint32_t n)
+{
+    uint32_t raw = ft_mt_next(&rng->mt);
+    if (rng->observer != NULL) {
+        ft_draw d = {rng->count, raw, primitive, n, rng->purpose};
+        rng->observer(rng->observer_ctx, &d);
+    }
+    rng->count++;
+    return raw;
+}
+
+uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, FT_PRIMITIVE_RAW, 0); }
+
+/* R6: U() = raw / 2^32, exact in binary64 (gsl_rng_uniform); I(n) as
+ * gsl_rng_uniform_int: scale = floor((2^32 - 1) / n), k = floor(raw /
+ * scale), redrawn while k >= n; coin() = (U() < 0.5), which is raw < 2^31. */
+double ft_rng_uniform_of(uint32_t raw) { return ft_u_of(raw); }
+int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k) { return ft_index_of(raw, n, k); }
+int ft_rng_coin_of(uint32_t raw) { return ft_coin_of(raw); }
+
+double ft_rng_uniform(ft_rng *rng) { return ft_u_of(next_raw(rng, FT_PRIMITIVE_U, 0)); }
+
+uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
+{
+    uint32_t k;
+    while (!ft_index_of(next_raw(rng, FT_PRIMITIVE_I, n), n, &k))
+        ; /* rejected: draw again */
+    return k;
+}
+
+int ft_rng_coin(ft_rng *rng) { return ft_coin_of(next_raw(rng, FT_PRIMITIVE_COIN, 0)); }

@@ -1,0 +1,193 @@
+/* test_fit_nomem.c - the library never aborts (analysis.h): an allocation
+ * failure anywhere inside a fit, GSL's own allocations included, returns
+ * FT_ERR_NOMEM with GSL's default error handler installed, the one that
+ * prints and aborts; nothing leaks; the host's handler is back afterwards.
+ *
+ * GSL is linked statically here (tests/CMakeLists.txt) so that the
+ * link-time wrappers of malloc, calloc, realloc and free
+ * (support/failalloc.c) reach the allocations inside libgsl too.  For each
+ * fit, the k-th allocation fails for k = 0, 1, 2, ... until the fit
+ * succeeds.
+ *
+ * GSL's own leaks are told apart from frictris's.  GSL 2.7 leaks when an
+ * allocation fails inside some of its constructors: gsl_matrix_alloc
+ * (matrix/init_source.c) keeps the matrix struct it allocated when the
+ * block's allocation fails, and gsl_multifit_nlinear_alloc's trust-region
+ * state (multifit_nlinear/trust.c, trust_alloc) keeps what it allocated
+ * before the failing vector, and gsl_multifit_nlinear_covar does not check
+ * its temporaries at all (frictris's handler ends it when one cannot be
+ * allocated, fit.c, and the ones allocated before are lost).  The first is
+ * mended by the wrapper of gsl_matrix_alloc below; a failure injected
+ * inside gsl_multifit_nlinear_alloc or _covar (seen by their wrappers) may
+ * leak GSL's blocks.
+ * Every other failure must leak nothing: frictris frees everything it and
+ * GSL's constructors handed it.  (--wrap reaches GSL's calls because GSL
+ * is linked statically, tests/CMakeLists.txt.) */
+#include "failalloc.h"
+
+#include "frictris/analysis.h"
+
+#include <check.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+gsl_matrix *__real_gsl_matrix_alloc(size_t n1, size_t n2);
+gsl_matrix *__wrap_gsl_matrix_alloc(size_t n1, size_t n2);
+
+gsl_matrix *__wrap_gsl_matrix_alloc(size_t n1, size_t n2)
+{
+    ts_fail_mark();
+    gsl_matrix *m = __real_gsl_matrix_alloc(n1, n2);
+    void *first = ts_fail_first_since_mark();
+    if (m == NULL && first != NULL)
+        free(first); /* the struct GSL left behind */
+    return m;
+}
+
+gsl_multifit_nlinear_workspace *__real_gsl_multifit_nlinear_alloc(
+    const gsl_multifit_nlinear_type *T, const gsl_multifit_nlinear_parameters *params, size_t n,
+    size_t p);
+gsl_multifit_nlinear_workspace *__wrap_gsl_multifit_nlinear_alloc(
+    const gsl_multifit_nlinear_type *T, const gsl_multifit_nlinear_parameters *params, size_t n,
+    size_t p);
+
+static int failed_inside_gsl = 0; /* the injected failure was in one of them */
+
+gsl_multifit_nlinear_workspace *__wrap_gsl_multifit_nlinear_alloc(
+    const gsl_multifit_nlinear_type *T, const gsl_multifit_nlinear_parameters *params, size_t n,
+    size_t p)
+{
+    int before = ts_fail_fired();
+    gsl_multifit_nlinear_workspace *w = __real_gsl_multifit_nlinear_alloc(T, params, n, p);
+    failed_inside_gsl |= !before && ts_fail_fired();
+    return w;
+}
+
+int __real_gsl_multifit_nlinear_covar(const gsl_matrix *J, double epsrel, gsl_matrix *covar);
+int __wrap_gsl_multifit_nlinear_covar(const gsl_matrix *J, double epsrel, gsl_matrix *covar);
+
+static int in_covar = 0; /* still 1 after the fit: it left covar by frictris's jump */
+
+int __wrap_gsl_multifit_nlinear_covar(const gsl_matrix *J, double epsrel, gsl_matrix *covar)
+{
+    int before = ts_fail_fired();
+    in_covar = 1;
+    int status = __real_gsl_multifit_nlinear_covar(J, epsrel, covar);
+    in_covar = 0;
+    failed_inside_gsl |= !before && ts_fail_fired();
+    return status;
+}
+
+enum { N = 40 };
+static double t[N], rho[N], w[N], rinf[N], x[N], R[N], h[N], mrho[N], mu[N];
+
+/* Noise-free data of each law, with parameters the fits recover. */
+static void make_data(void)
+{
+    for (int i = 0; i < N; i++) {
+        double u = (double)i;
+        t[i] = pow(10.0, 0.1 * u) - 1.0;
+        rho[i] = 0.85 - 0.1 / (1.0 + 0.5 * log(1.0 + t[i] / 3.0));
+        w[i] = pow(2.0, 0.25 * u);
+        rinf[i] = 0.8 + 0.05 * tanh((log(w[i]) - log(12.0)) / 0.7);
+        x[i] = 0.1 + 0.05 * u;
+        h[i] = 40.0;
+        double chi = 9.0 * x[i];
+        R[i] = 1.0 - (chi / h[i]) * (1.0 - exp(-h[i] / chi));
+        mrho[i] = 0.8 + 0.004 * u;
+        mu[i] = 0.01 + 2.0 * pow(0.97 - mrho[i], 1.5);
+    }
+}
+
+static ft_error fit(int which, ft_fit_result *r)
+{
+    switch (which) {
+    case 1: return ft_fit_inverse_log(t, rho, NULL, N, r);
+    case 2: return ft_fit_tanh(w, rinf, NULL, N, r);
+    case 3: return ft_fit_line(x, R, rho, N, 0, r); /* weighted: the weights are allocated */
+    case 4: return ft_fit_janssen(x, R, NULL, N, h, r);
+    default: return ft_fit_mobility(mrho, mu, NULL, N, 0.97, r);
+    }
+}
+
+static int host_handler_calls = 0;
+static void host_handler(const char *reason, const char *file, int line, int gsl_errno)
+{
+    (void)reason, (void)file, (void)line, (void)gsl_errno;
+    host_handler_calls++;
+}
+
+START_TEST(F_allocation_failures_in_fits_are_errors_not_aborts)
+{
+    make_data();
+    gsl_set_error_handler(NULL); /* GSL's default: print and abort() */
+    for (int which = 1; which <= 5; which++) {
+        ft_fit_result r;
+        long k = 0, gsl_leaks = 0;
+        for (;; k++) {
+            long before = ts_fail_live();
+            failed_inside_gsl = in_covar = 0;
+            ts_fail_arm(k);
+            ft_error err = fit(which, &r);
+            int injected = ts_fail_disarm();
+            long leaked = ts_fail_live() - before;
+            failed_inside_gsl |= in_covar;
+            ck_assert_msg(leaked == 0 || failed_inside_gsl,
+                          "F%d: allocation %ld: %ld blocks leaked", which, k, leaked);
+            gsl_leaks += leaked > 0;
+            if (!injected) {
+                ck_assert_msg(err == FT_OK, "F%d: %s", which, r.message);
+                break;
+            }
+            ck_assert_msg(err == FT_ERR_NOMEM, "F%d: allocation %ld failed: error %d (%s)", which,
+                          k, err, r.message);
+            ck_assert_str_eq(r.message, "out of memory");
+            ck_assert_msg(r.converged == 0, "F%d: allocation %ld: error %d with converged = 1",
+                          which, k, err);
+        }
+        /* F3 allocates its weights only; the others GSL's workspaces */
+        ck_assert_msg(k >= 1, "F%d: no allocation was failed", which);
+        printf("F%d: %ld allocations failed one at a time, %ld of them leaking inside GSL's "
+               "constructors\n",
+               which, k, gsl_leaks);
+        if (which != 3)
+            ck_assert_msg(k >= 5, "F%d: only %ld allocations: GSL's were not reached", which, k);
+    }
+}
+END_TEST
+
+START_TEST(F_host_error_handler_is_restored)
+{
+    make_data();
+    gsl_set_error_handler(host_handler);
+    ft_fit_result r;
+    for (int which = 1; which <= 5; which++) {
+        ts_fail_arm(3); /* inside the fit: GSL's handler would be called */
+        (void)fit(which, &r);
+        (void)ts_fail_disarm();
+        ck_assert_int_eq(fit(which, &r), FT_OK);
+    }
+    ck_assert_int_eq(host_handler_calls, 0);                /* the fits switched it off */
+    ck_assert(gsl_set_error_handler(NULL) == host_handler); /* and put it back */
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("fits under allocation failure (GSL linked statically)");
+    TCase *tc = tcase_create("nomem");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, F_allocation_failures_in_fits_are_errors_not_aborts);
+    tcase_add_test(tc, F_host_error_handler_is_restored);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed == 0 ? 0 : 1;
+}

@@ -1,0 +1,533 @@
+/* test_io.c - the byte formats of spec/FORMATS.md that test_scene.c and
+ * test_map.c do not cover, reader beside writer: the text conventions and
+ * the `key = value` lexer (section 0, common), traces (section 3), loads
+ * dumps (section 4), sweep indexes (section 8) and CSV fields; and the
+ * scene's map path, which the scene owns.
+ *
+ * Round trips go through the writers into memory (open_memstream) and back
+ * through the readers; every refusal checks its code, line, column and
+ * message. */
+#include "support.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* What a writer put on a memory stream: the text (free it) and its length. */
+typedef struct mem_out {
+    FILE *f;
+    char *text;
+    size_t len;
+} mem_out;
+
+static void mem_open(mem_out *m)
+{
+    m->text = NULL;
+    m->len = 0;
+    m->f = open_memstream(&m->text, &m->len);
+    ck_assert_ptr_nonnull(m->f);
+}
+
+static void mem_close(mem_out *m) { ck_assert_int_eq(fclose(m->f), 0); }
+
+#define ck_diag(d, code_, line_, column_, part)                                                    \
+    do {                                                                                           \
+        ck_assert_int_eq((d).code, (code_));                                                       \
+        ck_assert_uint_eq((d).line, (line_));                                                      \
+        ck_assert_uint_eq((d).column, (column_));                                                  \
+        ck_assert_msg(strstr((d).text, (part)) != NULL, "'%s' lacks '%s'", (d).text, (part));      \
+    } while (0)
+
+/* ------------------------------------------------ text (section 0) */
+
+START_TEST(formats0_lines_end_with_lf)
+{
+    static const char text[] = "a\nbc\n\nd";
+    size_t pos = 0, number = 0;
+    ft_text_line ln;
+    static const char *const want[] = {"a", "bc", "", "d"};
+    for (size_t k = 0; k < 4; k++) {
+        ck_assert_int_eq(ft_text_next_line(text, strlen(text), &pos, &number, &ln), 1);
+        ck_assert_uint_eq(ln.len, strlen(want[k]));
+        ck_assert_int_eq(strncmp(ln.start, want[k], ln.len), 0);
+        ck_assert_uint_eq(ln.number, k + 1);
+    }
+    ck_assert_int_eq(ft_text_next_line(text, strlen(text), &pos, &number, &ln), 0);
+    /* a text ending in LF has no empty last line; an empty text no line */
+    pos = number = 0;
+    ck_assert_int_eq(ft_text_next_line("x\n", 2, &pos, &number, &ln), 1);
+    ck_assert_int_eq(ft_text_next_line("x\n", 2, &pos, &number, &ln), 0);
+    pos = number = 0;
+    ck_assert_int_eq(ft_text_next_line("", 0, &pos, &number, &ln), 0);
+    ck_assert_uint_eq(number, 0);
+}
+END_TEST
+
+START_TEST(formats0_printable_ascii_only)
+{
+    ft_diag d;
+    ck_assert_int_eq(ft_text_check_line("w = 1", 5, "f", 3, 100, &d), FT_OK);
+    ck_assert_int_eq(ft_text_check_line("w\r", 2, "f", 3, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 2, "carriage return");
+    ck_assert_int_eq(ft_text_check_line("\tw", 2, "f", 4, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 4, 1, "tab character: use spaces");
+    ck_assert_int_eq(ft_text_check_line("ab\xe9", 3, "f", 5, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 5, 3, "byte 0xe9: the format is printable ASCII text");
+    ck_assert_int_eq(ft_text_check_line("a\0b", 3, "f", 5, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 5, 2, "byte 0x00");
+    /* a byte-order mark only on line 1 has its own message */
+    ck_assert_int_eq(ft_text_check_line("\xef\xbb\xbfw", 4, "f", 1, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 1, 1, "byte-order mark");
+    ck_assert_int_eq(ft_text_check_line("\xef\xbb\xbfw", 4, "f", 2, 100, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 2, 1, "byte 0xef");
+    /* the longest line: max_line bytes pass, one more is refused at its
+     * first byte too many */
+    ck_assert_int_eq(ft_text_check_line("abcd", 4, "f", 7, 4, &d), FT_OK);
+    ck_assert_int_eq(ft_text_check_line("abcde", 5, "f", 7, 4, &d), FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 7, 5, "line longer than 4 bytes");
+    ck_assert_str_eq(d.file, "f");
+}
+END_TEST
+
+/* The lexed parts of line as strings: key, value, and the content. */
+static void lex(const char *line, ft_text_kv *kv, char *key, char *value)
+{
+    ft_text_kv_lex(line, strlen(line), kv);
+    snprintf(key, 64, "%.*s", (int)(kv->key_end - kv->start), line + kv->start);
+    snprintf(value, 64, "%.*s", (int)(kv->end - kv->value), line + kv->value);
+}
+
+START_TEST(formats1_key_value_lexer)
+{
+    ft_text_kv kv;
+    char key[64], value[64];
+    lex("  width   =  12   # a comment", &kv, key, value);
+    ck_assert(!kv.blank);
+    ck_assert_str_eq(key, "width");
+    ck_assert_str_eq(value, "12");
+    lex("w_c=inf", &kv, key, value);
+    ck_assert_str_eq(key, "w_c");
+    ck_assert_str_eq(value, "inf");
+    /* '#' not after a space is part of the value */
+    lex("init = map:a#b.map", &kv, key, value);
+    ck_assert_str_eq(value, "map:a#b.map");
+    /* blank lines and comments */
+    lex("", &kv, key, value);
+    ck_assert(kv.blank);
+    lex("     ", &kv, key, value);
+    ck_assert(kv.blank);
+    lex("   # only a comment", &kv, key, value);
+    ck_assert(kv.blank);
+    /* the parts a reader refuses: no '=', no key, no value */
+    lex("width 12", &kv, key, value);
+    ck_assert_uint_eq(kv.eq, kv.end);
+    lex(" = 12", &kv, key, value);
+    ck_assert_uint_eq(kv.key_end, kv.start);
+    ck_assert_uint_eq(kv.start, 1);
+    lex("width =   # nothing", &kv, key, value);
+    ck_assert_uint_eq(kv.value, kv.end);
+    ck_assert_str_eq(key, "width");
+    /* a second '=' belongs to the value */
+    lex("a = b = c", &kv, key, value);
+    ck_assert_str_eq(value, "b = c");
+}
+END_TEST
+
+/* ------------------------------------------------------------ CSV */
+
+START_TEST(csv_fields_round_trip)
+{
+    static const char *const fields[] = {"plain", "", "a,b", "say \"hi\"", "\"", ",", "x y"};
+    const size_t n = sizeof fields / sizeof fields[0];
+    mem_out m;
+    mem_open(&m);
+    for (size_t k = 0; k < n; k++) {
+        if (k)
+            fputc(',', m.f);
+        (void)ft_csv_write_field(fields[k], m.f);
+    }
+    mem_close(&m);
+    ck_assert_str_eq(m.text, "plain,,\"a,b\",\"say \"\"hi\"\"\",\"\"\"\",\",\",x y");
+    char *cell[16];
+    ck_assert_uint_eq(ft_csv_split(m.text, cell, 16), n);
+    for (size_t k = 0; k < n; k++)
+        ck_assert_str_eq(cell[k], fields[k]);
+    free(m.text);
+    /* more fields than room: max + 1; unclosed or followed quotes: 0 */
+    char more[] = "a,b,c";
+    ck_assert_uint_eq(ft_csv_split(more, cell, 2), 3);
+    char open_quote[] = "a,\"b";
+    ck_assert_uint_eq(ft_csv_split(open_quote, cell, 16), 0);
+    char after[] = "\"a\"b,c";
+    ck_assert_uint_eq(ft_csv_split(after, cell, 16), 0);
+    char empty[] = "";
+    ck_assert_uint_eq(ft_csv_split(empty, cell, 16), 1);
+    ck_assert_str_eq(cell[0], "");
+}
+END_TEST
+
+/* ------------------------------------------------- traces (section 3) */
+
+START_TEST(formats3_trace_round_trip_is_exact)
+{
+    /* every record set; values that %.17g must carry exactly */
+    static const double vals[] = {0.1, 1.0 / 3.0, 0x1p-1074, 0x1.fffffffffffffp-1, 0.0, 1e-300};
+    for (unsigned record = 0; record <= FT_REC_ALL; record++) {
+        mem_out m;
+        mem_open(&m);
+        ck_assert_int_eq(ft_trace_write_header(record, m.f), FT_OK);
+        for (uint64_t t = 0; t < 6; t++) {
+            ft_obs o = {t,
+                        vals[t],
+                        vals[(t + 1) % 6],
+                        vals[(t + 2) % 6],
+                        vals[(t + 3) % 6],
+                        (size_t)(40 + t)};
+            ck_assert_int_eq(ft_trace_write_line(record, &o, m.f), FT_OK);
+        }
+        mem_close(&m);
+        ft_trace tr;
+        ft_diag d;
+        ck_assert_msg(ft_trace_parse(m.text, m.len, "t.csv", &tr, &d) == FT_OK, "record %u: %s",
+                      record, d.text);
+        ck_assert_uint_eq(tr.n, 6);
+        double *col[4] = {tr.rho, tr.mu, tr.R, tr.phi};
+        for (size_t t = 0; t < 6; t++) {
+            ck_assert(tr.t[t] == (double)t);
+            for (unsigned k = 0; k < 4; k++) {
+                double want = vals[(t + k) % 6];
+                if (record & (1u << k))
+                    ck_assert_msg(memcmp(&col[k][t], &want, sizeof want) == 0,
+                                  "record %u t %zu column %u: %a != %a", record, t, k, col[k][t],
+                                  want);
+                else
+                    ck_assert(isnan(col[k][t])); /* not recorded */
+            }
+        }
+        ft_trace_clear(&tr);
+        ft_trace_clear(&tr); /* cleared twice: harmless */
+        free(m.text);
+    }
+}
+END_TEST
+
+/* Parses a trace that must be refused; returns the diagnostic. */
+static ft_diag trace_refused(const char *text)
+{
+    ft_trace tr;
+    ft_diag d;
+    ck_assert_int_eq(ft_trace_parse(text, strlen(text), "t.csv", &tr, &d), FT_ERR_SYNTAX);
+    ck_assert_ptr_null(tr.t); /* empty on error */
+    ck_assert_uint_eq(tr.n, 0);
+    ck_assert_str_eq(d.file, "t.csv");
+    return d;
+}
+
+START_TEST(formats3_trace_refusals)
+{
+    ft_diag d = trace_refused("");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 1, "expected a header line");
+    d = trace_refused("rho,t\n0,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 1, "must start with t");
+    d = trace_refused("t,rho,rho\n0,1,1\n1,1,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 7, "unknown or repeated column");
+    d = trace_refused("t,density\n0,1\n1,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 3, "unknown or repeated column");
+    d = trace_refused("t,rho\n0,0.5\n1,x\n");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "not a number");
+    d = trace_refused("t,rho\n0,0.5\n1,0.5,7\n");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "3 values, the header has 2 columns");
+    /* more values than any header can name */
+    d = trace_refused("t,rho,mu,R,phi,N\n0,1,1,1,1,1\n1,1,1,1,1,1,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "7 values, the header has 6 columns");
+    d = trace_refused("t,rho\n0,0.5\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 0, "t = 0 and at least one tap");
+    /* a last line without its LF is read */
+    ft_trace tr;
+    ck_assert_int_eq(ft_trace_parse("t,N\n0,5\n1,5", 11, "t.csv", &tr, &d), FT_OK);
+    ck_assert_uint_eq(tr.n, 2);
+    ft_trace_clear(&tr);
+}
+END_TEST
+
+/* --------------------------------------------- loads dumps (section 4) */
+
+START_TEST(formats4_loads_dump_round_trip_is_exact)
+{
+    /* the worked example and random piles, for thresholds that freeze some
+     * grains and q off 1/2: loads with long binary expansions */
+    ts_rand r = {4};
+    for (int k = 0; k < 40; k++) {
+        ft_config *cfg = k == 0 ? ts_rows(3, 3, ". / /", " . \\", "/ / /")
+                                : ts_random_config(&r, (int32_t)(2 + ts_below(&r, 12)),
+                                                   (int32_t)(1 + ts_below(&r, 12)), ts_unit(&r));
+        ft_loads ld;
+        ck_assert_int_eq(ft_loads_init(&ld, cfg), FT_OK);
+        double w_c = k % 3 == 0 ? INFINITY : 1.0 + 5.0 * ts_unit(&r), q = 0.1 + 0.8 * ts_unit(&r);
+        ck_assert_int_eq(ft_loads_compute(cfg, w_c, q, &ld), FT_OK);
+        mem_out m;
+        mem_open(&m);
+        ck_assert_int_eq(ft_loads_dump_write(cfg, &ld, m.f), FT_OK);
+        mem_close(&m);
+        ft_loads_dump dump;
+        ft_diag d;
+        ck_assert_msg(ft_loads_dump_parse(m.text, m.len, "d", &dump, &d) == FT_OK, "case %d: %s", k,
+                      d.text);
+        ck_assert_uint_eq(dump.n, ft_config_grain_count(cfg));
+        ck_assert(memcmp(&dump.totals.F, &ld.totals.F, sizeof(double)) == 0);
+        ck_assert(memcmp(&dump.totals.WL, &ld.totals.WL, sizeof(double)) == 0);
+        ck_assert(memcmp(&dump.totals.WR, &ld.totals.WR, sizeof(double)) == 0);
+        ck_assert(memcmp(&dump.totals.U, &ld.totals.U, sizeof(double)) == 0);
+        for (size_t i = 0; i < dump.n; i++) {
+            ft_grain g = ft_config_grain(cfg, i); /* grains are in site order */
+            size_t s = ft_config_site_index(cfg, g.x, g.y);
+            ck_assert(dump.grain[i].x == g.x && dump.grain[i].y == g.y);
+            ck_assert(dump.grain[i].o == g.o);
+            ck_assert(memcmp(&dump.grain[i].load, &ld.load[s], sizeof(double)) == 0);
+        }
+        ft_loads_dump_clear(&dump);
+        ft_loads_clear(&ld);
+        ft_config_free(cfg);
+        free(m.text);
+    }
+}
+END_TEST
+
+static ft_diag dump_refused(const char *text)
+{
+    ft_loads_dump dump;
+    ft_diag d;
+    ck_assert_int_eq(ft_loads_dump_parse(text, strlen(text), "d", &dump, &d), FT_ERR_SYNTAX);
+    ck_assert_ptr_null(dump.grain);
+    return d;
+}
+
+START_TEST(formats4_loads_dump_refusals)
+{
+    static const char head[] = "N 2\nF 0x1p+1\nWL 0x0p+0\nWR 0x0p+0\nU 0x0p+0\n";
+    char text[512];
+    ft_diag d = dump_refused("N 2\nF 0x1p+1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "ends before its WL line");
+    d = dump_refused("N two\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 3, "N: not a grain count");
+    d = dump_refused("N +2\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 3, "not a grain count");
+    d = dump_refused("N 2\nF zero\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 3, "F: not a number");
+    d = dump_refused("N 2\nWL 0x0p+0\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 1, "expected 'F VALUE'");
+    snprintf(text, sizeof text, "%s0 0 A 0x1p+0\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 7, 0, "ends after 1 of its 2 grains");
+    snprintf(text, sizeof text, "%s0 0 C 0x1p+0\n2 0 A 0x1p+0\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 6, 1, "expected a grain line");
+    snprintf(text, sizeof text, "%s0 0 A 0x1p+0 extra\n2 0 A 0x1p+0\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 6, 1, "expected a grain line");
+    snprintf(text, sizeof text, "%s2 0 A 0x1p+0\n0 0 A 0x1p+0\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 7, 1, "out of site order");
+    snprintf(text, sizeof text, "%s0 0 A 0x1p+0\n2 0 A 0x1p+0\n\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 8, 1, "text after the 2 grains");
+    /* a short text announcing very many grains is refused for what it is,
+     * without allocating for them */
+    d = dump_refused("N 16000000\nF 0x0p+0\nWL 0x0p+0\nWR 0x0p+0\nU 0x0p+0\n0 0 A 0x1p+0\n");
+    ck_diag(d, FT_ERR_SYNTAX, 7, 0, "ends after 1 of its 16000000 grains");
+    d = dump_refused("N 99999999999999\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 3, "not a grain count");
+}
+END_TEST
+
+/* --------------------------------------------- sweep indexes (section 8) */
+
+START_TEST(formats8_index_round_trip)
+{
+    static const char sweep[] = "seeds = 2\nw_c = 2 inf\nrecord = rho,mu\nmaps = yes\nout = o\n";
+    ft_sweep *sw = NULL;
+    ft_diag d;
+    ck_assert_msg(ft_sweep_parse(sweep, strlen(sweep), "s.sweep", NULL, &sw, &d) == FT_OK, "%s",
+                  d.text);
+    mem_out m;
+    mem_open(&m);
+    ck_assert_int_eq(ft_sweep_index_write(sw, m.f), FT_OK);
+    mem_close(&m);
+    ft_sweep_index *idx = NULL;
+    ck_assert_msg(ft_sweep_index_parse(m.text, m.len, "index.csv", &idx, &d) == FT_OK, "%s\n%s",
+                  d.text, m.text);
+    ck_assert_uint_eq(ft_sweep_index_rows(idx), ft_sweep_runs(sw));
+    ck_assert_uint_eq(ft_sweep_index_columns(idx), ft_sweep_columns(sw) + 3); /* run, trace, map */
+    ck_assert_str_eq(ft_sweep_index_header(idx, 0), "run");
+    ck_assert_int_eq(ft_sweep_index_find(idx, "map"), (int)ft_sweep_columns(sw) + 2);
+    ck_assert_int_eq(ft_sweep_index_find(idx, "nothing"), -1);
+    for (size_t i = 0; i < ft_sweep_runs(sw); i++) {
+        char v[64], name[256], trace[300];
+        for (size_t k = 0; k < ft_sweep_columns(sw); k++) {
+            ft_sweep_value(sw, i, k, v, sizeof v);
+            int c = ft_sweep_index_find(idx, ft_sweep_column(sw, k));
+            ck_assert_int_ge(c, 1);
+            ck_assert_str_eq(ft_sweep_index_cell(idx, i, (size_t)c), v);
+        }
+        ft_sweep_name(sw, i, name, sizeof name);
+        snprintf(trace, sizeof trace, "runs/%s.csv", name);
+        ck_assert_str_eq(ft_sweep_index_cell(idx, i, (size_t)ft_sweep_index_find(idx, "trace")),
+                         trace);
+    }
+    /* outside the sweep and the index */
+    ck_assert_ptr_null(ft_sweep_column(sw, ft_sweep_columns(sw)));
+    ck_assert_ptr_null(ft_sweep_index_header(idx, ft_sweep_index_columns(idx)));
+    ck_assert_ptr_null(ft_sweep_index_cell(idx, ft_sweep_index_rows(idx), 0));
+    ck_assert_ptr_null(ft_sweep_index_cell(idx, 0, ft_sweep_index_columns(idx)));
+    char small[4] = "ZZZ";
+    ft_sweep_name(sw, 0, small, 0); /* size 0: nothing written */
+    ft_sweep_value(sw, 0, 0, small, 0);
+    ck_assert_str_eq(small, "ZZZ");
+    ft_sweep_name(sw, 0, small, sizeof small);
+    ck_assert_str_eq(small, "w_c");
+    ft_sweep_value(sw, ft_sweep_runs(sw), 0, small, sizeof small);
+    ck_assert_str_eq(small, "");
+    ft_sweep_index_free(idx);
+    ft_sweep_free(sw);
+    free(m.text);
+}
+END_TEST
+
+static ft_diag index_refused(const char *text)
+{
+    ft_sweep_index *idx = (ft_sweep_index *)&idx; /* not NULL: the parser must reset it */
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_index_parse(text, strlen(text), "index.csv", &idx, &d),
+                     FT_ERR_SYNTAX);
+    ck_assert_ptr_null(idx);
+    return d;
+}
+
+START_TEST(formats8_index_refusals_and_quoting)
+{
+    /* quoted values (a value list's commas) and skipped empty lines */
+    static const char good[] = "run,init,seed,trace\n\n0,\"map:a,b.map\",1,runs/x.csv\n";
+    ft_sweep_index *idx = NULL;
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_index_parse(good, strlen(good), "index.csv", &idx, &d), FT_OK);
+    ck_assert_str_eq(ft_sweep_index_cell(idx, 0, 1), "map:a,b.map");
+    ft_sweep_index_free(idx);
+    ft_sweep_index_free(NULL);
+    d = index_refused("run,seed,trace\n0,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 0, "2 fields, the header has 3");
+    d = index_refused("run,seed,trace\n\n0,\"1,runs/a.csv\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 0, "a quoted field is not closed"); /* empty lines not counted */
+    d = index_refused("run,\"seed,trace\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 0, "a quoted field is not closed");
+    d = index_refused("seed,run,trace\n1,0,runs/a.csv\n");
+    ck_diag(d, FT_ERR_SYNTAX, 0, 0, "not a sweep index");
+    d = index_refused("run,seed\n0,1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 0, 0, "not a sweep index");
+    char wide[512] = "run";
+    for (int k = 0; k < FT_SWEEP_INDEX_MAX_COLUMNS; k++)
+        strcat(wide, ",c");
+    strcat(wide, "\n");
+    d = index_refused(wide);
+    ck_diag(d, FT_ERR_SYNTAX, 1, 0, "more than 24 columns");
+}
+END_TEST
+
+/* A path a sweep names is joined to the sweep file's folder; a join longer
+ * than a path may be is refused where the path is written, never cut. */
+START_TEST(formats8_paths_too_long_are_refused)
+{
+    char base[4000];
+    memset(base, 'd', sizeof base - 1);
+    base[sizeof base - 1] = '\0';
+    char text[512], part[200];
+    memset(part, 'p', sizeof part - 1);
+    part[sizeof part - 1] = '\0';
+    static const char *const keys[3] = {"out", "scene", "init = map:"};
+    static const char *const what[3] = {"out", "scene", "init = map"};
+    for (int k = 0; k < 3; k++) {
+        snprintf(text, sizeof text, "seeds = 1\n%s%s%s\n", keys[k], k == 2 ? "" : " = ", part);
+        ft_sweep *sw = NULL;
+        ft_diag d;
+        ck_assert_int_eq(ft_sweep_parse(text, strlen(text), "s.sweep", base, &sw, &d),
+                         FT_ERR_RANGE);
+        ck_assert_ptr_null(sw);
+        char want[64];
+        snprintf(want, sizeof want, "%s: path longer than 4095 bytes", what[k]);
+        ck_assert_str_eq(d.text, want);
+        ck_assert_uint_eq(d.line, 2);
+        /* and without the folder, the same path fits */
+        ck_assert_int_eq(ft_sweep_parse(text, strlen(text), "s.sweep", NULL, &sw, &d), FT_OK);
+        ft_sweep_free(sw);
+    }
+}
+END_TEST
+
+START_TEST(formats8_run_names_are_file_names)
+{
+    char name[] = "init=map:../a b/c.map_w_c=inf+1e-3";
+    ft_sweep_name_sanitize(name);
+    ck_assert_str_eq(name, "init=map_.._a_b_c.map_w_c=inf+1e-3");
+}
+END_TEST
+
+/* -------------------------------------------------- the scene's map path */
+
+START_TEST(formats1_scene_owns_its_map_path)
+{
+    SCENE(a);
+    SCENE(b);
+    ts_scene_reset(&a);
+    ts_scene_reset(&b);
+    ck_assert_ptr_null(a.init_map);
+    ck_assert_int_eq(ft_scene_set_map(&a, "m.map"), FT_OK);
+    ck_assert_int_eq(ft_scene_copy(&b, &a), FT_OK);
+    ck_assert_ptr_ne(a.init_map, b.init_map); /* a copy, not the same buffer */
+    ck_assert_str_eq(b.init_map, "m.map");
+    ck_assert(ft_scene_equal(&a, &b));
+    ck_assert_int_eq(ft_scene_set_map(&a, NULL), FT_OK);
+    ck_assert_ptr_null(a.init_map);
+    ck_assert(!ft_scene_equal(&a, &b));
+    /* the longest path the format admits, and one byte more */
+    char *path = malloc(FT_PATH_MAX + 1);
+    ck_assert_ptr_nonnull(path);
+    memset(path, 'p', FT_PATH_MAX);
+    path[FT_PATH_MAX - 1] = '\0';
+    ck_assert_int_eq(ft_scene_set_map(&a, path), FT_OK);
+    path[FT_PATH_MAX - 1] = 'p';
+    path[FT_PATH_MAX] = '\0';
+    ck_assert_int_eq(ft_scene_set_map(&a, path), FT_ERR_RANGE);
+    ck_assert_uint_eq(strlen(a.init_map), FT_PATH_MAX - 1); /* unchanged on error */
+    free(path);
+    /* every key's name reads back to its number */
+    for (size_t k = 0; k < FT_SCENE_KEY_COUNT; k++) {
+        const char *name = ft_scene_key_name(k);
+        ck_assert_ptr_nonnull(name);
+        ck_assert_int_eq(ft_scene_key_find(name, strlen(name)), (int)k);
+    }
+    ck_assert_ptr_null(ft_scene_key_name(FT_SCENE_KEY_COUNT));
+    ck_assert_int_eq(ft_scene_key_find("width", 3), -1); /* "wid" */
+    ck_assert_int_eq(ft_scene_key_find("widthx", 6), -1);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("io (FORMATS 0, 3, 4, 8)");
+    TCase *tc = tcase_create("io");
+    tcase_add_test(tc, formats0_lines_end_with_lf);
+    tcase_add_test(tc, formats0_printable_ascii_only);
+    tcase_add_test(tc, formats1_key_value_lexer);
+    tcase_add_test(tc, csv_fields_round_trip);
+    tcase_add_test(tc, formats3_trace_round_trip_is_exact);
+    tcase_add_test(tc, formats3_trace_refusals);
+    tcase_add_test(tc, formats4_loads_dump_round_trip_is_exact);
+    tcase_add_test(tc, formats4_loads_dump_refusals);
+    tcase_add_test(tc, formats8_index_round_trip);
+    tcase_add_test(tc, formats8_index_refusals_and_quoting);
+    tcase_add_test(tc, formats8_paths_too_long_are_refused);
+    tcase_add_test(tc, formats8_run_names_are_file_names);
+    tcase_add_test(tc, formats1_scene_owns_its_map_path);
+    suite_add_tcase(s, tc);
+    return ts_run_suite(s);
+}
