@@ -233,33 +233,40 @@ typedef struct data_col {
     const char *name, *from, *fmt;
 } data_col;
 
-/* Writes fig/name: the names of cols[0 .. n) as its header, then a line
- * for every row of tab where the table columns `need` (NULL-ended) are
- * finite numbers. */
+/* Writes fig/name: the names of cols[0 .. n) (n <= 8) as its header, then
+ * a line for every row of tab where the table columns `need` (NULL-ended,
+ * at most 8) are finite numbers. */
 static int data_table(const char *fig, const char *name, const paper_table *tab,
                       const data_col *cols, size_t n, const char *const *need)
 {
+    enum { MAX = 8 };
+    int col[MAX], want[MAX]; /* the table's columns, looked up once */
+    size_t n_want = 0;
+    for (size_t k = 0; k < n && k < MAX; k++)
+        col[k] = paper_col(tab, cols[k].from);
+    for (const char *const *c = need; *c != NULL && n_want < MAX; c++)
+        want[n_want++] = paper_col(tab, *c);
     cli_output t;
     int st = cli_output_open_in(&t, fig, name, "paper");
     if (st != 0)
         return st;
-    for (size_t k = 0; k < n; k++)
+    for (size_t k = 0; k < n && k < MAX; k++)
         fprintf(t.f, "%s%s", k ? "," : "", cols[k].name);
     fputc('\n', t.f);
     for (size_t r = 0; r < tab->n_rows; r++) {
         bool keep = true;
-        for (const char *const *c = need; *c != NULL; c++)
-            keep &= isfinite(paper_num(tab, r, paper_col(tab, *c))) != 0;
-        for (size_t k = 0; keep && k < n; k++) {
-            int c = paper_col(tab, cols[k].from);
+        for (size_t w = 0; w < n_want; w++)
+            keep &= isfinite(paper_num(tab, r, want[w])) != 0;
+        if (!keep)
+            continue;
+        for (size_t k = 0; k < n && k < MAX; k++) {
             fputs(k ? "," : "", t.f);
             if (strcmp(cols[k].fmt, "%s") == 0)
-                fputs(paper_str(tab, r, c), t.f);
+                fputs(paper_str(tab, r, col[k]), t.f);
             else
-                fprintf(t.f, cols[k].fmt, paper_num(tab, r, c));
+                fprintf(t.f, cols[k].fmt, paper_num(tab, r, col[k]));
         }
-        if (keep)
-            fputc('\n', t.f);
+        fputc('\n', t.f);
     }
     return cli_output_close(&t, true);
 }
