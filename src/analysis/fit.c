@@ -238,7 +238,15 @@ static ft_error verdict(ft_fit_result *r)
         gsl_error_handler_t *host_ = gsl_set_error_handler(on_gsl_error);                          \
         err = (call);                                                                              \
         gsl_set_error_handler(host_);                                                              \
+        if (err != FT_OK && (r)->message[0] == '\0') /* every failure gives its reason */          \
+            snprintf((r)->message, sizeof(r)->message, "%s", fit_failure_text(err));               \
     } while (0)
+
+/* The reason of a failure that no check named: the error's own. */
+static const char *fit_failure_text(ft_error err)
+{
+    return err == FT_ERR_CONVERGE ? "no start converged" : ft_error_message(err);
+}
 
 static void set_names(ft_fit_result *r, const char *const *names, size_t p)
 {
@@ -626,6 +634,10 @@ size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t m
     size_t w = 0, i = 0;
     double m = (double)(per_decade ? per_decade : 1);
     while (i < n && w < max) {
+        if (!isfinite(t[i])) {
+            n = i; /* the windows end before a t that is not finite */
+            break;
+        }
         start[w++] = i;
         if (t[i] < 1.0) {
             i++;
@@ -637,8 +649,11 @@ size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t m
         while (pow(10.0, (k + 1.0) / m) <= t[i])
             k += 1.0;
         double edge = pow(10.0, (k + 1.0) / m);
+        size_t first = i;
         while (i < n && t[i] < edge)
             i++;
+        if (i == first)
+            i++; /* times that do not increase: each is a window, never a loop */
     }
     if (w < max)
         start[w] = n;

@@ -169,6 +169,9 @@ static void mobility(ft_point_analysis *pa, size_t seeds, const scratch *sc)
     if (m > 3)
         (void)ft_fit_mobility(pa->mobility_rho, pa->mobility_mu,
                               weighted ? pa->mobility_sigma : NULL, m, pa->f1.value[0], &pa->f5);
+    else
+        snprintf(pa->f5.message, sizeof pa->f5.message,
+                 "%zu windows from t = 1 below rho_inf with mu recorded; F5 needs 4", m);
 }
 
 ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *pa)
@@ -196,6 +199,9 @@ ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *p
             flat_rule(pa);
             bounds_rule(pa);
             mobility(pa, seeds, &sc);
+        } else {
+            snprintf(pa->f5.message, sizeof pa->f5.message,
+                     "F1 not fitted, so no rho_inf to measure the mobility against");
         }
         if (fitted == FT_ERR_NOMEM)
             err = fitted;

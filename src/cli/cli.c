@@ -28,10 +28,11 @@ static const command *command_of(const char *name);
 static const command commands[] = {
     {"run", cmd_run,
      "run [SCENE] [--set KEY=VALUE]... [--trace FILE] [--final-map FILE]\n"
-     "      [--final-loads FILE] [--draws FILE]\n",
+     "      [--final-loads FILE] [--draws FILE] [--progress]\n",
      "        Run a scene (default: the embedded default scene) and write its\n"
      "        trace (CSV, stdout by default) and, if asked, the final map and\n"
-     "        the final configuration's loads, and a log of every draw.\n"},
+     "        the final configuration's loads, and a log of every draw.\n"
+     "        --progress: progress lines on stderr for logs (every 10 s).\n"},
     {"scene", cmd_scene, "scene [SCENE] [--set KEY=VALUE]...\n",
      "        Print the scene as it will run, every key spelled out.\n"},
     {"check", cmd_check,
@@ -188,5 +189,6 @@ int ft_cli_main(int argc, char **argv)
             char *help_argv[3] = {argv[0], (char *)"help", (char *)c->name};
             return cmd_help(3, help_argv);
         }
-    return c->run(argc, argv);
+    int status = c->run(argc, argv);
+    return cli_stdout_finish(status);
 }

@@ -9,27 +9,48 @@
  * The program reads the files (with its caps and messages) and writes the
  * tables; the library computes. */
 #include "cmd.h"
+#include "sweepdir.h"
 #include "util.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-#define TRACE_MAX_BYTES ((size_t)512 << 20)
 #define INDEX_MAX_BYTES ((size_t)256 << 20)
 #define MAX_SWEEPS 64
 
-static ft_error parse_trace(const char *text, size_t len, const char *file, const char *base_dir,
-                            void *out, ft_diag *diag)
+/* A trace read as a stream (no cap on its size: 40 bytes a row). */
+static int feed_trace(void *ctx, const char *bytes, size_t n)
 {
-    (void)base_dir;
-    return ft_trace_parse(text, len, file, out, diag);
+    ft_diag diag;
+    ft_error err = ft_trace_reader_feed(ctx, bytes, n, &diag);
+    return err == FT_OK ? 0 : cli_report(&diag);
 }
 
 static int read_trace(const char *path, ft_trace *tr)
 {
-    return cli_parse_file(path, TRACE_MAX_BYTES, NULL, parse_trace, tr);
+    memset(tr, 0, sizeof *tr);
+    ft_trace_reader *r = NULL;
+    if (ft_trace_reader_new(path, &r) != FT_OK) {
+        cli_say("%s: error: out of memory", path);
+        return EXIT_RUNTIME;
+    }
+    int st = cli_stream_file(path, NULL, feed_trace, r);
+    ft_diag diag;
+    if (st == 0 && ft_trace_reader_finish(r, tr, &diag) != FT_OK)
+        st = cli_report(&diag);
+    ft_trace_reader_free(r);
+    if (st == 0 && isnan(tr->rho[0])) { /* every analysis is of rho(t) */
+        cli_say("%s: error: the trace has no rho column: the fits need rho (the scene's record "
+                "must list it)",
+                path);
+        ft_trace_clear(tr);
+        st = EXIT_INPUT;
+    }
+    return st;
 }
 
 static ft_error parse_index(const char *text, size_t len, const char *file, const char *base_dir,
@@ -44,11 +65,31 @@ static ft_error parse_index(const char *text, size_t len, const char *file, cons
 static int fit_traces(int n, char **paths)
 {
     ft_trace *tr = calloc((size_t)n, sizeof *tr);
-    if (tr == NULL)
+    if (tr == NULL) {
+        cli_say("error: out of memory");
         return EXIT_RUNTIME;
+    }
     int st = 0;
-    for (int i = 0; i < n && st == 0; i++)
-        st = read_trace(paths[i], &tr[i]);
+    for (int i = 0; i < n && st == 0; i++) {
+        struct stat si, sj;
+        for (int j = 0; j < i && st == 0; j++)
+            if (stat(paths[i], &si) == 0 && stat(paths[j], &sj) == 0 && si.st_dev == sj.st_dev &&
+                si.st_ino == sj.st_ino) {
+                /* one replicate counted twice would shrink every error bar */
+                cli_say("%s: error: the same trace as %s: give each replicate once", paths[i],
+                        paths[j]);
+                st = EXIT_INPUT;
+            }
+        if (st == 0)
+            st = read_trace(paths[i], &tr[i]);
+        if (st == 0 && tr[i].n != tr[0].n) {
+            /* pooled replicates share one t axis (ANALYSIS.md A1) */
+            cli_say("%s: error: %zu taps, but %s has %zu: the traces of one point must have the "
+                    "same taps",
+                    paths[i], tr[i].n - 1, paths[0], tr[0].n - 1);
+            st = EXIT_INPUT;
+        }
+    }
     ft_point_analysis pa;
     memset(&pa, 0, sizeof pa);
     ft_error err = st == 0 ? ft_point_analyze(tr, (size_t)n, &pa) : FT_OK;
@@ -63,9 +104,7 @@ static int fit_traces(int n, char **paths)
         ft_fit_print(&pa.f1, "F1 rho(t)", stdout);
         printf("late (last tenth): rho %.6g +- %.2g, mu %.4g, R %.4g, phi %.4g\n", pa.rho_late,
                pa.rho_late_err, pa.mu_late, pa.R_late, pa.phi_late);
-        ft_fit_print(&pa.f5, "F5 mu(rho)", stdout);
-        if (fflush(stdout) != 0)
-            st = EXIT_RUNTIME;
+        ft_fit_print(&pa.f5, "F5 mu(rho)", stdout); /* a write error: cli_stdout_finish */
     }
     ft_point_analysis_clear(&pa);
     for (int i = 0; i < n; i++)
@@ -82,6 +121,7 @@ typedef struct fit_args {
     size_t n_sweeps;
     size_t first, count; /* --seeds FIRST:COUNT (count 0: all) */
     uint64_t taps;       /* --taps T (UINT64_MAX: all) */
+    bool seeds_given;    /* --seeds was given */
 } fit_args;
 
 /* The trace loader of the analysis: reads DIR/TRACE, cut after --taps. */
@@ -113,38 +153,174 @@ static ft_error load_trace(void *ctx, size_t folder, const char *trace, ft_trace
     return ld->status == 0 ? FT_OK : ld->status == EXIT_RUNTIME ? FT_ERR_NOMEM : FT_ERR_RANGE;
 }
 
-/* Reads every DIR/index.csv. */
-static int read_indexes(const fit_args *fa, ft_sweep_index **idx)
+/* A library error reported: its diagnostic, or (an allocation that failed
+ * before one was set) the error's message. */
+static int report_error(ft_error err, const ft_diag *diag)
 {
-    int st = 0;
-    for (size_t d = 0; d < fa->n_sweeps && st == 0; d++) {
-        char path[PATH_MAX];
-        snprintf(path, sizeof path, "%s/index.csv", fa->sweeps[d]);
-        st = cli_parse_file(path, INDEX_MAX_BYTES, NULL, parse_index, &idx[d]);
-    }
-    return st;
+    if (diag->code != FT_OK)
+        return cli_report(diag);
+    cli_say("error: %s", ft_error_message(err));
+    return cli_exit_status(err);
 }
 
-static int make_dir(const char *path)
+/* The file DIR/PATH (a run's trace or map, named in the index) matches
+ * what the manifest records; else a message naming the run. */
+static int check_run_file(const char *dir, const char *path, const char *what,
+                          const ft_manifest_file *want, const char *name)
 {
-    if (mkdir(path, 0777) != 0 && errno != EEXIST) {
-        cli_say("%s: error: cannot create the folder: %s", path, strerror(errno));
+    char full[PATH_MAX + 600];
+    snprintf(full, sizeof full, "%s/%s", dir, path);
+    ft_manifest_file got;
+    if (sweepdir_file_sum(full, &got) != 0) {
+        cli_say("%s: error: run %s: its %s %s", dir, name, what,
+                errno == ENOENT ? "is missing" : strerror(errno));
+        return EXIT_INPUT;
+    }
+    if (got.size != want->size || got.sum != want->sum) {
+        cli_say("%s: error: run %s: its %s does not match the manifest (%llu bytes, the manifest "
+                "says %llu%s)",
+                dir, name, what, (unsigned long long)got.size, (unsigned long long)want->size,
+                got.size == want->size ? ", another checksum" : "");
         return EXIT_INPUT;
     }
     return 0;
 }
 
-/* OUT, OUT/windows and OUT/mobility. */
-static int make_out_dirs(const char *out)
+/* The folder dir against its manifest: the index as its sweep wrote it,
+ * every run it lists finished, its files as the manifest records them. */
+static int check_folder(const char *dir, const ft_sweep_index *idx)
 {
-    char sub[PATH_MAX + 16];
-    int st = make_dir(out);
-    snprintf(sub, sizeof sub, "%s/windows", out);
-    if (st == 0)
-        st = make_dir(sub);
-    snprintf(sub, sizeof sub, "%s/mobility", out);
-    if (st == 0)
-        st = make_dir(sub);
+    ft_manifest *m = NULL;
+    int st = sweepdir_read_manifest(dir, &m);
+    if (st == 0 && m == NULL) {
+        cli_say("%s: error: not a sweep folder (it has no manifest)", dir);
+        st = EXIT_INPUT;
+    }
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/index.csv", dir);
+    ft_manifest_file f;
+    if (st == 0 && (sweepdir_file_sum(path, &f) != 0 || f.size != ft_manifest_index(m).size ||
+                    f.sum != ft_manifest_index(m).sum)) {
+        cli_say("%s: error: does not match the folder's manifest (changed after its sweep wrote "
+                "it)",
+                path);
+        st = EXIT_INPUT;
+    }
+    int c_trace = ft_sweep_index_find(idx, "trace"), c_map = ft_sweep_index_find(idx, "map");
+    for (size_t r = 0; st == 0 && r < ft_sweep_index_rows(idx); r++) {
+        const char *trace = ft_sweep_index_cell(idx, r, (size_t)c_trace);
+        char name[FT_SWEEP_NAME_MAX + 1] = "";
+        size_t n = strlen(trace);
+        if (n > 9 && n - 9 <= FT_SWEEP_NAME_MAX && strncmp(trace, "runs/", 5) == 0 &&
+            strcmp(trace + n - 4, ".csv") == 0)
+            snprintf(name, sizeof name, "%.*s", (int)(n - 9), trace + 5);
+        const ft_manifest_run *e = name[0] ? ft_manifest_find(m, name) : NULL;
+        if (e == NULL) {
+            size_t unfinished = 0;
+            for (size_t q = r; q < ft_sweep_index_rows(idx); q++) {
+                const char *t = ft_sweep_index_cell(idx, q, (size_t)c_trace);
+                size_t k = strlen(t);
+                char nm[FT_SWEEP_NAME_MAX + 1] = "";
+                if (k > 9 && k - 9 <= FT_SWEEP_NAME_MAX)
+                    snprintf(nm, sizeof nm, "%.*s", (int)(k - 9), t + 5);
+                unfinished += ft_manifest_find(m, nm) == NULL;
+            }
+            cli_say("%s: error: run %s is not finished (%zu of the %zu runs are not): finish the "
+                    "sweep first",
+                    dir, name[0] ? name : trace, unfinished, ft_sweep_index_rows(idx));
+            st = EXIT_INPUT;
+            break;
+        }
+        st = check_run_file(dir, trace, "trace", &e->trace, name);
+        if (st == 0 && c_map >= 0) {
+            if (!e->has_map) {
+                cli_say("%s: error: run %s: the manifest lists no map", dir, name);
+                st = EXIT_INPUT;
+            } else {
+                st = check_run_file(dir, ft_sweep_index_cell(idx, r, (size_t)c_map), "map", &e->map,
+                                    name);
+            }
+        }
+    }
+    ft_manifest_free(m);
+    return st;
+}
+
+/* Reads every DIR/index.csv, each folder locked shared (lock[d]), and
+ * checks the folder against its manifest. */
+static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock *lock)
+{
+    int st = 0;
+    for (size_t d = 0; d < fa->n_sweeps && st == 0; d++) {
+        const char *dir = fa->sweeps[d];
+        if ((st = cli_path_check(dir, "option '--sweep'")) != 0)
+            break;
+        char path[PATH_MAX];
+        struct stat sb;
+        snprintf(path, sizeof path, "%s/lock", dir);
+        if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
+            cli_say("%s: error: not a sweep folder (a file, not a folder)", dir);
+            st = EXIT_INPUT;
+        } else if (stat(dir, &sb) == 0) {
+            st = sweepdir_lock_take(&lock[d], path, dir, false, false,
+                                    "fit it when its sweep has ended");
+        }
+        snprintf(path, sizeof path, "%s/index.csv", dir);
+        if (st == 0)
+            st = cli_parse_file(path, INDEX_MAX_BYTES, NULL, parse_index, &idx[d]);
+        if (st == 0 && ft_sweep_index_rows(idx[d]) == 0) {
+            cli_say("%s: error: no finished runs (its index lists none)", dir);
+            st = EXIT_INPUT;
+        }
+        if (st == 0)
+            st = check_folder(dir, idx[d]);
+    }
+    return st;
+}
+
+/* OUT as found: absent, empty, or the tables of an earlier fit (which the
+ * new ones replace whole); anything else is refused. */
+static int check_out(const char *out)
+{
+    static const char *const ours[] = {
+        "points.csv", "thresholds.csv", "summary.txt", "windows", "mobility", ".", ".."};
+    struct stat sb;
+    if (stat(out, &sb) != 0)
+        return 0;
+    DIR *d = S_ISDIR(sb.st_mode) ? opendir(out) : NULL;
+    bool foreign = d == NULL;
+    struct dirent *e;
+    while (d != NULL && !foreign && (e = readdir(d)) != NULL) {
+        foreign = true;
+        for (size_t k = 0; k < sizeof ours / sizeof ours[0]; k++)
+            foreign &= strcmp(e->d_name, ours[k]) != 0;
+    }
+    if (d != NULL)
+        closedir(d);
+    if (foreign) {
+        cli_say("%s: error: %s: give another --out", out,
+                S_ISDIR(sb.st_mode) ? "not empty, and not the tables of frictris fit"
+                                    : "exists and is not a folder");
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* The folder tmp beside out, with windows/ and mobility/. */
+static int make_out_dirs(const char *out, char *tmp, size_t size)
+{
+    int st = sweepdir_temp_folder(out, tmp, size);
+    char sub[PATH_MAX + 64];
+    snprintf(sub, sizeof sub, "%s/windows", tmp);
+    if (st == 0 && mkdir(sub, 0777) != 0)
+        st = EXIT_RUNTIME;
+    snprintf(sub, sizeof sub, "%s/mobility", tmp);
+    if (st == 0 && mkdir(sub, 0777) != 0)
+        st = EXIT_RUNTIME;
+    if (st == EXIT_RUNTIME) {
+        cli_say("%s: error: cannot create the folder: %s", sub, strerror(errno));
+        sweepdir_remove_folder(tmp);
+    }
     return st;
 }
 
@@ -204,37 +380,65 @@ static int write_tables(const ft_sweep_analysis *a, const char *out)
         if (st == 0)
             st = write_table(out, file, a, p, NULL, ft_sweep_analysis_write_mobility);
     }
-    if (st == 0)
-        printf("tables in %s: points.csv, thresholds.csv, summary.txt, windows/, mobility/\n", out);
     return st;
 }
 
 static int fit_sweep(const fit_args *fa)
 {
     ft_sweep_index *idx[MAX_SWEEPS] = {NULL};
+    sweepdir_lock lock[MAX_SWEEPS], out_lock = {.fd = -1};
+    for (size_t d = 0; d < MAX_SWEEPS; d++)
+        lock[d].fd = -1;
     ft_sweep_analysis *a = NULL;
     ft_diag diag;
-    int st = read_indexes(fa, idx);
-    if (st == 0 && ft_sweep_analysis_new((const ft_sweep_index *const *)idx, fa->sweeps,
-                                         fa->n_sweeps, &a, &diag) != FT_OK)
-        st = cli_report(&diag);
-    char out[PATH_MAX];
+    ft_diag_clear(&diag);
+    int st = fa->out != NULL ? cli_path_check(fa->out, "option '--out'") : 0;
+    if (st == 0)
+        st = read_indexes(fa, idx, lock);
+    ft_error err = FT_OK;
+    if (st == 0 && (err = ft_sweep_analysis_new((const ft_sweep_index *const *)idx, fa->sweeps,
+                                                fa->n_sweeps, &a, &diag)) != FT_OK)
+        st = report_error(err, &diag);
+    char out[PATH_MAX], tmp[PATH_MAX + 32], lock_path[PATH_MAX + 8];
     if (fa->out != NULL)
         snprintf(out, sizeof out, "%s", fa->out);
     else
         snprintf(out, sizeof out, "%.*s/analysis", PATH_MAX - 16, fa->sweeps[0]);
     if (st == 0)
-        st = make_out_dirs(out);
-    if (st == 0)
         st = check_seeds(a, fa);
-    loader ld = {fa, 0};
-    if (st == 0 && ft_sweep_analysis_run(a, fa->first, fa->count, load_trace, &ld, &diag) != FT_OK)
-        st = ld.status != 0 ? ld.status : cli_report(&diag);
+    /* the tables are built in a folder beside OUT, which replaces OUT whole
+     * when they are complete: a failure leaves OUT as it was */
+    snprintf(lock_path, sizeof lock_path, "%s.lock", out);
     if (st == 0)
-        st = write_tables(a, out);
+        st = sweepdir_lock_take(&out_lock, lock_path, out, true, false,
+                                "run this again when it has ended");
+    if (st == 0)
+        st = check_out(out);
+    bool made = false;
+    if (st == 0)
+        made = (st = make_out_dirs(out, tmp, sizeof tmp)) == 0;
+    loader ld = {fa, 0};
+    ft_diag_clear(&diag);
+    if (st == 0 &&
+        (err = ft_sweep_analysis_run(a, fa->first, fa->count, load_trace, &ld, &diag)) != FT_OK)
+        st = ld.status != 0 ? ld.status : report_error(err, &diag);
+    if (st == 0)
+        st = write_tables(a, tmp);
+    if (st == 0) {
+        made = false;
+        st = sweepdir_install_folder(tmp, out);
+    }
+    if (made)
+        sweepdir_remove_folder(tmp);
+    if (st == 0)
+        printf("tables in %s: points.csv, %ssummary.txt, windows/, mobility/\n", out,
+               ft_sweep_analysis_has_boxes(a) ? "thresholds.csv, " : "");
+    sweepdir_lock_release(&out_lock);
     ft_sweep_analysis_free(a);
-    for (size_t d = 0; d < fa->n_sweeps; d++)
+    for (size_t d = 0; d < fa->n_sweeps; d++) {
         ft_sweep_index_free(idx[d]);
+        sweepdir_lock_release(&lock[d]);
+    }
     return st;
 }
 
@@ -243,15 +447,10 @@ static int fit_sweep(const fit_args *fa)
 /* --seeds FIRST:COUNT, replicates FIRST .. FIRST + COUNT - 1. */
 static int parse_seeds(const char *v, fit_args *fa)
 {
-    char *end = NULL;
-    unsigned long long a = strtoull(v, &end, 10), b = 0;
-    bool ok = end != v && *end == ':' && v[0] >= '0' && v[0] <= '9';
-    if (ok) {
-        const char *w = end + 1;
-        b = strtoull(w, &end, 10);
-        ok = end != w && *end == '\0' && w[0] >= '0' && w[0] <= '9' && b >= 1 && a <= 100000 &&
-             b <= 100000;
-    }
+    const char *colon = strchr(v, ':');
+    uint64_t a = 0, b = 0;
+    bool ok = colon != NULL && cli_parse_uint(v, (size_t)(colon - v), 0, 100000, &a) &&
+              cli_parse_uint(colon + 1, strlen(colon + 1), 1, 100000, &b);
     if (!ok)
         return cli_usage_error("--seeds %s: expected FIRST:COUNT, e.g. 0:4 (replicates 0 to 3)", v);
     fa->first = (size_t)a;
@@ -261,11 +460,10 @@ static int parse_seeds(const char *v, fit_args *fa)
 
 static int parse_taps(const char *v, fit_args *fa)
 {
-    char *end = NULL;
-    unsigned long long tt = strtoull(v, &end, 10);
-    if (end == v || *end != '\0' || v[0] < '0' || v[0] > '9' || tt < 1 || tt > FT_MAX_TAPS)
+    uint64_t tt = 0;
+    if (!cli_parse_uint(v, strlen(v), 1, FT_MAX_TAPS, &tt))
         return cli_usage_error("--taps %s: expected a number of taps >= 1", v);
-    fa->taps = (uint64_t)tt;
+    fa->taps = tt;
     return 0;
 }
 
@@ -279,9 +477,20 @@ static int parse_option(int argc, char **argv, int *i, fit_args *fa, bool *subse
             seeds_or_taps ? "option '%s' needs a value" : "option '%s' needs a folder", opt);
     const char *v = argv[++*i];
     if (seeds_or_taps) {
+        bool seeds = opt[2] == 's';
+        if (seeds ? fa->seeds_given : fa->taps != UINT64_MAX)
+            return cli_usage_error("option '%s' given twice", opt);
+        fa->seeds_given |= seeds;
         *subset = true;
-        return opt[2] == 's' ? parse_seeds(v, fa) : parse_taps(v, fa);
+        return seeds ? parse_seeds(v, fa) : parse_taps(v, fa);
     }
+    char what[32];
+    snprintf(what, sizeof what, "option '%s'", opt);
+    int st = cli_path_check(v, what);
+    if (st != 0)
+        return st;
+    if (opt[2] == 'o' && fa->out != NULL)
+        return cli_usage_error("option '--out' given twice ('%s' and '%s')", fa->out, v);
     if (opt[2] == 'o')
         fa->out = v;
     else if (fa->n_sweeps == MAX_SWEEPS)
@@ -308,6 +517,8 @@ int cmd_fit(int argc, char **argv)
                                    "DIR... [--out DIR] [--seeds FIRST:COUNT] [--taps T])",
                                    a);
         } else {
+            if ((st = cli_path_check(a, "a trace given to fit")) != 0)
+                return st;
             if (n_traces == 0)
                 first_trace = i;
             else if (first_trace + n_traces != i)

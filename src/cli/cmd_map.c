@@ -48,10 +48,15 @@ static int map_command(int argc, char **argv, ft_config **cfg, ft_scene *scene, 
         return status;
     if (op.positional == NULL)
         return cli_usage_error("%s needs a map file", argv[1]);
+    cli_scene_origin origin;
+    memset(&origin, 0, sizeof origin);
     status = cli_apply_sets(&op, scene, FT_KEY_W_C | FT_KEY_Q | FT_KEY_ENGINE | FT_KEY_PRECISION,
-                            NULL);
+                            &origin);
     if (status == 0)
         status = cli_load_map(op.positional, NULL, cfg);
+    if (status == 0 &&
+        (status = cli_exact_guard(&scene->params, *cfg, op.positional, &origin.at[3])) != 0)
+        ft_config_free(*cfg); /* R15: exact's memory bounded first */
     if (status != 0)
         return status;
     /* R14, R15: the engine and the arithmetic asked for (the same bits for

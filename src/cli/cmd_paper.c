@@ -319,24 +319,36 @@ static int parse_args(int argc, char **argv, const paper_preset **p, const char 
     *out = NULL;
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     snprintf(jobs, size, "%ld", ncpu > 0 ? ncpu : 1);
+    const char *preset = NULL;
+    bool jobs_seen = false;
     for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--full") == 0)
-            *p = &FULL;
-        else if (strcmp(argv[i], "--tiny") == 0)
-            *p = &TINY;
-        else if (strcmp(argv[i], "--quick") == 0)
-            *p = &QUICK;
-        else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
+        const char *a = argv[i];
+        if (strcmp(a, "--full") == 0 || strcmp(a, "--tiny") == 0 || strcmp(a, "--quick") == 0) {
+            if (preset != NULL) /* --quick --full: contradictory, or repeated */
+                return cli_usage_error("%s and %s: give one preset", preset, a);
+            preset = a;
+            *p = a[2] == 'f' ? &FULL : a[2] == 't' ? &TINY : &QUICK;
+        } else if (strcmp(a, "--out") == 0 && i + 1 < argc) {
+            if (*out != NULL)
+                return cli_usage_error("option '--out' given twice ('%s' and '%s')", *out,
+                                       argv[i + 1]);
             *out = argv[++i];
-        else if (strcmp(argv[i], "-j") == 0 && i + 1 < argc) {
-            char *end;
-            long j = strtol(argv[++i], &end, 10);
-            if (*end != '\0' || j < 1 || j > 1024)
+            int st = cli_path_check(*out, "option '--out'");
+            if (st != 0)
+                return st;
+        } else if (strcmp(a, "-j") == 0 && i + 1 < argc) {
+            uint64_t j = 0;
+            if (jobs_seen)
+                return cli_usage_error("option '-j' given twice");
+            jobs_seen = true;
+            if (!cli_parse_uint(argv[i + 1], strlen(argv[i + 1]), 1, 1024, &j))
                 return cli_usage_error("-j %s: expected a number of processes in [1, 1024]",
-                                       argv[i]);
-            snprintf(jobs, size, "%ld", j);
+                                       argv[i + 1]);
+            i++;
+            snprintf(jobs, size, "%llu", (unsigned long long)j);
         } else
-            return cli_usage_error("usage: frictris paper [--quick | --full] [--out DIR] [-j N]");
+            return cli_usage_error(
+                "usage: frictris paper [--quick | --full | --tiny] [--out DIR] [-j N]");
     }
     return 0;
 }

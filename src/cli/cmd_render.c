@@ -50,6 +50,12 @@ static int parse_args(int argc, char **argv, render_args *ra)
                 value = argv[++i];
             else
                 return cli_usage_error("option '--%s' needs a value", names[k]);
+            const char **slot = k == 0 ? &ra->png : k == 1 ? &ra->view : k == 3 ? &ra->cell : NULL;
+            if (slot != NULL && *slot != NULL)
+                return cli_usage_error("option '--%s' given twice ('%s' and '%s')", names[k], *slot,
+                                       value);
+            if (k == 0 && cli_path_check(value, "option '--png'") != 0)
+                return EXIT_INPUT;
             switch (k) {
             case 0: ra->png = value; break;
             case 1: ra->view = value; break;
@@ -63,6 +69,8 @@ static int parse_args(int argc, char **argv, render_args *ra)
         } else if (a[0] == '-' && a[1] != '\0') {
             return cli_usage_error("unknown option '%s'", a);
         } else if (ra->map == NULL) {
+            if (cli_path_check(a, "the map file of render") != 0)
+                return EXIT_INPUT;
             ra->map = a;
         } else {
             return cli_usage_error(
@@ -89,11 +97,8 @@ static int make_options(const render_args *ra, ft_render_options *opt)
     }
     if (ra->cell != NULL) {
         const char *c = ra->cell;
-        long v = 0;
-        size_t n = 0;
-        for (; c[n] >= '0' && c[n] <= '9' && v <= FT_RENDER_CELL_MAX; n++)
-            v = 10 * v + (c[n] - '0');
-        if (n == 0 || c[n] != '\0' || v < FT_RENDER_CELL_MIN || v > FT_RENDER_CELL_MAX) {
+        uint64_t v = 0;
+        if (!cli_parse_uint(c, strlen(c), FT_RENDER_CELL_MIN, FT_RENDER_CELL_MAX, &v)) {
             cli_say("--cell %s: error: out of range, must be an integer in [%d, %d] (the cell size "
                     "in pixels)",
                     c, FT_RENDER_CELL_MIN, FT_RENDER_CELL_MAX);
@@ -136,10 +141,22 @@ int cmd_render(int argc, char **argv)
     uint32_t w = 0, h = 0;
     ft_error err = ft_render_size(cfg, &opt, &w, &h);
     if (err != FT_OK) { /* the options were checked: the image is too large */
+        ft_render_options smaller = opt;
+        uint32_t sw = 0, sh = 0;
+        do /* the largest cell that fits, if one does */
+            smaller.cell--;
+        while (smaller.cell >= FT_RENDER_CELL_MIN &&
+               ft_render_size(cfg, &smaller, &sw, &sh) != FT_OK);
+        char advice[96];
+        if (smaller.cell >= FT_RENDER_CELL_MIN)
+            snprintf(advice, sizeof advice, "choose --cell %d or smaller", smaller.cell);
+        else
+            snprintf(advice, sizeof advice, "the map is too large to draw whole, even at --cell %d",
+                     FT_RENDER_CELL_MIN);
         cli_say("%s: error: the image would be %lu x %lu pixels at --cell %d, over the caps of %lu "
-                "pixels a side and %llu bytes; choose a smaller --cell",
+                "pixels a side and %llu bytes; %s",
                 ra.map, (unsigned long)w, (unsigned long)h, opt.cell,
-                (unsigned long)FT_RENDER_MAX_SIDE, (unsigned long long)FT_RENDER_MAX_BYTES);
+                (unsigned long)FT_RENDER_MAX_SIDE, (unsigned long long)FT_RENDER_MAX_BYTES, advice);
         ft_config_free(cfg);
         return cli_exit_status(err);
     }

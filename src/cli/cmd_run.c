@@ -21,9 +21,16 @@ enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
 static int open_outputs(const cli_run_outputs *out, cli_output *outs)
 {
     const char *paths[N_OUT] = {out->trace, out->map, out->loads, out->draws};
-    static const char *const labels[N_OUT] = {"--trace", "--final-map", "--final-loads", "--draws"};
+    const char *const labels[N_OUT] = {out->trace ? "--trace" : "the trace", "--final-map",
+                                       "--final-loads", "--draws"};
     memset(outs, 0, N_OUT * sizeof *outs);
-    int status = cli_output_open(&outs[OUT_TRACE], paths[OUT_TRACE], labels[OUT_TRACE]);
+    unsigned given = 1u; /* the trace always */
+    for (int k = 1; k < N_OUT; k++)
+        given |= paths[k] != NULL ? 1u << k : 0u;
+    int status = cli_outputs_distinct(paths, labels, N_OUT, given);
+    if (status != 0)
+        return status;
+    status = cli_output_open(&outs[OUT_TRACE], paths[OUT_TRACE], "--trace");
     for (int k = 1; k < N_OUT && status == 0; k++)
         if (paths[k] != NULL)
             status = cli_output_open(&outs[k], paths[k], labels[k]);
@@ -49,36 +56,65 @@ static int close_outputs(cli_output *outs, bool ok)
     return closing;
 }
 
-/* The progress line on stderr (a terminal), at most twice a second. */
-static void progress_line(uint64_t t, uint64_t taps, double start, double *last)
+/* The progress on stderr: on a terminal, one line redrawn at most twice a
+ * second; for logs (--progress), a line every 10 s. */
+static void progress_line(cli_progress mode, uint64_t t, uint64_t taps, double start, double *last)
 {
-    if (cli_now() - *last < 0.5)
+    if (cli_now() - *last < (mode == CLI_PROGRESS_LOG ? 10.0 : 0.5))
         return;
     *last = cli_now();
     double el = *last - start;
-    fprintf(stderr, "\rfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left ",
-            (unsigned long long)t, (unsigned long long)taps, 100.0 * (double)t / (double)taps, el,
-            el * (double)(taps - t) / (double)t);
+    fprintf(stderr, "%sfrictris: tap %llu/%llu (%.1f%%), %.0f s elapsed, about %.0f s left%s",
+            mode == CLI_PROGRESS_LOG ? "" : "\r", (unsigned long long)t, (unsigned long long)taps,
+            100.0 * (double)t / (double)taps, el, el * (double)(taps - t) / (double)t,
+            mode == CLI_PROGRESS_LOG ? "\n" : " ");
+}
+
+/* --progress before the initial packing: what it is, and for a rain the
+ * time it may take.  The rain's cost is its fall steps, about N H / 2 for
+ * N = 3/4 of the sites (measured: 22 ns a step with engine = fast, 34 with
+ * ref, on the 2-core machine of the README's table). */
+static void progress_start(const ft_params *p)
+{
+    if (p->init != FT_INIT_RAIN) {
+        fprintf(stderr, "frictris: %s: %ld x %ld box, %llu taps\n", ft_init_name(p->init),
+                (long)p->width, (long)p->height, (unsigned long long)p->taps);
+        return;
+    }
+    double sites = (double)p->width * (double)p->height;
+    double grains = 0.75 * sites;
+    if (p->max_grains != FT_NO_CAP && (double)p->max_grains < grains)
+        grains = (double)p->max_grains;
+    double ns = p->engine == FT_ENGINE_FAST ? 22.0 : 34.0;
+    fprintf(stderr,
+            "frictris: rain: %ld x %ld box, about %.0f grains, about %.3g s (no progress is shown "
+            "during the rain), then %llu taps\n",
+            (long)p->width, (long)p->height, grains,
+            grains * 0.5 * (double)p->height * ns * 1e-9 + 1e-3, (unsigned long long)p->taps);
 }
 
 /* The taps and the trace, then the final map and loads.  Returns whether
  * every write succeeded (a write error shows in ferror(), reported when the
  * output is finished). */
-static bool run_taps(ft_sim *sim, const ft_params *p, cli_output *outs, bool progress)
+static bool run_taps(ft_sim *sim, const ft_params *p, cli_output *outs, cli_progress progress)
 {
     FILE *trace = outs[OUT_TRACE].f;
     bool ok = ft_trace_write_header(p->record, trace) == FT_OK &&
               ft_trace_write_line(p->record, ft_sim_observe(sim), trace) == FT_OK;
-    progress = progress && p->taps > 0;
+    if (p->taps == 0 && progress == CLI_PROGRESS_TERMINAL)
+        progress = CLI_PROGRESS_NONE;
     double start = cli_now(), last = start;
     for (uint64_t t = 1; ok && t <= p->taps; t++) {
         ft_sim_tap(sim);
         ok = ft_trace_write_line(p->record, ft_sim_observe(sim), trace) == FT_OK;
-        if (progress)
-            progress_line(t, p->taps, start, &last);
+        if (progress != CLI_PROGRESS_NONE)
+            progress_line(progress, t, p->taps, start, &last);
     }
-    if (progress && last > start)
+    if (progress == CLI_PROGRESS_TERMINAL && last > start)
         fputs("\r\033[K", stderr);
+    if (progress == CLI_PROGRESS_LOG)
+        fprintf(stderr, "frictris: %llu taps done in %.1f s\n", (unsigned long long)p->taps,
+                cli_now() - start);
     if (ok && outs[OUT_MAP].f != NULL)
         ok = ft_map_write(ft_sim_config(sim), outs[OUT_MAP].f) == FT_OK;
     if (ok && outs[OUT_LOADS].f != NULL)
@@ -87,7 +123,7 @@ static bool run_taps(ft_sim *sim, const ft_params *p, cli_output *outs, bool pro
 }
 
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
-            bool progress)
+            cli_progress progress)
 {
     const ft_params *p = &scene->params;
     if (out->draws != NULL && p->engine == FT_ENGINE_FAST)
@@ -95,6 +131,8 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
                                "copy of the stream and logs no draws (spec/MODEL.md R14)");
     ft_config *initial = NULL;
     int status = cli_load_initial(scene, origin, &initial);
+    if (status == 0) /* R15: exact's memory bounded before any output */
+        status = cli_exact_guard(p, NULL, NULL, &origin->at[3]);
     cli_output outs[N_OUT];
     if (status == 0)
         status = open_outputs(out, outs);
@@ -110,8 +148,14 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     if (outs[OUT_DRAWS].f != NULL && (err = ft_drawlog_new(outs[OUT_DRAWS].f, p, &log)) == FT_OK)
         ft_drawlog_attach(log, &options);
     ft_sim *sim = NULL;
+    double packing = cli_now();
+    if (err == FT_OK && progress == CLI_PROGRESS_LOG)
+        progress_start(p);
     if (err == FT_OK)
         err = ft_sim_new(p, initial, &options, &sim);
+    if (err == FT_OK && progress == CLI_PROGRESS_LOG)
+        fprintf(stderr, "frictris: initial packing done in %.1f s: %zu grains\n",
+                cli_now() - packing, ft_sim_observe(sim)->N);
     ft_config_free(initial);
     if (err != FT_OK) {
         cli_say("error: %s", ft_error_message(err));
@@ -131,11 +175,14 @@ int cmd_run(int argc, char **argv)
     cli_options op;
     ft_scene scene;
     cli_scene_origin origin;
-    int status = cli_scene_of_args(argc, argv, "set trace final-map final-loads draws", &op, &scene,
-                                   &origin);
+    int status = cli_scene_of_args(argc, argv, "set trace final-map final-loads draws progress",
+                                   &op, &scene, &origin);
     cli_run_outputs out = {op.trace, op.final_map, op.final_loads, op.draws};
+    cli_progress mode = op.progress             ? CLI_PROGRESS_LOG
+                        : isatty(STDERR_FILENO) ? CLI_PROGRESS_TERMINAL
+                                                : CLI_PROGRESS_NONE;
     if (status == 0)
-        status = cli_run(&scene, &origin, &out, isatty(STDERR_FILENO));
+        status = cli_run(&scene, &origin, &out, mode);
     ft_scene_clear(&scene);
     return status;
 }

@@ -14,35 +14,35 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <unistd.h>
 
 typedef struct sweep_args {
     const char *file, *out, *shard;
     long jobs;
-    bool status_only;
+    bool status_only, wait;
     size_t shard_i, shard_n;
 } sweep_args;
 
 /* The number of -j N, --jobs N (spaced: "-j N" in messages) or -jN. */
 static int parse_jobs(const char *v, bool spaced, long *jobs)
 {
-    char *end;
-    *jobs = strtol(v, &end, 10);
-    if (*end != '\0' || *jobs < 1 || *jobs > 1024)
+    uint64_t n = 0;
+    if (!cli_parse_uint(v, strlen(v), 1, 1024, &n))
         return cli_usage_error("-j%s%s: expected a number of processes in [1, 1024]",
                                spaced ? " " : "", v);
+    *jobs = (long)n;
     return 0;
 }
 
 static int parse_shard(const char *s, size_t *index, size_t *count)
 {
-    char *end;
-    unsigned long a = strtoul(s, &end, 10);
-    if (end == s || *end != '/')
-        return -1;
-    const char *b = end + 1;
-    unsigned long c = strtoul(b, &end, 10);
-    if (end == b || *end != '\0' || c == 0 || a == 0 || a > c || c > 100000)
+    const char *slash = strchr(s, '/');
+    uint64_t a = 0, c = 0;
+    if (slash == NULL || !cli_parse_uint(s, (size_t)(slash - s), 1, 100000, &a) ||
+        !cli_parse_uint(slash + 1, strlen(slash + 1), 1, 100000, &c) || a > c)
         return -1;
     *index = a - 1;
     *count = c;
@@ -54,8 +54,14 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
     memset(sa, 0, sizeof *sa);
     sa->jobs = sysconf(_SC_NPROCESSORS_ONLN);
     int st = 0;
+    bool jobs_seen = false;
     for (int i = 2; i < argc && st == 0; i++) {
         const char *a = argv[i];
+        bool is_jobs = strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0 ||
+                       (strncmp(a, "-j", 2) == 0 && a[2] != '\0');
+        if (is_jobs && jobs_seen)
+            return cli_usage_error("option '-j' given twice");
+        jobs_seen |= is_jobs;
         if (strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) {
             if (i + 1 >= argc)
                 return cli_usage_error("%s needs a number of processes", a);
@@ -65,14 +71,23 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
         } else if (strcmp(a, "--shard") == 0 || strcmp(a, "--out") == 0) {
             if (i + 1 >= argc)
                 return cli_usage_error("option '%s' needs a value", a);
-            *(a[2] == 's' ? &sa->shard : &sa->out) = argv[++i];
-        } else if (strcmp(a, "--status") == 0) {
-            sa->status_only = true;
+            const char **slot = a[2] == 's' ? &sa->shard : &sa->out;
+            if (*slot != NULL) /* last-wins would drop the first silently */
+                return cli_usage_error("option '%s' given twice ('%s' and '%s')", a, *slot,
+                                       argv[i + 1]);
+            *slot = argv[++i];
+        } else if (strcmp(a, "--status") == 0 || strcmp(a, "--wait") == 0) {
+            bool *flag = a[2] == 's' ? &sa->status_only : &sa->wait;
+            if (*flag)
+                return cli_usage_error("option '%s' given twice", a);
+            *flag = true;
         } else if (a[0] == '-') {
-            return cli_usage_error(
-                "unknown option '%s' for sweep (it takes -j N, --shard I/N, --out DIR, --status)",
-                a);
+            return cli_usage_error("unknown option '%s' for sweep (it takes -j N, --shard I/N, "
+                                   "--out DIR, --status, --wait)",
+                                   a);
         } else if (sa->file == NULL) {
+            if ((st = cli_path_check(a, "the sweep file")) != 0)
+                return st;
             sa->file = a;
         } else {
             return cli_usage_error("unexpected argument '%s': sweep takes one sweep file", a);
@@ -82,6 +97,8 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
         return st;
     if (sa->file == NULL)
         return cli_usage_error("sweep needs a sweep file");
+    if (sa->out != NULL && (st = cli_path_check(sa->out, "option '--out'")) != 0)
+        return st;
     sa->shard_i = 0;
     sa->shard_n = 1;
     if (sa->shard != NULL && parse_shard(sa->shard, &sa->shard_i, &sa->shard_n) != 0)
@@ -144,7 +161,7 @@ static int run_one(const ft_sweep *sw, const ft_scene *base, const char *dir, si
     cli_scene_origin origin;
     memset(&origin, 0, sizeof origin);
     cli_run_outputs out = {trace, ft_sweep_maps(sw) ? map : NULL, NULL, NULL};
-    int st = cli_run(&scene, &origin, &out, false);
+    int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE);
     ft_scene_clear(&scene);
     return st;
 }
@@ -157,6 +174,11 @@ typedef struct tally {
     size_t done, total, shard_done, shard_total;
     size_t *todo, n_todo; /* the shard's unfinished runs */
     double start;
+    const char *dir;
+    const ft_manifest *m;   /* the folder's manifest as found (NULL: none) */
+    ft_manifest_run *entry; /* every run's files, where ok[i] */
+    bool *ok;               /* run i is finished: its files match the manifest */
+    int manifest_status;    /* a manifest line that could not be written */
 } tally;
 
 static void progress(const tally *t, bool final)
@@ -175,20 +197,28 @@ static void progress(const tally *t, bool final)
     fputc('\n', stderr);
 }
 
-/* Which runs are finished (their trace exists), and the shard's to do. */
+/* Which runs are finished (their files match the manifest), and the
+ * shard's to do. */
 static int count_runs(const ft_sweep *sw, const char *dir, const sweep_args *sa, tally *t)
 {
-    memset(t, 0, sizeof *t);
     t->total = ft_sweep_runs(sw);
-    t->todo = malloc((t->total ? t->total : 1) * sizeof *t->todo);
-    if (t->todo == NULL) {
+    size_t n = t->total ? t->total : 1;
+    t->todo = malloc(n * sizeof *t->todo);
+    t->entry = calloc(n, sizeof *t->entry);
+    t->ok = calloc(n, sizeof *t->ok);
+    if (t->todo == NULL || t->entry == NULL || t->ok == NULL) {
         cli_say("error: out of memory");
         return EXIT_RUNTIME;
     }
     for (size_t i = 0; i < t->total; i++) {
-        char trace[PATH_MAX + 1100];
-        sweepdir_run_path(sw, dir, i, "csv", trace, sizeof trace);
-        bool finished = sweepdir_exists(trace);
+        char name[FT_SWEEP_NAME_MAX + 1], why[400];
+        ft_sweep_name(sw, i, name, sizeof name);
+        const ft_manifest_run *e = t->m ? ft_manifest_find(t->m, name) : NULL;
+        bool finished = sweepdir_run_ok(sw, dir, i, e, why, sizeof why);
+        if (finished) {
+            t->entry[i] = *e;
+            t->ok[i] = true;
+        }
         t->done += finished;
         if (i % sa->shard_n != sa->shard_i)
             continue;
@@ -206,9 +236,14 @@ static int print_status(const ft_sweep *sw, const sweep_args *sa, const tally *t
     printf("%zu/%zu runs done; this shard (%zu/%zu): %zu/%zu\n", t->done, t->total, sa->shard_i + 1,
            sa->shard_n, t->shard_done, t->shard_total);
     for (size_t k = 0; k < t->n_todo && k < 10; k++) {
-        char name[1024];
+        char name[1024], why[400];
         ft_sweep_name(sw, t->todo[k], name, sizeof name);
-        printf("missing: %s\n", name);
+        const ft_manifest_run *e = t->m ? ft_manifest_find(t->m, name) : NULL;
+        (void)sweepdir_run_ok(sw, t->dir, t->todo[k], e, why, sizeof why);
+        if (why[0] != '\0')
+            printf("missing: %s (%s: it will be run again)\n", name, why);
+        else
+            printf("missing: %s\n", name);
     }
     if (t->n_todo > 10)
         printf("missing: ... and %zu more\n", t->n_todo - 10);
@@ -229,11 +264,20 @@ static void start_child(pool *pl, const ft_sweep *sw, const ft_scene *base, cons
 {
     remove_stale(sw, dir, i);
     fflush(NULL);
-    pid_t pid = fork();
+    pid_t parent = getpid(), pid = fork();
     if (pid == 0) {
         sigaction(SIGINT, old_int, NULL);
         sigaction(SIGTERM, old_term, NULL);
         cli_install_signal_cleanup();
+#ifdef __linux__
+        /* a run whose sweep was killed ends too (removing its temporaries),
+         * and so frees the folder's lock, which it shares */
+        (void)prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent)
+            raise(SIGTERM);
+#else
+        (void)parent;
+#endif
         /* exit, not _exit: stdio was flushed before the fork, and gcov
          * (make coverage) writes its counts at exit */
         exit(run_one(sw, base, dir, i));
@@ -260,12 +304,27 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
             continue;
         pl->child[s] = 0;
         pl->running--;
-        if (WIFEXITED(ws) && WEXITSTATUS(ws) == 0) {
-            t->done++;
-            t->shard_done++;
+        size_t i = pl->child_run[s];
+        char name[FT_SWEEP_NAME_MAX + 1], why[PATH_MAX + 200];
+        bool good = WIFEXITED(ws) && WEXITSTATUS(ws) == 0;
+        if (good && sweepdir_run_entry(sw, t->dir, i, &t->entry[i], name, sizeof name, why,
+                                       sizeof why) != 0) {
+            cli_say("sweep: run %s: its files cannot be read back: %s", name, why);
+            pl->failed++;
+        } else if (good) {
+            /* the manifest names the run finished only now, its files
+             * complete and checked in */
+            int st = sweepdir_append_run(t->dir, &t->entry[i]);
+            if (st != 0) {
+                t->manifest_status = st;
+                pl->failed++;
+            } else {
+                t->ok[i] = true;
+                t->done++;
+                t->shard_done++;
+            }
         } else if (!stop_signal) {
-            char name[1024];
-            ft_sweep_name(sw, pl->child_run[s], name, sizeof name);
+            ft_sweep_name(sw, i, name, sizeof name);
             cli_say("sweep: run %s failed (%s %d)", name, WIFEXITED(ws) ? "exit status" : "signal",
                     WIFEXITED(ws) ? WEXITSTATUS(ws) : WTERMSIG(ws));
             pl->failed++;
@@ -315,26 +374,58 @@ static size_t run_pool(const ft_sweep *sw, const ft_scene *base, const char *dir
     return pl.failed;
 }
 
-/* The sweep, its base scene, its runs checked, its folder and index. */
-static int prepare(const sweep_args *sa, ft_sweep **sw, ft_scene *base, const char **dir)
+/* What a sweep works with: the sweep, its base scene, their canonical
+ * texts, its folder, the folder's lock and manifest. */
+typedef struct sweep_state {
+    ft_sweep *sw;
+    ft_scene base;
+    const char *dir;
+    char *sweep_text, *scene_text;
+    sweepdir_lock lock;
+    ft_manifest *m;
+    ft_manifest_file index;
+} sweep_state;
+
+/* The sweep, its base scene, its runs checked; its folder locked, made
+ * from the same sweep and scene if it was made before, and its index. */
+static int prepare(const sweep_args *sa, sweep_state *ss)
 {
-    ft_scene_init(base);
-    int st = sweepdir_load(sa->file, sw);
+    ft_scene_init(&ss->base);
+    ss->lock.fd = -1;
+    int st = sweepdir_load(sa->file, &ss->sw);
     if (st != 0)
         return st;
     cli_scene_origin origin;
-    const char *scene_file = ft_sweep_base_scene(*sw);
-    st = cli_load_scene(scene_file[0] ? scene_file : NULL, base, &origin);
-    *dir = sa->out ? sa->out : ft_sweep_out_dir(*sw);
+    const char *scene_file = ft_sweep_base_scene(ss->sw);
+    st = cli_load_scene(scene_file[0] ? scene_file : NULL, &ss->base, &origin);
+    ss->dir = sa->out ? sa->out : ft_sweep_out_dir(ss->sw);
     if (st == 0)
-        st = check_runs(*sw, base);
-    char runs_dir[PATH_MAX + 8];
-    snprintf(runs_dir, sizeof runs_dir, "%s/runs", *dir);
+        st = check_runs(ss->sw, &ss->base);
+    if (st == 0)
+        st = sweepdir_canon(ss->sw, &ss->base, &ss->sweep_text, &ss->scene_text);
+    char path[PATH_MAX + 8];
+    snprintf(path, sizeof path, "%s/runs", ss->dir);
     if (st == 0 && !sa->status_only)
-        st = cli_mkdirs(runs_dir);
+        st = cli_mkdirs(path);
+    snprintf(path, sizeof path, "%s/lock", ss->dir);
     if (st == 0 && !sa->status_only)
-        st = sweepdir_write_index(*sw, *dir);
+        st = sweepdir_lock_take(&ss->lock, path, ss->dir, true, sa->wait,
+                                "wait for it with --wait");
+    if (st == 0)
+        st = sweepdir_read_manifest(ss->dir, &ss->m);
+    if (st == 0 && ss->m != NULL)
+        st = sweepdir_check_origin(ss->dir, ss->m, ss->sweep_text, ss->scene_text,
+                                   ": restore it, or give another --out");
+    if (st == 0 && !sa->status_only)
+        st = sweepdir_write_index(ss->sw, ss->dir, &ss->index);
     return st;
+}
+
+/* The manifest rewritten: its head and the finished runs, in run order. */
+static int write_manifest(const sweep_state *ss, const tally *t)
+{
+    return sweepdir_write_manifest(ss->sw, ss->dir, ss->sweep_text, ss->scene_text, ss->index,
+                                   t->entry, t->ok);
 }
 
 int cmd_sweep(int argc, char **argv)
@@ -343,19 +434,28 @@ int cmd_sweep(int argc, char **argv)
     int st = parse_args(argc, argv, &sa);
     if (st != 0)
         return st;
-    ft_sweep *sw = NULL;
-    ft_scene base;
-    const char *dir = NULL;
+    sweep_state ss;
+    memset(&ss, 0, sizeof ss);
     tally t;
     memset(&t, 0, sizeof t);
-    st = prepare(&sa, &sw, &base, &dir);
+    st = prepare(&sa, &ss);
+    ft_sweep *sw = ss.sw;
+    const char *dir = ss.dir;
+    t.dir = dir;
+    t.m = ss.m;
     if (st == 0)
         st = count_runs(sw, dir, &sa, &t);
+    /* the manifest holds the finished runs only, before any run starts */
+    if (st == 0 && !sa.status_only)
+        st = write_manifest(&ss, &t);
     if (st == 0 && sa.status_only) {
         st = print_status(sw, &sa, &t);
     } else if (st == 0) {
-        size_t failed = run_pool(sw, &base, dir, sa.jobs, &t);
-        if (stop_signal) {
+        size_t failed = run_pool(sw, &ss.base, dir, sa.jobs, &t);
+        int written = write_manifest(&ss, &t); /* in run order, whatever the runs' */
+        if (t.manifest_status != 0 || written != 0) {
+            st = t.manifest_status != 0 ? t.manifest_status : written;
+        } else if (stop_signal) {
             cli_say("sweep: stopped by signal %d; run the same command again to finish",
                     (int)stop_signal);
             st = EXIT_RUNTIME;
@@ -364,7 +464,13 @@ int cmd_sweep(int argc, char **argv)
         }
     }
     free(t.todo);
-    ft_scene_clear(&base);
+    free(t.entry);
+    free(t.ok);
+    ft_manifest_free(ss.m);
+    free(ss.sweep_text);
+    free(ss.scene_text);
+    sweepdir_lock_release(&ss.lock);
+    ft_scene_clear(&ss.base);
     ft_sweep_free(sw);
     return st;
 }

@@ -22,8 +22,11 @@
 
 int cmd_vectors(int argc, char **argv)
 {
-    if (argc != 3 || argv[2][0] == '-')
+    if (argc != 3 || (argv[2][0] == '-' && argv[2][1] != '\0'))
         return cli_usage_error("usage: frictris vectors DIR");
+    int status = cli_path_check(argv[2], "vectors' folder DIR");
+    if (status != 0)
+        return status;
     ft_diag diag;
     ft_error err = ft_vectors_generate(argv[2], &diag);
     if (err != FT_OK)
@@ -130,8 +133,6 @@ int cmd_verify(int argc, char **argv)
     int status = cli_parse_options(argc, argv, 2, "trace map loads draws vectors", &op);
     if (status != 0)
         return status;
-    if (op.vectors != NULL && op.vectors[0] == '\0')
-        return cli_usage_error("option '--vectors' needs a folder, not an empty string");
     if (op.positional == NULL)
         return cli_usage_error("verify needs a vector's name, e.g. trajectories/tap-wc12, "
                                "loads/worked-example.wc3-q0.5 or rain/L10-H10-seed1-maxnone");
@@ -165,7 +166,7 @@ int cmd_verify(int argc, char **argv)
     }
     if (status != 0)
         return status;
-    if (fflush(stdout) != 0)
-        return EXIT_RUNTIME;
+    if ((status = cli_stdout_finish(0)) != 0)
+        return status; /* the verdicts were not written: say so, not "failed" */
     return failed ? EXIT_RUNTIME : 0;
 }

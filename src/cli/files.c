@@ -5,12 +5,26 @@
  * removes the temporaries it left. */
 #include "util.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* ------------------------------------------------------------ paths */
+
+int cli_path_check(const char *path, const char *what)
+{
+    if (path == NULL || path[0] == '\0')
+        return cli_usage_error("%s needs a path, not an empty string", what ? what : "a path");
+    if (strlen(path) >= PATH_MAX) {
+        cli_say("%.200s...: error: path longer than %d bytes", path, PATH_MAX - 1);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
 
 /* ------------------------------------------------------------ input */
 
@@ -37,28 +51,41 @@ static void cli_read_failed(const ft_diag *ref, const char *path, const char *fm
     cli_say("%s", buf);
 }
 
+/* Opens the input file at path (the path checked, a folder refused);
+ * NULL with *status the exit status after the message. */
+static FILE *cli_open_input(const char *path, const ft_diag *ref, int *status)
+{
+    struct stat st;
+    if ((*status = cli_path_check(path, "an input file")) != 0)
+        return NULL;
+    *status = EXIT_INPUT;
+    if (stat(path, &st) != 0) {
+        cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
+        return NULL;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        cli_read_failed(ref, path, "is a directory, not a file");
+        return NULL;
+    }
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
+    else
+        *status = 0;
+    return f;
+}
+
 /* Reads a whole file of at most cap bytes into a NUL-terminated buffer.
  * ref (may be NULL): where the file is named, for the messages. */
 int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len)
 {
-    struct stat st;
     *out = NULL;
-    if (stat(path, &st) != 0) {
-        cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-        return EXIT_INPUT;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        cli_read_failed(ref, path, "is a directory, not a file");
-        return EXIT_INPUT;
-    }
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-        return EXIT_INPUT;
-    }
+    int status = 0;
+    FILE *f = cli_open_input(path, ref, &status);
+    if (f == NULL)
+        return status;
     size_t size = 0, alloc = 65536;
     char *buf = malloc(alloc + 1);
-    int status = 0;
     while (buf != NULL) {
         if (size == alloc) {
             if (alloc > cap) {
@@ -66,14 +93,17 @@ int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, 
                 status = EXIT_INPUT;
                 break;
             }
-            char *bigger = realloc(buf, alloc * 2 + 1);
+            /* Grow to at most cap + 1 bytes: one byte past the cap is
+             * enough to tell that the file is too large. */
+            size_t next = alloc > cap / 2 ? cap + 1 : alloc * 2;
+            char *bigger = realloc(buf, next + 1);
             if (bigger == NULL) {
                 free(buf);
                 buf = NULL;
                 break;
             }
             buf = bigger;
-            alloc *= 2;
+            alloc = next;
         }
         size_t got = fread(buf + size, 1, alloc - size, f);
         size += got;
@@ -102,6 +132,29 @@ int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, 
     *out = buf;
     *len = size;
     return 0;
+}
+
+int cli_stream_file(const char *path, const ft_diag *ref, cli_feed feed, void *ctx)
+{
+    int status = 0;
+    FILE *f = cli_open_input(path, ref, &status);
+    if (f == NULL)
+        return status;
+    static char chunk[1 << 16];
+    for (;;) {
+        size_t got = fread(chunk, 1, sizeof chunk, f);
+        if (got == 0) {
+            if (ferror(f)) {
+                cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
+                status = EXIT_INPUT;
+            }
+            break;
+        }
+        if ((status = feed(ctx, chunk, got)) != 0)
+            break;
+    }
+    fclose(f);
+    return status;
 }
 
 int cli_parse_file(const char *path, size_t cap, const ft_diag *ref, cli_parser parse, void *out)
@@ -169,6 +222,12 @@ static void remove_temporaries_and_die(int sig)
     raise(sig);
 }
 
+void cli_remove_temporaries(void)
+{
+    for (; n_pending > 0; n_pending--)
+        (void)unlink(pending[n_pending - 1]);
+}
+
 void cli_install_signal_cleanup(void)
 {
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
@@ -181,64 +240,178 @@ void cli_install_signal_cleanup(void)
     }
 }
 
-/* Opens o for path (NULL: stdout), given with option (e.g. "--trace", for
- * messages). */
+/* The file that output to path reaches (spec/FORMATS.md section 6,
+ * "links"): path itself, or, through a symbolic link (or a chain of them),
+ * the file it points to, as FOLDER/NAME with FOLDER resolved.  A link is
+ * followed when the folder of its target exists (the target itself may
+ * not exist yet: it is created); a link into a folder that does not exist
+ * is refused, since writing through it would need folders nobody asked
+ * for, and writing beside it would leave the link dangling.  *resolved is
+ * "" when path is not a link. */
+static int cli_output_resolve(const char *path, char *resolved, size_t size)
+{
+    char cur[PATH_MAX];
+    snprintf(cur, sizeof cur, "%s", path);
+    resolved[0] = '\0';
+    struct stat link_st, st;
+    if (lstat(path, &link_st) != 0 || !S_ISLNK(link_st.st_mode))
+        return 0; /* not a link */
+    if (stat(path, &st) == 0) {
+        /* A link that resolves: to a regular file, replaced where it is; to
+         * a device or a pipe (/dev/stdout), written in place through the
+         * link itself. */
+        if (S_ISREG(st.st_mode) && realpath(path, cur) != NULL)
+            snprintf(resolved, size, "%s", cur);
+        return 0;
+    }
+    /* A dangling link: followed by hand, one level at a time. */
+    for (int depth = 0; depth < 40; depth++) {
+        struct stat lst;
+        if (lstat(cur, &lst) != 0 || !S_ISLNK(lst.st_mode)) {
+            if (depth > 0)
+                snprintf(resolved, size, "%s", cur);
+            return 0;
+        }
+        char link[PATH_MAX], next[2 * PATH_MAX], dir[PATH_MAX], real[PATH_MAX];
+        ssize_t n = readlink(cur, link, sizeof link - 1);
+        if (n < 0) {
+            cli_say("%s: error: cannot read the symbolic link: %s", path, strerror(errno));
+            return EXIT_INPUT;
+        }
+        link[n] = '\0';
+        cli_dirname(cur, dir, sizeof dir);
+        bool here = link[0] == '/' || strcmp(dir, ".") == 0;
+        snprintf(next, sizeof next, "%s%s%s", here ? "" : dir, here ? "" : "/", link);
+        cli_dirname(next, dir, sizeof dir);
+        const char *slash = strrchr(next, '/');
+        const char *name = slash ? slash + 1 : next;
+        if (realpath(dir, real) == NULL) {
+            cli_say("%s: error: a symbolic link to %s, whose folder %s does not exist", path, link,
+                    dir);
+            return EXIT_INPUT;
+        }
+        int k = snprintf(cur, sizeof cur, "%s/%s", strcmp(real, "/") == 0 ? "" : real, name);
+        if (k < 0 || (size_t)k >= sizeof cur) {
+            cli_say("%s: error: the target of the symbolic link is longer than %d bytes", path,
+                    PATH_MAX - 1);
+            return EXIT_INPUT;
+        }
+    }
+    cli_say("%s: error: too many levels of symbolic links", path);
+    return EXIT_INPUT;
+}
+
+/* This host, as a temporary's name carries it: 8 hexadecimal digits of the
+ * 32-bit FNV-1a hash of its name, short enough that the longest run name
+ * of a sweep (FT_SWEEP_NAME_MAX) still makes a legal file name. */
+static void cli_host(char *host, size_t size)
+{
+    char name[256];
+    if (gethostname(name, sizeof name) != 0)
+        snprintf(name, sizeof name, "localhost");
+    name[sizeof name - 1] = '\0';
+    uint32_t h = 2166136261u;
+    for (const unsigned char *c = (const unsigned char *)name; *c; c++)
+        h = (h ^ *c) * 16777619u;
+    snprintf(host, size, "%08x", (unsigned)h);
+}
+
+/* Removes the temporaries of the output FOLDER/NAME that dead processes of
+ * this host left (a SIGKILL removes nothing): NAME.tmp.PID@HOST.XXXXXX
+ * whose PID no longer runs.  Another host's, or a live process's, are
+ * left alone. */
+static void cli_remove_dead_temporaries(const char *path)
+{
+    char dir[PATH_MAX], host[64], prefix[PATH_MAX];
+    cli_dirname(path, dir, sizeof dir);
+    const char *slash = strrchr(path, '/');
+    int plen = snprintf(prefix, sizeof prefix, "%s.tmp.", slash ? slash + 1 : path);
+    if (plen < 0 || (size_t)plen >= sizeof prefix)
+        return;
+    cli_host(host, sizeof host);
+    DIR *d = opendir(dir);
+    if (d == NULL)
+        return;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        if (strncmp(e->d_name, prefix, (size_t)plen) != 0)
+            continue;
+        char *end;
+        long pid = strtol(e->d_name + plen, &end, 10);
+        size_t hlen = strlen(host);
+        if (end == e->d_name + plen || *end != '@' || strncmp(end + 1, host, hlen) != 0 ||
+            end[1 + hlen] != '.' || strlen(end + 2 + hlen) != 6 || pid <= 0 ||
+            (pid_t)pid == getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        char full[2 * PATH_MAX];
+        snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
+        (void)unlink(full);
+    }
+    closedir(d);
+}
+
+/* Creates the temporary beside path, NAME.tmp.PID@HOST.XXXXXX, with the
+ * mode the result is to have (mkstemp makes 0600: a new file gets 0666
+ * less the umask, a replaced one keeps its mode). */
+static FILE *cli_output_temporary(cli_output *o, const char *path, const struct stat *st,
+                                  bool exists)
+{
+    char host[64];
+    cli_host(host, sizeof host);
+    int k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld@%s.XXXXXX", path, (long)getpid(), host);
+    if (k < 0 || (size_t)k >= sizeof o->tmp) {
+        errno = ENAMETOOLONG;
+        o->tmp[0] = '\0';
+        return NULL;
+    }
+    cli_remove_dead_temporaries(path);
+    int fd = mkstemp(o->tmp);
+    if (fd < 0)
+        return NULL;
+    cli_remember_temporary(o->tmp);
+    mode_t mask = umask(0);
+    umask(mask);
+    (void)fchmod(fd, exists ? (st->st_mode & 07777) : (0666 & ~mask));
+    FILE *f = fdopen(fd, "wb");
+    if (f == NULL) {
+        int saved = errno;
+        close(fd);
+        unlink(o->tmp);
+        cli_forget_temporary(o->tmp);
+        errno = saved;
+    }
+    return f;
+}
+
+/* Opens o for path (NULL or "-": stdout), given with option (e.g.
+ * "--trace", for messages). */
 int cli_output_open(cli_output *o, const char *path, const char *option)
 {
     memset(o, 0, sizeof *o);
-    if (path != NULL) {
-        int k = snprintf(o->path_copy, sizeof o->path_copy, "%s", path);
-        if (k < 0 || (size_t)k >= sizeof o->path_copy) {
-            cli_say("%s: error: path too long", path);
-            return EXIT_INPUT;
-        }
-        path = o->path_copy;
-    }
-    o->path = path;
-    struct stat lst;
-    if (path != NULL && lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
-        realpath(path, o->target) != NULL)
-        path = o->target; /* write through the link: replace what it points to */
     if (path == NULL || strcmp(path, "-") == 0) {
-        o->path = NULL;
         o->f = stdout;
         return 0;
     }
-    if (path[0] == '\0')
-        return cli_usage_error("option '%s' needs a file name, not an empty string",
-                               option ? option : "output");
+    char what[64];
+    snprintf(what, sizeof what, "option '%s'", option ? option : "output");
+    int status = cli_path_check(path, what);
+    if (status != 0)
+        return status;
+    snprintf(o->path_copy, sizeof o->path_copy, "%s", path);
+    o->path = path = o->path_copy;
+    if ((status = cli_output_resolve(path, o->target, sizeof o->target)) != 0)
+        return status;
+    if (o->target[0] != '\0')
+        path = o->target; /* write through the link: replace what it points to */
     struct stat st;
     bool exists = stat(path, &st) == 0;
     if (exists && S_ISDIR(st.st_mode)) {
-        cli_say("%s: error: is a directory, not a file", path);
+        cli_say("%s: error: is a directory, not a file", o->path);
         return EXIT_INPUT;
     }
-    if (exists && !S_ISREG(st.st_mode)) {
-        /* A device or a pipe: there is nothing to replace atomically. */
-        o->f = fopen(path, "wb");
-    } else {
-        int k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", path);
-        if (k < 0 || (size_t)k >= sizeof o->tmp) {
-            cli_say("%s: error: path too long", path);
-            return EXIT_INPUT;
-        }
-        int fd = mkstemp(o->tmp);
-        if (fd >= 0) {
-            cli_remember_temporary(o->tmp);
-            /* mkstemp creates the file 0600; give the result the mode fopen
-             * would (0666 less the umask), or keep the mode of the file it
-             * replaces. */
-            mode_t mask = umask(0);
-            umask(mask);
-            (void)fchmod(fd, exists ? (st.st_mode & 07777) : (0666 & ~mask));
-        }
-        o->f = fd >= 0 ? fdopen(fd, "wb") : NULL;
-        if (fd >= 0 && o->f == NULL) {
-            close(fd);
-            unlink(o->tmp);
-            cli_forget_temporary(o->tmp);
-        }
-    }
+    if (exists && !S_ISREG(st.st_mode))
+        o->f = fopen(path, "wb"); /* a device or a pipe: nothing to replace atomically */
+    else
+        o->f = cli_output_temporary(o, path, &st, exists);
     if (o->f == NULL) {
         int saved = errno;
         char dir[PATH_MAX];
@@ -247,15 +420,112 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
         if (exists && S_ISREG(st.st_mode))
             cli_say("%s: error: cannot create a temporary file beside it (to replace it when "
                     "complete): %s",
-                    path, strerror(saved));
+                    o->path, strerror(saved));
         else if (saved == ENOENT && stat(dir, &dst) != 0)
-            cli_say("%s: error: cannot create: the directory %s does not exist", path, dir);
+            cli_say("%s: error: cannot create: the directory %s does not exist", o->path, dir);
         else
-            cli_say("%s: error: cannot create: %s", path, strerror(saved));
+            cli_say("%s: error: cannot create: %s", o->path, strerror(saved));
         o->tmp[0] = '\0';
-        return EXIT_INPUT;
+        return cli_exit_status(ft_error_of_errno(saved)); /* a full disk: 1; a bad path: 2 */
     }
     return 0;
+}
+
+/* What an output reaches, to compare two: standard output, an existing
+ * file (device and inode), or a new one (its folder's device and inode and
+ * its name). */
+typedef struct output_id {
+    int kind; /* 0 stdout, 1 existing file, 2 new file, 3 a character device */
+    dev_t dev;
+    ino_t ino;
+    char name[NAME_MAX + 1];
+} output_id;
+
+static int output_identify(const char *path, output_id *id)
+{
+    memset(id, 0, sizeof *id);
+    struct stat st;
+    if (path == NULL || strcmp(path, "-") == 0) {
+        /* standard output, and the file or pipe it is, if it is one */
+        if (fstat(STDOUT_FILENO, &st) == 0 && (S_ISREG(st.st_mode) || S_ISFIFO(st.st_mode))) {
+            id->dev = st.st_dev;
+            id->ino = st.st_ino;
+            id->name[0] = '-';
+        }
+        return 0;
+    }
+    char target[PATH_MAX];
+    int status = cli_output_resolve(path, target, sizeof target);
+    if (status != 0)
+        return status;
+    const char *p = target[0] ? target : path;
+    if (stat(p, &st) == 0) {
+        id->kind = S_ISCHR(st.st_mode) ? 3 : 1;
+        id->dev = st.st_dev;
+        id->ino = st.st_ino;
+        return 0;
+    }
+    char dir[PATH_MAX];
+    cli_dirname(p, dir, sizeof dir);
+    const char *slash = strrchr(p, '/');
+    id->kind = 2;
+    snprintf(id->name, sizeof id->name, "%.*s", NAME_MAX, slash ? slash + 1 : p);
+    if (stat(dir, &st) == 0) {
+        id->dev = st.st_dev;
+        id->ino = st.st_ino;
+    }
+    return 0; /* a missing folder: cli_output_open reports it */
+}
+
+int cli_outputs_distinct(const char *const *paths, const char *const *labels, size_t n,
+                         unsigned given)
+{
+    output_id ids[16];
+    if (n > sizeof ids / sizeof ids[0])
+        n = sizeof ids / sizeof ids[0];
+    for (size_t i = 0; i < n; i++) {
+        if (!((given >> i) & 1u))
+            continue;
+        int status = output_identify(paths[i], &ids[i]);
+        if (status != 0)
+            return status;
+        for (size_t j = 0; j < i; j++) {
+            const output_id *a = &ids[j], *b = &ids[i];
+            bool inode = a->dev == b->dev && a->ino == b->ino;
+            bool same = a->kind == b->kind
+                            ? a->kind == 0 ||
+                                  (a->kind != 3 && inode && strcmp(a->name, b->name) == 0)
+                            /* stdout and the file or pipe it is, by name */
+                            : (a->kind == 0 || b->kind == 0) && (a->kind == 1 || b->kind == 1) &&
+                                  inode && (a->name[0] == '-' || b->name[0] == '-');
+            if (!((given >> j) & 1u) || !same)
+                continue;
+            if (a->kind == 0 && b->kind == 0)
+                return cli_usage_error("%s and %s both write to standard output: one would be "
+                                       "lost",
+                                       labels[j], labels[i]);
+            const char *pj = a->kind == 0 ? "(standard output)" : paths[j];
+            const char *pi = b->kind == 0 ? "(standard output)" : paths[i];
+            return cli_usage_error("%s %s and %s %s are the same file: one would be lost",
+                                   labels[j], pj, labels[i], pi);
+        }
+    }
+    return 0;
+}
+
+/* Whether a failing standard output was reported already (one message). */
+static bool stdout_reported = false;
+
+int cli_stdout_finish(int status)
+{
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    int saved = errno;
+    if (bad && !stdout_reported && status == 0) {
+        cli_say("standard output: error: write failed: %s", strerror(saved ? saved : EIO));
+        stdout_reported = true;
+        return EXIT_RUNTIME;
+    }
+    return status;
 }
 
 /* Finishes writing o: flushes and (for a file) closes it.  Returns 0, or
@@ -263,14 +533,21 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
 int cli_output_finish(cli_output *o)
 {
     const char *name = o->path ? o->path : "standard output";
+    /* A write that failed already (the writers stop at their first failed
+     * fprintf) left its errno: keep it, it names the cause (ENOSPC). */
+    int saved = ferror(o->f) ? errno : 0;
     errno = 0;
     int bad = fflush(o->f) != 0 || ferror(o->f);
-    int saved = errno;
-    if (o->path != NULL)
-        bad |= fclose(o->f) != 0;
+    saved = saved ? saved : errno;
+    if (o->path != NULL && fclose(o->f) != 0) {
+        bad = 1;
+        saved = saved ? saved : errno; /* the first error is the cause */
+    }
     o->f = NULL;
-    if (bad)
+    if (bad && !(o->path == NULL && stdout_reported))
         cli_say("%s: error: write failed: %s", name, strerror(saved ? saved : EIO));
+    if (bad && o->path == NULL)
+        stdout_reported = true;
     return bad ? EXIT_RUNTIME : 0;
 }
 
@@ -316,6 +593,9 @@ void cli_dirname(const char *path, char *dir, size_t size)
 
 int cli_mkdirs(const char *path)
 {
+    int status = cli_path_check(path, "a folder");
+    if (status != 0)
+        return status;
     char buf[PATH_MAX];
     snprintf(buf, sizeof buf, "%s", path);
     for (char *p = buf + 1;; p++) {
@@ -324,8 +604,9 @@ int cli_mkdirs(const char *path)
         char c = *p;
         *p = '\0';
         if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            cli_say("%s: error: cannot create the folder: %s", buf, strerror(errno));
-            return EXIT_INPUT;
+            int saved = errno;
+            cli_say("%s: error: cannot create the folder: %s", buf, strerror(saved));
+            return cli_exit_status(ft_error_of_errno(saved));
         }
         *p = c;
         if (c == '\0')
@@ -335,6 +616,11 @@ int cli_mkdirs(const char *path)
 
 int cli_output_open_in(cli_output *o, const char *dir, const char *name, const char *what)
 {
+    int status = cli_path_check(dir, "an output folder");
+    if (status != 0) {
+        memset(o, 0, sizeof *o);
+        return status;
+    }
     char path[2 * PATH_MAX];
     int k = snprintf(path, sizeof path, "%s/%s", dir, name);
     if (k < 0 || (size_t)k >= sizeof path) {

@@ -7,8 +7,9 @@
 
 /* Writes "frictris: " and the message as one line on stderr.  A control
  * character (one that came with a file name or a --set argument, e.g. a
- * newline or a tab) is shown as \xNN, so that every message stays one
- * line of visible text. */
+ * newline or a tab) or a byte outside ASCII (0x80 and above: whatever a
+ * terminal would make of it) is shown as \xNN, so that every message stays
+ * one line of visible ASCII text. */
 void cli_say_v(const char *fmt, va_list ap)
 {
     char small[2048];
@@ -23,7 +24,7 @@ void cli_say_v(const char *fmt, va_list ap)
         msg = small; /* no memory: the message cut short */
     fputs("frictris: ", stderr);
     for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
-        if (*c < 0x20 || *c == 0x7f)
+        if (*c < 0x20 || *c >= 0x7f) /* a control byte, or one outside ASCII */
             fprintf(stderr, "\\x%02x", (unsigned)*c);
         else
             fputc(*c, stderr);

@@ -35,6 +35,24 @@ static const char *cli_allowed_list(const char *allowed)
     return buf;
 }
 
+bool cli_parse_uint(const char *text, size_t len, uint64_t lo, uint64_t hi, uint64_t *out)
+{
+    uint64_t v = 0;
+    size_t stop = 0;
+    if (text == NULL || ft_number_uint(text, len, &v, &stop) != FT_NUMBER_OK || v < lo || v > hi)
+        return false;
+    *out = v;
+    return true;
+}
+
+/* "option '--trace'", for messages. */
+static const char *option_label(const char *name)
+{
+    static char buf[48];
+    snprintf(buf, sizeof buf, "option '--%s'", name);
+    return buf;
+}
+
 /* Parses argv[first..]: one optional positional argument and the options
  * named in allowed (space-separated words of option_names). */
 int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli_options *op)
@@ -43,7 +61,11 @@ int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         const char *name = NULL, *value = NULL;
-        if (strncmp(a, "--", 2) == 0 && a[2] != '\0') {
+        if (strcmp(a, "--progress") == 0 && strstr(allowed, "progress") != NULL) {
+            if (op->progress)
+                return cli_usage_error("option '--progress' given twice");
+            op->progress = true;
+        } else if (strncmp(a, "--", 2) == 0 && a[2] != '\0') {
             name = a + 2;
             const char *eq = strchr(name, '=');
             size_t nlen = eq ? (size_t)(eq - name) : strlen(name);
@@ -81,12 +103,22 @@ int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli
                 if (op->n_sets == sizeof op->sets / sizeof op->sets[0])
                     return cli_usage_error("too many --set options");
                 op->sets[op->n_sets++] = value;
+            } else if (cli_path_check(value, option_label(matched)) != 0) {
+                return EXIT_INPUT;
+            } else if (*cli_option_slot(op, slot) != NULL) {
+                /* Last-wins would silently drop the first: refuse. */
+                return cli_usage_error("option '--%s' given twice ('%s' and '%s')", matched,
+                                       *cli_option_slot(op, slot), value);
             } else {
                 *cli_option_slot(op, slot) = value;
             }
         } else if (a[0] == '-' && a[1] != '\0') {
             return cli_usage_error("unknown option '%s'", a);
         } else if (op->positional == NULL) {
+            char what[64];
+            snprintf(what, sizeof what, "the file argument of %s", argv[1]);
+            if (cli_path_check(a, what) != 0)
+                return EXIT_INPUT;
             op->positional = a;
         } else {
             return cli_usage_error(
@@ -121,9 +153,9 @@ static void key_list(unsigned only, char *names, size_t size)
 /* origin learns that the --set `arg` set the key `bit`. */
 static void note_origin(cli_scene_origin *origin, unsigned bit, const char *arg)
 {
-    static const unsigned bits[3] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT};
+    static const unsigned bits[4] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT, FT_KEY_PRECISION};
     origin->given |= bit;
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 4; k++)
         if (bit == bits[k]) {
             ft_diag_clear(&origin->at[k]);
             snprintf(origin->at[k].file, sizeof origin->at[k].file, "--set %s", arg);

@@ -32,8 +32,8 @@ int cli_load_scene(const char *path, ft_scene *scene, cli_scene_origin *origin)
         return status;
     const ft_scene_keys keys = r.keys;
     origin->given = keys.given;
-    static const size_t key_of[3] = {0, 1, 7}; /* width, height, init */
-    for (int k = 0; k < 3; k++)
+    static const size_t key_of[4] = {0, 1, 7, 12}; /* width, height, init, precision */
+    for (int k = 0; k < 4; k++)
         if (keys.given & (1u << key_of[k]))
             ft_diag_set(&origin->at[k], FT_OK, path, keys.line[key_of[k]], keys.column[key_of[k]],
                         "%s", "");

@@ -16,7 +16,81 @@ void sweepdir_run_path(const ft_sweep *sw, const char *dir, size_t i, const char
 /* A regular file is there. */
 bool sweepdir_exists(const char *path);
 
-/* Writes DIR/index.csv through a temporary: 0 or an exit status. */
-int sweepdir_write_index(const ft_sweep *sw, const char *dir);
+/* Writes DIR/index.csv through a temporary: 0 or an exit status; *index
+ * (may be NULL) learns its size and checksum, for the manifest. */
+int sweepdir_write_index(const ft_sweep *sw, const char *dir, ft_manifest_file *index);
+
+/* ------------------------------------------------------------ locks */
+
+/* A folder's lock (lock.c): flock on the file path, exclusive for a
+ * process that writes, shared for one that reads. */
+typedef struct sweepdir_lock {
+    int fd; /* -1: not held */
+    bool exclusive;
+    char path[PATH_MAX];
+} sweepdir_lock;
+
+/* Takes the lock; a lock another process holds is waited for (wait), or
+ * refused at once: "FOLDER: error: the folder is in use by another
+ * frictris process (pid N); HINT", EXIT_RUNTIME.  A shared lock in a
+ * folder that cannot be written is not needed: 0 with nothing held.
+ * Returns 0 or an exit status after the message. */
+int sweepdir_lock_take(sweepdir_lock *l, const char *path, const char *folder, bool exclusive,
+                       bool wait, const char *hint);
+/* Releases it (the last holder removes the file); harmless if not held. */
+void sweepdir_lock_release(sweepdir_lock *l);
+
+/* --------------------------------------------------------- manifests */
+
+/* The canonical texts a manifest records: the sweep's (ft_sweep_write)
+ * and the base scene's (ft_scene_write), malloc'ed.  0 or EXIT_RUNTIME. */
+int sweepdir_canon(const ft_sweep *sw, const ft_scene *base, char **sweep_text, char **scene_text);
+/* Reads DIR/manifest: 0 with *m NULL if there is none, 0 with *m, or an
+ * exit status after the message (a malformed manifest: EXIT_INPUT). */
+int sweepdir_read_manifest(const char *dir, ft_manifest **m);
+/* The folder's manifest records these texts; else, EXIT_INPUT after
+ * "WHERE: error: made from another sweep|base scene (KEY = A there, KEY =
+ * B now)HINT". */
+int sweepdir_check_origin(const char *where, const ft_manifest *m, const char *sweep_text,
+                          const char *scene_text, const char *hint);
+/* The size and checksum of the regular file path: 0, or -1 (errno set;
+ * EISDIR, say, when it is not a regular file). */
+int sweepdir_file_sum(const char *path, ft_manifest_file *f);
+/* Whether run i's files in dir match entry (NULL: not finished): true, or
+ * false with why (e.g. "its trace has 12 bytes, the manifest says 480";
+ * "" when there is no entry). */
+bool sweepdir_run_ok(const ft_sweep *sw, const char *dir, size_t i, const ft_manifest_run *entry,
+                     char *why, size_t size);
+/* Run i's entry from its files as they are now: 0, or -1 with why. */
+int sweepdir_run_entry(const ft_sweep *sw, const char *dir, size_t i, ft_manifest_run *entry,
+                       char *name, size_t name_size, char *why, size_t size);
+/* Writes DIR/manifest through a temporary: the head, then the entries of
+ * the runs whose ok[i] is set, in run order (entry[i]). */
+int sweepdir_write_manifest(const ft_sweep *sw, const char *dir, const char *sweep_text,
+                            const char *scene_text, ft_manifest_file index,
+                            const ft_manifest_run *entry, const bool *ok);
+/* The same manifest's text in memory (malloc'ed, *len bytes); 0 or
+ * EXIT_RUNTIME. */
+int sweepdir_manifest_text(const ft_sweep *sw, const char *sweep_text, const char *scene_text,
+                           ft_manifest_file index, const ft_manifest_run *entry, const bool *ok,
+                           char **text, size_t *len);
+/* Appends one finished run's line to DIR/manifest, in one write. */
+int sweepdir_append_run(const char *dir, const ft_manifest_run *entry);
+
+/* ------------------------------------------------ folders built aside */
+
+/* Makes a temporary folder beside out, OUT.tmp.XXXXXX, into tmp (after
+ * removing those of processes that died: call it holding OUT.lock).
+ * 0 or an exit status after the message. */
+int sweepdir_temp_folder(const char *out, char *tmp, size_t size);
+/* Puts the finished folder tmp in out's place (out absent, empty, or
+ * replaced whole, atomically where the system can), then removes what
+ * out held.  0 or an exit status after the message. */
+int sweepdir_install_folder(const char *tmp, const char *out);
+/* Removes the folder path and what it holds (two levels). */
+void sweepdir_remove_folder(const char *path);
+/* 1 if path is a folder that holds nothing, 0 if not, -1 if it does not
+ * exist. */
+int sweepdir_is_empty(const char *path);
 
 #endif /* FT_CLI_SWEEPDIR_H */

@@ -31,12 +31,29 @@ int cli_exit_status(ft_error err);
 /* Prints a diagnostic; returns its exit status. */
 int cli_report(const ft_diag *diag);
 
+/* --------------------------------------------------------------- paths */
+
+/* The one validator of the paths a user gives (spec/FORMATS.md section 6):
+ * every path from argv, a scene, a sweep file or an index passes here
+ * before it reaches the file system (cli_read_file, cli_output_open,
+ * cli_output_open_in and cli_mkdirs call it too).  Refuses NULL or an
+ * empty path ("WHAT needs a path, not an empty string", a usage error)
+ * and one of PATH_MAX bytes or more.  what: how the path was given, e.g.
+ * "option '--out'".  Returns 0, or EXIT_INPUT after the message. */
+int cli_path_check(const char *path, const char *what);
+
 /* --------------------------------------------------------------- input */
 
 /* Reads a whole file of at most cap bytes (NUL-terminated, malloc'ed; free
  * it).  ref (may be NULL) is where the path came from, for messages.
  * Returns 0, or an exit status after a message. */
 int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len);
+/* Reads the file at path as a stream: feed(ctx, bytes, n) for each piece,
+ * in order, until the end or until feed returns non-zero (an exit status,
+ * after its message), which is returned.  The open and read errors are
+ * cli_read_file's. */
+typedef int (*cli_feed)(void *ctx, const char *bytes, size_t n);
+int cli_stream_file(const char *path, const ft_diag *ref, cli_feed feed, void *ctx);
 /* Reads and checks a map file. */
 int cli_load_map(const char *path, const ft_diag *ref, ft_config **cfg);
 /* A reader of one of io's formats: parses text[0 .. len) of the file named
@@ -68,11 +85,26 @@ int cli_output_open(cli_output *o, const char *path, const char *option);
 int cli_output_finish(cli_output *o);
 int cli_output_commit(cli_output *o, bool keep);
 int cli_output_close(cli_output *o, bool keep);
+/* The outputs of one command: paths[i] (NULL or "-": standard output) for
+ * the option labels[i] (e.g. "--trace"), for each i whose bit is set in
+ * given (n <= 16).  Refuses two that reach the same file, after following
+ * symbolic links as cli_output_open does: both standard output, the same
+ * existing file (its device and inode, whatever the names), or the same new
+ * file (the same folder and name).  Character devices (/dev/null) may take
+ * several.  Returns 0, or EXIT_INPUT after the message. */
+int cli_outputs_distinct(const char *const *paths, const char *const *labels, size_t n,
+                         unsigned given);
+/* The end of every command (ft_cli_main): flushes stdout; a write error
+ * not yet reported is reported ("standard output: error: write failed:
+ * WHY") and turns a status of 0 into EXIT_RUNTIME.  Returns the status. */
+int cli_stdout_finish(int status);
 /* dir/name through a cli_output; the option name in messages is `what`. */
 int cli_output_open_in(cli_output *o, const char *dir, const char *name, const char *what);
 
 /* Removes the program's unfinished temporaries when a signal ends it. */
 void cli_install_signal_cleanup(void);
+/* Removes them now (for a handler that ends the program, e.g. exact's). */
+void cli_remove_temporaries(void);
 
 /* The folder of path ("." if none), and mkdir -p (a message and
  * EXIT_INPUT for the folder that cannot be made). */
@@ -81,12 +113,12 @@ int cli_mkdirs(const char *path);
 
 /* ------------------------------------------------------------- scenes */
 
-/* Where a scene's width, height and init were set: a FILE:LINE:COLUMN of
- * the scene file or the --set argument (file "" if not set), for the
- * messages about the map of init = map:PATH and the box it defines; and
- * the keys set by either. */
+/* Where a scene's width, height, init and precision were set: a
+ * FILE:LINE:COLUMN of the scene file or the --set argument (file "" if not
+ * set), for the messages about the map of init = map:PATH and the box it
+ * defines, and about exact's memory; and the keys set by either. */
 typedef struct cli_scene_origin {
-    ft_diag at[3];  /* [0] width, [1] height, [2] init; only the place is used */
+    ft_diag at[4];  /* [0] width, [1] height, [2] init, [3] precision; the place only */
     unsigned given; /* FT_KEY_* bits set by the file or a --set */
 } cli_scene_origin;
 
@@ -106,11 +138,19 @@ typedef struct cli_options {
     const char *map, *loads, *vectors;                   /* verify's inputs */
     const char *sets[256];
     size_t n_sets;
+    bool progress; /* --progress (run): periodic progress lines */
 } cli_options;
 
+/* The one reader of the program's numeric options (-j, --shard, --seeds,
+ * --taps, --cell, ...): text[0 .. len) as a whole, by the number grammar of
+ * every format (ft_number_uint: decimal digits only, no sign, space or 0x),
+ * in [lo, hi].  false: the caller reports its usage. */
+bool cli_parse_uint(const char *text, size_t len, uint64_t lo, uint64_t hi, uint64_t *out);
 /* argv[first..]: at most one positional argument and the options named in
  * allowed (space-separated: set trace final-map final-loads draws map
- * loads vectors). */
+ * loads vectors progress).  An option other than --set given twice is
+ * refused (the first would be dropped silently), and every value that is
+ * a path goes through cli_path_check. */
 int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli_options *op);
 /* The --set options applied in order (only: the FT_KEY_* bits allowed, 0
  * for all), then the scene checked.  origin (may be NULL) learns where
@@ -131,12 +171,29 @@ typedef struct cli_run_outputs {
     const char *trace, *map, *loads, *draws;
 } cli_run_outputs;
 
+/* How a run reports its progress on stderr: not at all; one line redrawn
+ * in place (a terminal); or, for logs (--progress), a line when the
+ * initial packing starts (with an estimate of the rain's time) and when it
+ * is done, one every 10 s of taps, and one at the end. */
+typedef enum cli_progress {
+    CLI_PROGRESS_NONE,
+    CLI_PROGRESS_TERMINAL,
+    CLI_PROGRESS_LOG
+} cli_progress;
+
 /* Runs scene (with its initial map when init = map) and writes its
  * outputs, every one replaced only if all succeed, the trace renamed into
- * place last.  progress: a progress line on stderr.  Returns the exit
- * status. */
+ * place last.  Returns the exit status. */
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
-            bool progress);
+            cli_progress progress);
+
+/* R15: for precision = exact, refuses (EXIT_INPUT, with a message at the
+ * place at, which may be NULL) parameters p whose exact loads could need
+ * more memory than the cap, then has GMP's allocation failures end the
+ * program with a message and EXIT_RUNTIME (exact_guard.c).  cfg: the
+ * configuration whose loads are computed as it stands (map: its path), or
+ * NULL for a run, whose configurations are relaxed.  0 otherwise. */
+int cli_exact_guard(const ft_params *p, const ft_config *cfg, const char *map, const ft_diag *at);
 
 /* Seconds on a monotonic clock. */
 double cli_now(void);

@@ -1,6 +1,7 @@
 /* error.c - error codes, their messages, and diagnostics (common.h). */
 #include "frictris/common.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -24,6 +25,7 @@ const char *ft_error_message(ft_error err)
     case FT_ERR_EMPTY: return "no grain there";
     case FT_ERR_INADMISSIBLE: return "placement not admissible (R4)";
     case FT_ERR_CONVERGE: return "the fit did not converge";
+    case FT_ERR_PATH: return "a path that cannot be opened or created";
     }
     return "unknown error";
 }
@@ -81,4 +83,16 @@ void ft_diag_format(const ft_diag *diag, char *buf, size_t size)
     }
     append(buf, size, &used, "error: %s",
            diag->text[0] ? diag->text : ft_error_message(diag->code));
+}
+
+ft_error ft_error_of_errno(int e)
+{
+    switch (e) {
+    case ENOSPC:
+    case EIO:
+    case EDQUOT:
+    case EFBIG: return FT_ERR_IO;
+    case ENOMEM: return FT_ERR_NOMEM;
+    default: return FT_ERR_PATH;
+    }
 }

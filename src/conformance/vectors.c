@@ -29,9 +29,9 @@ typedef struct out_file {
 static ft_error make_dir(const char *path, ft_diag *diag)
 {
     if (mkdir(path, 0777) != 0 && errno != EEXIST) {
-        ft_diag_set(diag, FT_ERR_IO, path, 0, 0, "cannot create the directory: %s",
-                    strerror(errno));
-        return FT_ERR_IO;
+        ft_error err = ft_error_of_errno(errno);
+        ft_diag_set(diag, err, path, 0, 0, "cannot create the directory: %s", strerror(errno));
+        return err;
     }
     return FT_OK;
 }
@@ -59,8 +59,9 @@ static ft_error open_out(const char *dir, const char *name, out_file *o, ft_diag
     o->f = fopen(path, "w");
     o->bad = o->f == NULL;
     if (o->f == NULL) {
-        ft_diag_set(diag, FT_ERR_IO, path, 0, 0, "cannot create: %s", strerror(errno));
-        return FT_ERR_IO;
+        err = ft_error_of_errno(errno);
+        ft_diag_set(diag, err, path, 0, 0, "cannot create: %s", strerror(errno));
+        return err;
     }
     return FT_OK;
 }

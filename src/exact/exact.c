@@ -11,7 +11,9 @@
 
 #include <gmp.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -258,6 +260,216 @@ const ft_loads_backend *ft_exact_backend(void)
 {
     static const ft_loads_backend backend = {"exact", work_new, work_free, compute};
     return &backend;
+}
+
+/* ------------------------------------------------------------ memory */
+
+/* The m of x = k 2^-m, k odd, for a binary64 x >= 0 (0 for 0, integers,
+ * inf and NaN): R10's dyadic exponent of q, and of w_c. */
+static uint64_t dyadic_exponent(double x)
+{
+    if (!(x > 0.0) || isinf(x))
+        return 0;
+    int e;
+    uint64_t k = (uint64_t)ldexp(frexp(x, &e), 53); /* x = k 2^(e-53), exactly */
+    long low = (long)e - 53;
+    for (; (k & 1u) == 0; k >>= 1)
+        low++;
+    return low < 0 ? (uint64_t)-low : 0;
+}
+
+/* The bytes of a heap block of n bytes, allocator overhead included
+ * (glibc: 8 bytes of header, 16-byte steps, at least 32). */
+static uint64_t block_bytes(uint64_t n)
+{
+    uint64_t b = (n + 16 + 15) / 16 * 16;
+    return b < 32 ? 32 : b;
+}
+
+/* The block of a value of at most `bits` bits: GMP asks for one limb more
+ * than a result needs (mpz_add, mpz_mul_2exp), and never shrinks. */
+static uint64_t value_bytes(uint64_t bits)
+{
+    uint64_t limbs = (bits + GMP_NUMB_BITS - 1) / GMP_NUMB_BITS + 1;
+    return block_bytes(limbs * sizeof(mp_limb_t));
+}
+
+/* Bits of n (0 for 0). */
+static unsigned bit_length(uint64_t n)
+{
+    unsigned b = 0;
+    for (; n > 0; n >>= 1)
+        b++;
+    return b;
+}
+
+/* The values' blocks are counted one by one, and 1/8 more for the heap's
+ * fragmentation as they grow (realloc), measured at 1-3%.  What does not
+ * depend on the loads: exact_work and its arrays (a large
+ * array is a mapping, rounded to pages), F, WL, WR, U (their exponent at
+ * most e_tot) and pass_exact's scratch values (q; w_c aligned to a load,
+ * up to 1024 bits more; a share and its rest), and 1 MiB for GMP's own
+ * temporaries, its code as it is paged in and the allocator's pools
+ * (measured at about 0.3 MiB in all on small boxes). */
+static uint64_t fixed_bytes(uint64_t sites, uint64_t e_tot, uint64_t m, uint64_t w, unsigned b)
+{
+    uint64_t total = block_bytes(sizeof(exact_work));
+    total += block_bytes(sites * sizeof(ft_loads_step)) + 4096;
+    total += block_bytes((sites + 4) * sizeof(dy)) + 4096;
+    uint64_t e = e_tot > w ? e_tot : w;
+    total += 4 * value_bytes(e + b);
+    total += 4 * value_bytes(e + m + b + 1100);
+    return total + (1u << 20);
+}
+
+uint64_t ft_exact_memory_estimate(const ft_params *p)
+{
+    size_t sites = 0;
+    if (ft_config_check_box(p->width, p->height, &sites) != FT_OK)
+        return UINT64_MAX;
+    uint64_t L = (uint64_t)p->width, H = (uint64_t)p->height;
+    uint64_t m = dyadic_exponent(p->q), w = dyadic_exponent(p->w_c);
+    unsigned b = bit_length(sites) + 1; /* a value is at most N <= sites */
+    uint64_t total = 0;
+    for (uint64_t y = 0; y < H; y++) {
+        /* R10's theorem: a chain ending at row y has at most H - y grains
+         * in a relaxed configuration, so the load is a multiple of
+         * 2^-(m (H-1-y)); comparing it with w_c aligns it to w_c's
+         * exponent if that is smaller */
+        uint64_t e = m * (H - 1 - y);
+        total += (y % 2 == 0 ? L : L - 1) * value_bytes((e > w ? e : w) + b);
+    }
+    return total + total / 8 + fixed_bytes(sites, m * H, m, w, b); /* + fragmentation */
+}
+
+ft_error ft_exact_memory_estimate_config(const ft_config *cfg, double w_c, double q,
+                                         uint64_t *bytes)
+{
+    *bytes = 0;
+    size_t sites = ft_config_site_count(cfg);
+    ft_loads_step *st = malloc((sites ? sites : 1) * sizeof *st);
+    uint64_t *den = calloc(sites + 4, sizeof *den); /* by slot: its exponent at most */
+    if (st == NULL || den == NULL) {
+        free(st);
+        free(den);
+        return FT_ERR_NOMEM;
+    }
+    uint64_t m = dyadic_exponent(q), w = dyadic_exponent(w_c);
+    size_t k = ft_loads_plan(cfg, st);
+    /* R10's order: every giver before its receivers; a share of a load
+     * that is a multiple of 2^-e is a multiple of 2^-(e+m) when the load
+     * is split (both obstacles may be effective), else the whole load */
+    for (size_t j = 0; j < k; j++) {
+        uint64_t e = den[st[j].site];
+        bool split = st[j].a.kind != FT_OBS_NONE && st[j].b.kind != FT_OBS_NONE;
+        const ft_obstacle ob[2] = {st[j].a, st[j].b};
+        for (int i = 0; i < 2; i++) {
+            size_t s = slot(cfg, sites, ob[i]);
+            uint64_t es = e + (split ? m : 0);
+            if (s < sites + 3 && den[s] < es)
+                den[s] = es;
+        }
+        if (den[sites + 3] < e) /* U, for a grain with no obstacle */
+            den[sites + 3] = e;
+    }
+    unsigned b = bit_length(k) + 1;
+    uint64_t total = 0, e_tot = 0;
+    for (size_t s = 0; s < sites; s++)
+        total += value_bytes(0); /* every site's value holds a limb */
+    for (size_t j = 0; j < k; j++) {
+        uint64_t e = den[st[j].site];
+        total += value_bytes((e > w ? e : w) + b) - value_bytes(0);
+        e_tot = e > e_tot ? e : e_tot;
+    }
+    for (size_t t = sites; t < sites + 4; t++)
+        e_tot = den[t] > e_tot ? den[t] : e_tot;
+    *bytes = total + total / 8 + fixed_bytes(sites, e_tot, m, w, b); /* + fragmentation */
+    free(st);
+    free(den);
+    return FT_OK;
+}
+
+/* GMP's memory through a handler (ft_exact_set_out_of_memory): the bytes
+ * held are counted, so that a cap can bound them. */
+static ft_exact_oom_handler oom_handler;
+static size_t oom_cap;
+static atomic_size_t held, held_peak;
+
+/* Counts n more bytes held, unless that would pass the cap. */
+static bool reserve(size_t n)
+{
+    size_t now = atomic_load(&held);
+    do {
+        if (oom_cap != 0 && (n > oom_cap || now > oom_cap - n))
+            return false;
+    } while (!atomic_compare_exchange_weak(&held, &now, now + n));
+    size_t peak = atomic_load(&held_peak);
+    while (now + n > peak && !atomic_compare_exchange_weak(&held_peak, &peak, now + n))
+        ;
+    return true;
+}
+
+static void release(size_t n)
+{
+    size_t now = atomic_load(&held);
+    while (!atomic_compare_exchange_weak(&held, &now, now > n ? now - n : 0))
+        ;
+}
+
+/* No return without memory: the handler ends the process or frees some,
+ * and the allocation is tried again. */
+static void *gmp_alloc(size_t n)
+{
+    for (;;) {
+        if (reserve(n)) {
+            void *p = malloc(n);
+            if (p != NULL)
+                return p;
+            release(n);
+        }
+        oom_handler(atomic_load(&held), n);
+    }
+}
+
+static void *gmp_realloc(void *old, size_t old_n, size_t n)
+{
+    for (;;) {
+        if (n <= old_n || reserve(n - old_n)) {
+            void *p = realloc(old, n);
+            if (p != NULL) {
+                if (n < old_n)
+                    release(old_n - n);
+                return p;
+            }
+            if (n > old_n)
+                release(n - old_n);
+        }
+        oom_handler(atomic_load(&held), n > old_n ? n - old_n : n);
+    }
+}
+
+static void gmp_free(void *p, size_t n)
+{
+    free(p);
+    release(n);
+}
+
+void ft_exact_set_out_of_memory(ft_exact_oom_handler handler, size_t cap)
+{
+    oom_handler = handler;
+    oom_cap = cap;
+    atomic_store(&held_peak, atomic_load(&held));
+    if (handler != NULL)
+        mp_set_memory_functions(gmp_alloc, gmp_realloc, gmp_free);
+    else
+        mp_set_memory_functions(NULL, NULL, NULL); /* GMP's own */
+}
+
+void ft_exact_memory_use(size_t *in_use, size_t *peak)
+{
+    bool ours = oom_handler != NULL;
+    *in_use = ours ? atomic_load(&held) : 0;
+    *peak = ours ? atomic_load(&held_peak) : 0;
 }
 
 /* ------------------------------------------------------- measurement */

@@ -78,12 +78,6 @@ typedef struct where {
 
 /* ------------------------------------------------------------ numbers */
 
-static bool is_digit(char c) { return c >= '0' && c <= '9'; }
-static bool is_hex(char c)
-{
-    return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
-}
-
 /* For a '#' right after a value: it starts a comment only after a space. */
 #define COMMENT_HINT "a comment needs a space before its '#'"
 
@@ -120,28 +114,21 @@ static ft_error parse_uint(const char *key, const char *v, uint64_t lo, uint64_t
     ft_error err = refuse_special(key, v, w);
     if (err != FT_OK)
         return err;
-    if (!is_digit(v[0])) {
+    uint64_t n = 0;
+    size_t i = 0;
+    ft_number_verdict nv = ft_number_uint(v, strlen(v), &n, &i);
+    if (nv == FT_NUMBER_NONE) {
         ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column,
                     "%s = %s: expected an integer", key, v);
         return FT_ERR_SYNTAX;
     }
-    uint64_t n = 0;
-    bool overflow = false;
-    size_t i = 0;
-    for (; is_digit(v[i]); i++) {
-        unsigned d = (unsigned)(v[i] - '0');
-        if (n > (UINT64_MAX - d) / 10)
-            overflow = true;
-        else
-            n = n * 10 + d;
-    }
-    if (v[i] != '\0') {
+    if (nv == FT_NUMBER_TRAILING) {
         ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + i,
                     "%s = %s: unexpected '%c' after the number (expected an integer%s)", key, v,
                     v[i], v[i] == '#' ? "; " COMMENT_HINT : "");
         return FT_ERR_SYNTAX;
     }
-    if (overflow || n < lo || n > hi) {
+    if (nv == FT_NUMBER_OVERFLOW || n < lo || n > hi) {
         ft_diag_set(w->diag, FT_ERR_RANGE, w->file, w->line, w->column,
                     "%s = %s: out of range, must be an integer in [%llu, %llu]", key, v,
                     (unsigned long long)lo, (unsigned long long)hi);
@@ -149,43 +136,6 @@ static ft_error parse_uint(const char *key, const char *v, uint64_t lo, uint64_t
     }
     *out = n;
     return FT_OK;
-}
-
-/* The end of the digits of v from i (hexadecimal ones when hex); counts
- * them into *digits and notes a non-zero one. */
-static size_t scan_digits(const char *v, size_t i, bool hex, size_t *digits, bool *nonzero)
-{
-    for (; hex ? is_hex(v[i]) : is_digit(v[i]); i++, ++*digits)
-        *nonzero |= v[i] != '0';
-    return i;
-}
-
-/* Length of the longest prefix of v that is a real number: decimal
- * (digits, optional fraction, optional exponent) or C99 hexadecimal
- * (0x..., optional p exponent).  0 if none. */
-static size_t real_prefix(const char *v, bool *nonzero)
-{
-    size_t digits = 0;
-    *nonzero = false;
-    bool hex = v[0] == '0' && (v[1] == 'x' || v[1] == 'X');
-    size_t i = scan_digits(v, hex ? 2 : 0, hex, &digits, nonzero);
-    if (v[i] == '.')
-        i = scan_digits(v, i + 1, hex, &digits, nonzero);
-    if (digits == 0)
-        return 0;
-    /* an exponent (decimal digits after e, E, or p, P for hex) counts only
-     * when it has digits */
-    if (hex ? (v[i] == 'p' || v[i] == 'P') : (v[i] == 'e' || v[i] == 'E')) {
-        size_t j = i + 1;
-        if (v[j] == '+' || v[j] == '-')
-            j++;
-        size_t exp_digits = 0;
-        bool unused = false;
-        size_t end = scan_digits(v, j, false, &exp_digits, &unused);
-        if (exp_digits > 0)
-            i = end;
-    }
-    return i;
 }
 
 /* A finite real in [lo, hi], or +inf when allow_inf and v is "inf". */
@@ -199,35 +149,31 @@ static ft_error parse_real(const char *key, const char *v, double lo, double hi,
     ft_error err = refuse_special(key, v, w);
     if (err != FT_OK)
         return err;
-    bool nonzero = false;
-    size_t len = real_prefix(v, &nonzero);
-    if (len == 0) {
+    double d = 0;
+    size_t len = 0;
+    ft_number_verdict nv = ft_number_real(v, strlen(v), &d, &len);
+    if (nv == FT_NUMBER_NONE) {
         ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column,
                     "%s = %s: expected a number%s", key, v, allow_inf ? " or inf" : "");
         return FT_ERR_SYNTAX;
     }
-    if (v[len] != '\0') {
+    if (nv == FT_NUMBER_TRAILING) {
         ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + len,
                     "%s = %s: unexpected '%c' after the number%s", key, v, v[len],
                     v[len] == '#' ? " (" COMMENT_HINT ")" : "");
         return FT_ERR_SYNTAX;
     }
-    errno = 0;
-    char *end = NULL;
-    double d = strtod(v, &end);
-    if ((size_t)(end - v) != len) {
-        /* strtod read a different number than the grammar (a locale whose
-         * decimal point is not '.'): refuse rather than guess. */
-        ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column,
-                    "%s = %s: not read as a number (is LC_NUMERIC the C locale?)", key, v);
-        return FT_ERR_SYNTAX;
+    if (nv == FT_NUMBER_LOCALE || nv == FT_NUMBER_NOMEM) {
+        ft_diag_set(w->diag, nv == FT_NUMBER_NOMEM ? FT_ERR_NOMEM : FT_ERR_SYNTAX, w->file, w->line,
+                    w->column, "%s = %s: %s", key, v, ft_number_verdict_text(nv));
+        return nv == FT_NUMBER_NOMEM ? FT_ERR_NOMEM : FT_ERR_SYNTAX;
     }
-    if (isinf(d)) {
+    if (nv == FT_NUMBER_OVERFLOW) {
         ft_diag_set(w->diag, FT_ERR_RANGE, w->file, w->line, w->column,
                     "%s = %s: too large for binary64", key, v);
         return FT_ERR_RANGE;
     }
-    if (d == 0.0 && nonzero) {
+    if (nv == FT_NUMBER_UNDERFLOW) {
         ft_diag_set(w->diag, FT_ERR_RANGE, w->file, w->line, w->column,
                     "%s = %s: underflows to 0 in binary64", key, v);
         return FT_ERR_RANGE;
@@ -325,14 +271,23 @@ static ft_error p_max_grains(ft_scene *sc, const char *key, const char *v, const
 static ft_error set_map_path(ft_scene *sc, const char *key, const char *path, const char *base_dir,
                              const where *w)
 {
-    size_t plen = strlen(path);
-    if (path[plen - 1] == ' ' || strstr(path, " #") != NULL) {
-        /* Only an assignment can get here (a file's line syntax trims
-         * trailing spaces and starts a comment at " #"); such a path could
-         * not be written back to a scene file. */
-        ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + 4,
-                    "%s: a map path cannot end with a space or contain \" #\"", key);
-        return FT_ERR_SYNTAX;
+    char unquoted[FT_PATH_MAX];
+    if (path[0] == '"') { /* FORMATS.md section 0, "Quoted paths" */
+        size_t stop = 0;
+        const char *why = NULL;
+        if (ft_text_unquote(path, strlen(path), unquoted, sizeof unquoted, &stop, &why) < 0) {
+            bool long_path = strcmp(why, "too long") == 0;
+            ft_diag_set(w->diag, long_path ? FT_ERR_RANGE : FT_ERR_SYNTAX, w->file, w->line,
+                        w->column + 4 + (long_path ? 0 : stop), "%s: %s", key,
+                        long_path ? "map path longer than 4095 bytes" : why);
+            return w->diag->code;
+        }
+        if (unquoted[0] == '\0') {
+            ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + 4,
+                        "%s: the quoted map path is empty", key);
+            return FT_ERR_SYNTAX;
+        }
+        path = unquoted;
     }
     char joined[FT_PATH_MAX];
     if (ft_io_join_path(joined, sizeof joined, base_dir, path) >= sizeof joined) {
@@ -697,6 +652,22 @@ static int put_real(FILE *out, const char *key, double v)
     return fprintf(out, "%s = %.17g\n", key, v);
 }
 
+/* init = map:PATH, quoted when the line syntax could not carry PATH as it
+ * is (FORMATS.md section 0): whatever is written reads back. */
+static int put_map_path(FILE *out, const char *path)
+{
+    if (!ft_text_needs_quotes(path))
+        return fprintf(out, "init = map:%s\n", path);
+    size_t need = ft_text_quote(path, NULL, 0) + 1;
+    char *q = malloc(need);
+    if (q == NULL)
+        return -1;
+    ft_text_quote(path, q, need);
+    int k = fprintf(out, "init = map:%s\n", q);
+    free(q);
+    return k;
+}
+
 ft_error ft_scene_write(const ft_scene *scene, FILE *out)
 {
     const ft_params *p = &scene->params;
@@ -707,7 +678,7 @@ ft_error ft_scene_write(const ft_scene *scene, FILE *out)
     bad |= fprintf(out, "seed = %lu\ntaps = %llu\n", (unsigned long)p->seed,
                    (unsigned long long)p->taps) < 0;
     if (p->init == FT_INIT_MAP)
-        bad |= fprintf(out, "init = map:%s\n", scene->init_map ? scene->init_map : "") < 0;
+        bad |= put_map_path(out, scene->init_map ? scene->init_map : "") < 0;
     else
         bad |= fprintf(out, "init = %s\n", ft_init_name(p->init)) < 0;
     if (p->max_grains == FT_NO_CAP)

@@ -9,6 +9,7 @@
 #include "io_internal.h"
 
 #include <inttypes.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -164,6 +165,58 @@ static ft_error check_scene_key(const char *key, size_t klen, const char *file, 
     return FT_ERR_KEY;
 }
 
+/* The scene with key = value set on the defaults, for comparing values. */
+static ft_error scene_of_value(const char *key, const char *value, ft_scene *sc)
+{
+    char arg[FT_PATH_MAX + 48];
+    snprintf(arg, sizeof arg, "%s=%s", key, value);
+    ft_diag d;
+    return ft_scene_set(sc, arg, NULL, NULL, &d);
+}
+
+/* Run names must be injective: a value of column c may neither repeat an
+ * earlier one (the same value, however spelt: 4 and 4.0, or the same map)
+ * nor give the same name as one (map:d/x.map and map:d_x.map both give
+ * d_x.map).  text: the value as kept, at line:col. */
+static ft_error check_distinct(ft_sweep *sw, const column *c, const char *text, size_t line,
+                               size_t col, ft_diag *diag)
+{
+    ft_scene a, b;
+    ft_scene_init(&a);
+    ft_scene_init(&b);
+    char name_a[FT_PATH_MAX + 8], name_b[FT_PATH_MAX + 8];
+    snprintf(name_a, sizeof name_a, "%s", text);
+    ft_sweep_name_sanitize(name_a);
+    ft_error err = scene_of_value(c->key, text, &a);
+    for (size_t k = 0; err == FT_OK && k < c->n; k++) {
+        err = scene_of_value(c->key, c->value[k], &b);
+        if (err != FT_OK)
+            break;
+        snprintf(name_b, sizeof name_b, "%s", c->value[k]);
+        ft_sweep_name_sanitize(name_b);
+        if (ft_scene_equal(&a, &b)) {
+            if (strcmp(text, c->value[k]) == 0)
+                ft_diag_set(diag, FT_ERR_KEY, sw->file, line, col,
+                            "%s: the value %s is listed twice: list each value once", c->key, text);
+            else
+                ft_diag_set(diag, FT_ERR_KEY, sw->file, line, col,
+                            "%s: %s is the value %s again: list each value once", c->key, text,
+                            c->value[k]);
+            err = FT_ERR_KEY;
+        } else if (strcmp(name_a, name_b) == 0) {
+            ft_diag_set(diag, FT_ERR_KEY, sw->file, line, col,
+                        "%s: the values %s and %s give runs the same name (%s): rename one", c->key,
+                        c->value[k], text, name_a);
+            err = FT_ERR_KEY;
+        }
+    }
+    ft_scene_clear(&a);
+    ft_scene_clear(&b);
+    if (err == FT_ERR_NOMEM)
+        ft_diag_set(diag, FT_ERR_NOMEM, sw->file, line, col, "out of memory");
+    return err;
+}
+
 /* One value of column c, val[0 .. vlen): checked as a scene key's, kept as
  * the sweep spells it (a relative map path joined to the sweep's folder). */
 static ft_error add_value(ft_sweep *sw, column *c, const char *val, size_t vlen, size_t line,
@@ -176,21 +229,38 @@ static ft_error add_value(ft_sweep *sw, column *c, const char *val, size_t vlen,
     ft_error err = check_value(c->key, val, vlen, sw->file, line, col, diag);
     if (err != FT_OK)
         return err;
-    char text[FT_PATH_MAX + 8];
+    char text[4 * FT_PATH_MAX + 8]; /* room for a quoted path */
     if (strcmp(c->key, "init") == 0 && vlen > 4 && strncmp(val, "map:", 4) == 0) {
         char path[FT_PATH_MAX], joined[FT_PATH_MAX];
-        snprintf(path, sizeof path, "%.*s", (int)(vlen - 4), val + 4);
+        size_t stop = 0;
+        const char *why = NULL;
+        if (val[4] != '"')
+            snprintf(path, sizeof path, "%.*s", (int)(vlen - 4), val + 4);
+        else if (ft_text_unquote(val + 4, vlen - 4, path, sizeof path, &stop, &why) < 0) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, sw->file, line, col + 4 + stop, "init = map: %s", why);
+            return FT_ERR_SYNTAX;
+        }
         err = ft_io_join_checked(joined, base_dir, path, "init = map", sw->file, line, col + 4,
                                  diag);
         if (err != FT_OK)
             return err;
-        snprintf(text, sizeof text, "map:%s", joined);
+        /* the value as a --set takes it: quoted again when it must be */
+        memcpy(text, "map:", 4);
+        if (ft_text_needs_quotes(joined))
+            ft_text_quote(joined, text + 4, sizeof text - 4);
+        else
+            snprintf(text + 4, sizeof text - 4, "%s", joined);
     } else {
         snprintf(text, sizeof text, "%.*s", (int)vlen, val);
     }
+    err = check_distinct(sw, c, text, line, col, diag);
+    if (err != FT_OK)
+        return err;
     size_t n = strlen(text) + 1;
-    if ((c->value[c->n] = malloc(n)) == NULL)
+    if ((c->value[c->n] = malloc(n)) == NULL) {
+        ft_diag_set(diag, FT_ERR_NOMEM, sw->file, line, col, "out of memory");
         return FT_ERR_NOMEM;
+    }
     memcpy(c->value[c->n++], text, n);
     return FT_OK;
 }
@@ -232,9 +302,7 @@ static ft_error add_column(ft_sweep *sw, const char *key, size_t klen, const cha
         return FT_OK;
     }
     for (size_t p = 0; p < vlen;) {
-        size_t q = p;
-        while (q < vlen && val[q] != ' ')
-            q++;
+        size_t q = ft_text_word_end(val, vlen, p); /* a quoted map path is one value */
         ft_error err = add_value(sw, c, val + p, q - p, line, col + p, base_dir, diag);
         if (err != FT_OK)
             return err;
@@ -278,14 +346,106 @@ static ft_error parse_line(ft_sweep *sw, const char *ln, size_t len, size_t line
     return add_column(sw, key, klen, val, vlen, line, i + 1, v + 1, base_dir, diag);
 }
 
+/* The length of the longest run name: every column's longest value (a
+ * sanitized value is as long as the value), and the last seed's digits. */
+static size_t longest_name(const ft_sweep *sw, size_t *widest)
+{
+    char seed[16];
+    size_t len = (size_t)snprintf(seed, sizeof seed, "seed=%lu",
+                                  (unsigned long)sw->seed + sw->seeds - 1),
+           most = 0;
+    *widest = sw->n_cols;
+    for (size_t k = 0; k < sw->n_cols; k++) {
+        const column *c = sw->col[k].tie >= 0 ? &sw->col[sw->col[k].tie] : &sw->col[k];
+        size_t v = 0;
+        for (size_t j = 0; j < c->n; j++)
+            if (strlen(c->value[j]) > v)
+                v = strlen(c->value[j]);
+        len += strlen(sw->col[k].key) + 2 + v; /* KEY=VALUE_ */
+        if (v > most && sw->col[k].tie < 0) {
+            most = v;
+            *widest = k;
+        }
+    }
+    return len;
+}
+
+/* ft_sweep_name's hash, to find two runs of one name. */
+typedef struct name_hash {
+    uint64_t h;
+    size_t run;
+} name_hash;
+
+static int cmp_name_hash(const void *a, const void *b)
+{
+    const name_hash *x = a, *y = b;
+    return x->h < y->h ? -1 : x->h > y->h ? 1 : x->run < y->run ? -1 : x->run > y->run;
+}
+
+/* Every run's name is short enough for a file name, with the extensions
+ * and temporaries' suffixes, and no two runs share one.  Values of one
+ * column are distinct, and so are their names (check_distinct): names of
+ * different runs can only meet when a value holds '=' (a map path such as
+ * a_w_c=2.map), and only then are all names compared. */
+static ft_error check_names(const ft_sweep *sw, ft_diag *diag)
+{
+    size_t widest;
+    size_t len = longest_name(sw, &widest);
+    if (len > FT_SWEEP_NAME_MAX) {
+        const column *c = &sw->col[widest < sw->n_cols ? widest : 0];
+        ft_diag_set(diag, FT_ERR_RANGE, sw->file, widest < sw->n_cols ? c->line : 0,
+                    widest < sw->n_cols ? c->col : 0,
+                    "run names up to %zu bytes long (at most %d, so that a run's files have "
+                    "legal names): shorten the values%s%s",
+                    len, FT_SWEEP_NAME_MAX, widest < sw->n_cols ? " of " : "",
+                    widest < sw->n_cols ? c->key : "");
+        return FT_ERR_RANGE;
+    }
+    bool has_eq = false;
+    for (size_t k = 0; k < sw->n_cols; k++)
+        for (size_t j = 0; j < sw->col[k].n; j++)
+            has_eq |= strchr(sw->col[k].value[j], '=') != NULL;
+    if (!has_eq || sw->runs < 2)
+        return FT_OK;
+    name_hash *nh = malloc(sw->runs * sizeof *nh);
+    if (nh == NULL) {
+        ft_diag_set(diag, FT_ERR_NOMEM, sw->file, 0, 0, "out of memory");
+        return FT_ERR_NOMEM;
+    }
+    char a[FT_SWEEP_NAME_MAX + 1], b[FT_SWEEP_NAME_MAX + 1];
+    for (size_t i = 0; i < sw->runs; i++) {
+        ft_sweep_name(sw, i, a, sizeof a);
+        nh[i].h = ft_checksum(FT_CHECKSUM_INIT, a, strlen(a));
+        nh[i].run = i;
+    }
+    qsort(nh, sw->runs, sizeof *nh, cmp_name_hash);
+    ft_error err = FT_OK;
+    for (size_t i = 1; i < sw->runs && err == FT_OK; i++) {
+        if (nh[i].h != nh[i - 1].h)
+            continue;
+        ft_sweep_name(sw, nh[i - 1].run, a, sizeof a);
+        ft_sweep_name(sw, nh[i].run, b, sizeof b);
+        if (strcmp(a, b) == 0) {
+            ft_diag_set(diag, FT_ERR_KEY, sw->file, 0, 0,
+                        "runs %zu and %zu have the same name %s: rename a map", nh[i - 1].run,
+                        nh[i].run, a);
+            err = FT_ERR_KEY;
+        }
+    }
+    free(nh);
+    return err;
+}
+
 ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const char *base_dir,
                         ft_sweep **out, ft_diag *diag)
 {
     ft_diag_clear(diag);
     *out = NULL;
     ft_sweep *sw = calloc(1, sizeof *sw);
-    if (sw == NULL)
+    if (sw == NULL) {
+        ft_diag_set(diag, FT_ERR_NOMEM, file, 0, 0, "out of memory");
         return FT_ERR_NOMEM;
+    }
     snprintf(sw->file, sizeof sw->file, "%s", file ? file : "");
     sw->seed = 1;
     sw->seeds = 1;
@@ -319,13 +479,32 @@ ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const ch
                 err = FT_ERR_SIZE;
             }
         }
+    if (err == FT_OK) {
+        sw->runs = (size_t)runs;
+        err = check_names(sw, diag);
+    }
     if (err != FT_OK) {
         ft_sweep_free(sw);
         return err;
     }
-    sw->runs = (size_t)runs;
     *out = sw;
     return FT_OK;
+}
+
+ft_error ft_sweep_write(const ft_sweep *sw, FILE *out)
+{
+    fprintf(out, "seed = %lu\nseeds = %lu\nmaps = %s\n", (unsigned long)sw->seed,
+            (unsigned long)sw->seeds, sw->maps ? "yes" : "no");
+    for (size_t k = 0; k < sw->n_cols; k++) {
+        const column *c = &sw->col[k];
+        fprintf(out, "%s =", c->key);
+        if (c->tie >= 0)
+            fprintf(out, " @%s", sw->col[c->tie].key);
+        for (size_t j = 0; j < c->n; j++)
+            fprintf(out, " %s", c->value[j]);
+        fputc('\n', out);
+    }
+    return ferror(out) ? FT_ERR_IO : FT_OK;
 }
 
 const char *ft_sweep_base_scene(const ft_sweep *sw) { return sw->base_scene; }
@@ -403,7 +582,7 @@ ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base, ft_s
     if (err != FT_OK)
         return err;
     for (size_t k = 0; k < ft_sweep_columns(sw); k++) {
-        char v[FT_PATH_MAX], arg[FT_PATH_MAX + 40];
+        char v[4 * FT_PATH_MAX + 8], arg[4 * FT_PATH_MAX + 48]; /* a quoted map path */
         ft_sweep_value(sw, i, k, v, sizeof v);
         snprintf(arg, sizeof arg, "%s=%s", ft_sweep_column(sw, k), v);
         ft_diag d;
@@ -417,9 +596,17 @@ ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base, ft_s
     ft_diag d;
     err = ft_scene_check(scene, &d);
     if (err != FT_OK) {
+        /* A combination fails (the base scene passed alone): name the line
+         * of the sweep's key of that combination listed last. */
+        unsigned keys = ft_scene_conflict(scene);
+        size_t line = 0;
+        for (size_t k = sw->n_cols; k-- > 0 && line == 0;)
+            for (size_t b = 0; b < FT_SCENE_KEY_COUNT; b++)
+                if (((keys >> b) & 1u) && strcmp(ft_scene_key_name(b), sw->col[k].key) == 0)
+                    line = sw->col[k].line;
         char name[512];
         ft_sweep_name(sw, i, name, sizeof name);
-        ft_diag_set(diag, err, sw->file, 0, 0, "run %s: %s", name, d.text);
+        ft_diag_set(diag, err, sw->file, line, 0, "run %s: %s", name, d.text);
     }
     return err;
 }

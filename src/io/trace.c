@@ -5,6 +5,8 @@
 
 #include <inttypes.h>
 #include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,6 +46,40 @@ void ft_trace_clear(ft_trace *tr)
     memset(tr, 0, sizeof *tr);
 }
 
+/* A trace read as a stream (FORMATS.md section 3, "Reading"): bytes in
+ * any pieces, one line at a time, so that a trace is never held as text. */
+#define TRACE_MAX_LINE 1024 /* the longest line a writer makes is under 150 */
+
+struct ft_trace_reader {
+    char file[512];
+    char line[TRACE_MAX_LINE + 1];
+    size_t len;    /* bytes of the current line so far */
+    size_t number; /* lines completed */
+    bool too_long; /* the current line passed TRACE_MAX_LINE */
+    int col_of[FT_OBS_COUNT], ncols;
+    ft_trace tr;
+    size_t cap;   /* rows allocated */
+    ft_error err; /* sticky: the first error */
+    ft_diag diag;
+};
+
+ft_error ft_trace_reader_new(const char *file, ft_trace_reader **out)
+{
+    *out = calloc(1, sizeof **out);
+    if (*out == NULL)
+        return FT_ERR_NOMEM;
+    snprintf((*out)->file, sizeof(*out)->file, "%s", file ? file : "");
+    return FT_OK;
+}
+
+void ft_trace_reader_free(ft_trace_reader *r)
+{
+    if (r == NULL)
+        return;
+    ft_trace_clear(&r->tr);
+    free(r);
+}
+
 /* The header: which column holds which observable (col_of[k] for
  * observable k, -1 if not recorded); the number of columns. */
 static ft_error read_header(const char *text, size_t hlen, const char *file, int *col_of,
@@ -76,65 +112,171 @@ static ft_error read_header(const char *text, size_t hlen, const char *file, int
     return FT_OK;
 }
 
-/* One data line [p, e) into v (at most 6 values, the most a header can
- * name): their number (7 for a line with more), or 0 after a diagnostic. */
-static int read_values(const char *p, const char *e, const char *file, size_t line, double *v,
-                       ft_diag *diag)
+static ft_error grow(ft_trace *tr, size_t *cap)
 {
+    if (tr->n < *cap)
+        return FT_OK;
+    size_t next = *cap ? *cap * 2 : 1024;
+    double **col[5] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi};
+    for (int c = 0; c < 5; c++) {
+        double *bigger = next > SIZE_MAX / sizeof **col[c]
+                             ? NULL
+                             : realloc(*col[c], next * sizeof **col[c]);
+        if (bigger == NULL)
+            return FT_ERR_NOMEM;
+        *col[c] = bigger;
+    }
+    *cap = next;
+    return FT_OK;
+}
+
+/* One field of a data line, [f, f + n) at column col: t (column 0, which
+ * must be the line's tap), N (an integer) or an observable in [0, 1]. */
+static ft_error read_field(ft_trace_reader *r, int c, const char *f, size_t n, size_t col,
+                           double *v)
+{
+    const char *name = "t";
+    for (size_t k = 0; k < FT_OBS_COUNT; k++)
+        if (r->col_of[k] == c)
+            name = ft_obs_name(k);
+    bool integer = c == 0 || (r->col_of[4] == c);
+    uint64_t u = 0;
+    size_t stop = 0;
+    ft_number_verdict nv = integer ? ft_number_uint(f, n, &u, &stop)
+                                   : ft_number_real(f, n, v, &stop);
+    if (nv != FT_NUMBER_OK) {
+        ft_diag_set(&r->diag, nv == FT_NUMBER_NOMEM ? FT_ERR_NOMEM : FT_ERR_SYNTAX, r->file,
+                    r->number, col + (nv == FT_NUMBER_TRAILING ? stop : 0), "%s = %.*s: %s%s", name,
+                    (int)(n > 40 ? 40 : n), f, ft_number_verdict_text(nv),
+                    integer ? " (expected a decimal integer)" : "");
+        return r->diag.code;
+    }
+    if (integer)
+        *v = (double)u;
+    if (c == 0 && u != r->tr.n) {
+        ft_diag_set(&r->diag, FT_ERR_RANGE, r->file, r->number, col,
+                    "t = %.*s: expected t = %zu (one line per tap, from t = 0)",
+                    (int)(n > 40 ? 40 : n), f, r->tr.n);
+        return FT_ERR_RANGE;
+    }
+    if (c != 0 && integer && u > FT_MAX_SITES) {
+        ft_diag_set(&r->diag, FT_ERR_RANGE, r->file, r->number, col,
+                    "N = %.*s: more grains than a box has sites (%u)", (int)(n > 40 ? 40 : n), f,
+                    FT_MAX_SITES);
+        return FT_ERR_RANGE;
+    }
+    if (!integer && !(*v >= 0.0 && *v <= 1.0)) {
+        ft_diag_set(&r->diag, FT_ERR_RANGE, r->file, r->number, col,
+                    "%s = %.*s: out of range, must be in [0, 1] (MODEL.md R12)", name,
+                    (int)(n > 40 ? 40 : n), f);
+        return FT_ERR_RANGE;
+    }
+    return FT_OK;
+}
+
+/* One data line (the current line, complete). */
+static ft_error read_data_line(ft_trace_reader *r)
+{
+    const char *p = r->line, *e = r->line + r->len;
+    if (r->len == 0) {
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, 1,
+                    "blank line: a trace has one line per tap and no blank lines");
+        return FT_ERR_SYNTAX;
+    }
+    double v[6] = {NAN, NAN, NAN, NAN, NAN, NAN};
     int k = 0;
-    for (const char *q = p; q < e;) {
-        if (k == 6)
-            return 7;
-        char *stop;
-        v[k++] = strtod(q, &stop);
-        if (stop == q || (stop < e && *stop != ',')) {
-            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, (size_t)(q - p) + 1, "not a number");
-            return 0;
+    for (const char *q = p;; k++) {
+        const char *comma = memchr(q, ',', (size_t)(e - q));
+        const char *end = comma ? comma : e;
+        if (k < r->ncols) {
+            ft_error err = read_field(r, k, q, (size_t)(end - q), (size_t)(q - p) + 1, &v[k]);
+            if (err != FT_OK)
+                return err;
         }
-        q = stop < e ? stop + 1 : e;
+        if (comma == NULL)
+            break;
+        q = comma + 1;
     }
-    return k;
+    if (k + 1 != r->ncols) {
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, 0,
+                    "%d values, the header has %d columns", k + 1, r->ncols);
+        return FT_ERR_SYNTAX;
+    }
+    ft_error err = grow(&r->tr, &r->cap);
+    if (err != FT_OK)
+        return err;
+    size_t i = r->tr.n++;
+    double *col[4] = {r->tr.rho, r->tr.mu, r->tr.R, r->tr.phi};
+    r->tr.t[i] = v[0];
+    for (int c = 0; c < 4; c++)
+        col[c][i] = r->col_of[c] > 0 ? v[r->col_of[c]] : NAN;
+    return FT_OK;
 }
 
-static ft_error allocate(ft_trace *tr, size_t cap)
+/* The current line, complete: the text rules of section 0, then the
+ * header or a data line. */
+static ft_error end_line(ft_trace_reader *r)
 {
-    tr->t = malloc(cap * sizeof *tr->t);
-    tr->rho = malloc(cap * sizeof *tr->rho);
-    tr->mu = malloc(cap * sizeof *tr->mu);
-    tr->R = malloc(cap * sizeof *tr->R);
-    tr->phi = malloc(cap * sizeof *tr->phi);
-    return tr->t && tr->rho && tr->mu && tr->R && tr->phi ? FT_OK : FT_ERR_NOMEM;
+    r->number++;
+    if (r->too_long) {
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, TRACE_MAX_LINE + 1,
+                    "line longer than %d bytes", TRACE_MAX_LINE);
+        return FT_ERR_SYNTAX;
+    }
+    ft_error err = ft_text_check_line(r->line, r->len, r->file, r->number, TRACE_MAX_LINE,
+                                      &r->diag);
+    if (err == FT_OK)
+        err = r->number == 1 ? read_header(r->line, r->len, r->file, r->col_of, &r->ncols, &r->diag)
+                             : read_data_line(r);
+    r->len = 0;
+    return err;
 }
 
-/* The data lines after the header (which ends at nl). */
-static ft_error read_lines(const char *nl, const char *end, const char *file, const int *col_of,
-                           int ncols, ft_trace *tr, size_t *line, ft_diag *diag)
+ft_error ft_trace_reader_feed(ft_trace_reader *r, const char *bytes, size_t n, ft_diag *diag)
 {
-    for (const char *p = nl + 1; p < end;) {
-        ++*line;
-        const char *e = memchr(p, '\n', (size_t)(end - p));
-        if (e == NULL)
-            e = end;
-        if (e == p) { /* an empty last line */
-            p = e + 1;
-            continue;
+    for (size_t i = 0; i < n && r->err == FT_OK; i++) {
+        if (bytes[i] == '\n') {
+            r->err = end_line(r);
+            r->too_long = false;
+        } else if (r->len < TRACE_MAX_LINE) {
+            r->line[r->len++] = bytes[i];
+        } else { /* refused at once: a stream without LF (/dev/zero) ends here */
+            r->too_long = true;
+            r->err = end_line(r);
         }
-        double v[6] = {NAN, NAN, NAN, NAN, NAN, NAN};
-        int k = read_values(p, e, file, *line, v, diag);
-        if (k == 0)
-            return FT_ERR_SYNTAX;
-        if (k != ncols) {
-            ft_diag_set(diag, FT_ERR_SYNTAX, file, *line, 0, "%d values, the header has %d columns",
-                        k, ncols);
-            return FT_ERR_SYNTAX;
-        }
-        size_t i = tr->n++;
-        double *col[4] = {tr->rho, tr->mu, tr->R, tr->phi};
-        tr->t[i] = v[0];
-        for (int c = 0; c < 4; c++)
-            col[c][i] = col_of[c] > 0 ? v[col_of[c]] : NAN;
-        p = e + 1;
     }
+    if (r->err != FT_OK && r->diag.code == FT_OK)
+        ft_diag_set(&r->diag, r->err, r->file, r->number, 0, "%s", ft_error_message(r->err));
+    if (diag != NULL)
+        *diag = r->diag;
+    return r->err;
+}
+
+ft_error ft_trace_reader_finish(ft_trace_reader *r, ft_trace *tr, ft_diag *diag)
+{
+    memset(tr, 0, sizeof *tr);
+    if (r->err == FT_OK && (r->len > 0 || r->too_long))
+        r->err = end_line(r); /* the last line, without its LF */
+    if (r->err == FT_OK && r->number == 0) {
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, 1, 1,
+                    "not a trace: expected a header line t,...");
+        r->err = FT_ERR_SYNTAX;
+    }
+    if (r->err == FT_OK && r->tr.n < 2) {
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, 0,
+                    "a trace needs t = 0 and at least one tap");
+        r->err = FT_ERR_SYNTAX;
+    }
+    if (r->err != FT_OK && r->diag.code == FT_OK)
+        ft_diag_set(&r->diag, r->err, r->file, r->number, 0, "%s", ft_error_message(r->err));
+    if (diag != NULL)
+        *diag = r->diag;
+    if (r->err != FT_OK)
+        return r->err;
+    *tr = r->tr;
+    memset(&r->tr, 0, sizeof r->tr);
+    r->cap = 0;
+    r->err = FT_ERR_STATE; /* finished: a reader reads one trace */
     return FT_OK;
 }
 
@@ -142,27 +284,12 @@ ft_error ft_trace_parse(const char *text, size_t len, const char *file, ft_trace
 {
     memset(tr, 0, sizeof *tr);
     ft_diag_clear(diag);
-    const char *nl = memchr(text, '\n', len);
-    if (nl == NULL || len == 0) {
-        ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 1, "not a trace: expected a header line t,...");
-        return FT_ERR_SYNTAX;
-    }
-    int col_of[FT_OBS_COUNT], ncols = 0;
-    ft_error err = read_header(text, (size_t)(nl - text), file, col_of, &ncols, diag);
-    if (err != FT_OK)
-        return err;
-    size_t lines = 0;
-    for (size_t i = 0; i < len; i++)
-        lines += text[i] == '\n';
-    size_t line = 1;
-    err = allocate(tr, lines + 1);
+    ft_trace_reader *r = NULL;
+    ft_error err = ft_trace_reader_new(file, &r);
     if (err == FT_OK)
-        err = read_lines(nl, text + len, file, col_of, ncols, tr, &line, diag);
-    if (err == FT_OK && tr->n < 2) {
-        ft_diag_set(diag, FT_ERR_SYNTAX, file, line, 0, "a trace needs t = 0 and at least one tap");
-        err = FT_ERR_SYNTAX;
-    }
-    if (err != FT_OK)
-        ft_trace_clear(tr);
+        err = ft_trace_reader_feed(r, text, len, diag);
+    if (err == FT_OK)
+        err = ft_trace_reader_finish(r, tr, diag);
+    ft_trace_reader_free(r);
     return err;
 }

@@ -36,14 +36,14 @@ END_TEST
 
 START_TEST(api_error_codes_have_distinct_messages)
 {
-    for (int a = FT_OK; a <= FT_ERR_CONVERGE; a++) {
+    for (int a = FT_OK; a <= FT_ERR_PATH; a++) {
         const char *m = ft_error_message((ft_error)a);
         ck_assert_ptr_nonnull(m);
         ck_assert_str_ne(m, "unknown error");
         for (int b = FT_OK; b < a; b++)
             ck_assert_str_ne(m, ft_error_message((ft_error)b));
     }
-    ck_assert_str_eq(ft_error_message((ft_error)(FT_ERR_CONVERGE + 1)), "unknown error");
+    ck_assert_str_eq(ft_error_message((ft_error)(FT_ERR_PATH + 1)), "unknown error");
     ft_diag d;
     ft_diag_set(&d, FT_ERR_SYNTAX, "f", 2, 5, "bad %s", "x");
     char buf[64];

@@ -18,6 +18,17 @@ uint64_t ts_below(ts_rand *r, uint64_t n) { return ts_next(r) % n; }
 
 double ts_unit(ts_rand *r) { return (double)(ts_next(r) >> 11) * 0x1p-53; }
 
+ft_config *ts_rain(int32_t L, int32_t H, uint32_t s)
+{
+    ft_config *cfg = NULL;
+    ft_rng *r = NULL;
+    ck_assert_int_eq(ft_config_new(L, H, &cfg), FT_OK);
+    ck_assert_int_eq(ft_rng_new(s, &r), FT_OK);
+    ck_assert_int_eq(ft_deposit_rain(cfg, FT_NO_CAP, r, NULL, NULL), FT_OK);
+    ft_rng_free(r);
+    return cfg;
+}
+
 ft_config *ts_map(const char *text)
 {
     ft_config *cfg = NULL;

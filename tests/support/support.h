@@ -36,6 +36,8 @@ ft_config *ts_rows(int32_t L, int32_t H, ...);
  * random admissible orientation. */
 ft_config *ts_random_config(ts_rand *r, int32_t L, int32_t H, double fill);
 
+/* The rain of R8 on an L x H box with seed s, relaxed (no cap). */
+ft_config *ts_rain(int32_t L, int32_t H, uint32_t s);
 /* A random relaxed configuration: rain (R8) with a random cap. */
 ft_config *ts_random_relaxed(ts_rand *r, int32_t L, int32_t H);
 

@@ -137,6 +137,19 @@ START_TEST(A1_flat_trace_takes_the_late_mean)
     ck_assert(pa.f1.value[1] == 0.0 && isnan(pa.f1.value[2]) && isnan(pa.f1.value[3]));
     ck_assert_ptr_nonnull(strstr(pa.f1.message, "flat"));
     ft_point_analysis_clear(&pa);
+    {
+        /* F5 not fitted gives its reason (issue 10: "F5 not fitted: " had
+         * none): here F1 has too few windows to be fitted at all */
+        ft_trace few;
+        ft_diag fd;
+        const char *t3 = "t,rho,mu\n0,0.5,0\n1,0.6,0.1\n2,0.6,0.1\n";
+        ck_assert_int_eq(ft_trace_parse(t3, strlen(t3), "few", &few, &fd), FT_OK);
+        ck_assert_int_eq(ft_point_analyze(&few, 1, &pa), FT_OK);
+        ck_assert(!pa.f1.converged && !pa.f5.converged);
+        ck_assert_msg(strstr(pa.f5.message, "F1 not fitted") != NULL, "F5: '%s'", pa.f5.message);
+        ft_point_analysis_clear(&pa);
+        ft_trace_clear(&few);
+    }
     /* traces of different lengths are refused */
     ft_trace shorter;
     ft_diag d;

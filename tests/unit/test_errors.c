@@ -15,6 +15,7 @@
 #include "cli.h"
 #include "cli/util.h"
 
+#include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -226,11 +227,12 @@ START_TEST(errors_every_code_has_a_message_and_status)
     /* Each code a distinct, non-empty sentence (the library's); the
      * program maps runtime failures to exit status 1 and everything caused
      * by input or usage to 2 (FORMATS.md section 6). */
-    static const ft_error codes[] = {
-        FT_OK,           FT_ERR_NOMEM,       FT_ERR_IO,           FT_ERR_ARG,
-        FT_ERR_STATE,    FT_ERR_UNSUPPORTED, FT_ERR_SYNTAX,       FT_ERR_RANGE,
-        FT_ERR_SIZE,     FT_ERR_KEY,         FT_ERR_EXCLUSION,    FT_ERR_NOT_SITE,
-        FT_ERR_OCCUPIED, FT_ERR_EMPTY,       FT_ERR_INADMISSIBLE, FT_ERR_CONVERGE};
+    static const ft_error codes[] = {FT_OK,           FT_ERR_NOMEM,     FT_ERR_IO,
+                                     FT_ERR_ARG,      FT_ERR_STATE,     FT_ERR_UNSUPPORTED,
+                                     FT_ERR_SYNTAX,   FT_ERR_RANGE,     FT_ERR_SIZE,
+                                     FT_ERR_KEY,      FT_ERR_EXCLUSION, FT_ERR_NOT_SITE,
+                                     FT_ERR_OCCUPIED, FT_ERR_EMPTY,     FT_ERR_INADMISSIBLE,
+                                     FT_ERR_CONVERGE, FT_ERR_PATH};
     const size_t n = sizeof codes / sizeof codes[0];
     for (size_t i = 0; i < n; i++) {
         const char *m = ft_error_message(codes[i]);
@@ -245,6 +247,22 @@ START_TEST(errors_every_code_has_a_message_and_status)
     }
     ck_assert_str_eq(ft_error_message((ft_error)999), "unknown error");
     ck_assert_int_eq(cli_exit_status((ft_error)999), 2);
+}
+END_TEST
+
+START_TEST(errors_of_errno_split_device_from_path)
+{
+    /* FORMATS.md section 6: a failing device is a runtime failure (1), a
+     * path the user gave that cannot be opened or created is input (2). */
+    static const int device[] = {ENOSPC, EIO, EDQUOT, EFBIG};
+    static const int path[] = {ENOENT, ENOTDIR, EACCES, EISDIR, ENAMETOOLONG, ELOOP, EEXIST, EROFS};
+    for (size_t i = 0; i < sizeof device / sizeof device[0]; i++)
+        ck_assert_int_eq(cli_exit_status(ft_error_of_errno(device[i])), 1);
+    for (size_t i = 0; i < sizeof path / sizeof path[0]; i++) {
+        ck_assert_int_eq(ft_error_of_errno(path[i]), FT_ERR_PATH);
+        ck_assert_int_eq(cli_exit_status(ft_error_of_errno(path[i])), 2);
+    }
+    ck_assert_int_eq(ft_error_of_errno(ENOMEM), FT_ERR_NOMEM);
 }
 END_TEST
 
@@ -282,6 +300,7 @@ int main(void)
     Suite *s = suite_create("error paths");
     TCase *tc = tcase_create("errors");
     tcase_add_test(tc, errors_every_code_has_a_message_and_status);
+    tcase_add_test(tc, errors_of_errno_split_device_from_path);
     tcase_add_test(tc, errors_diag_format);
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, R1_allocation_failures_in_the_library);

@@ -423,6 +423,30 @@ START_TEST(F_log_windows)
 }
 END_TEST
 
+START_TEST(F_log_windows_of_forged_times_end)
+{
+    /* Issue 10, bug 4: t = inf made the split loop for ever.  A t that is
+     * not finite ends the windows; times that do not increase never loop. */
+    double t[6] = {0, 1, 2, INFINITY, 5, 6};
+    size_t start[11];
+    size_t w = ft_fit_log_windows(t, 6, 10, 10, start);
+    ck_assert_uint_eq(w, 3); /* {0}, {1}, {2} */
+    ck_assert_uint_eq(start[w], 3);
+    t[3] = NAN;
+    ck_assert_uint_eq(ft_fit_log_windows(t, 6, 10, 10, start), 3);
+    t[0] = INFINITY;
+    ck_assert_uint_eq(ft_fit_log_windows(t, 6, 10, 10, start), 0);
+    ck_assert_uint_eq(start[0], 0);
+    double down[5] = {0, 100, 50, 20, 10}; /* decreasing: all below 100's edge */
+    w = ft_fit_log_windows(down, 5, 10, 10, start);
+    ck_assert_uint_eq(w, 2);
+    ck_assert_uint_eq(start[w], 5);
+    double same[4] = {5, 5, 5, 5}; /* repeated: one window, no loop */
+    ck_assert_uint_eq(ft_fit_log_windows(same, 4, 10, 10, start), 1);
+    ck_assert_uint_eq(start[1], 4);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fits (F1-F5)");
@@ -438,6 +462,7 @@ int main(void)
     tcase_add_test(tc, F_degenerate_inputs_are_errors);
     tcase_add_test(tc, F_laws_at_a_point);
     tcase_add_test(tc, F_log_windows);
+    tcase_add_test(tc, F_log_windows_of_forged_times_end);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

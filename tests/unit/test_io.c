@@ -251,6 +251,205 @@ START_TEST(formats3_trace_refusals)
 }
 END_TEST
 
+/* A trace refused with code: the diagnostic (the trace left empty). */
+static ft_diag trace_refused_as(const char *text, ft_error code)
+{
+    ft_trace tr;
+    ft_diag d;
+    ck_assert_msg(ft_trace_parse(text, strlen(text), "t.csv", &tr, &d) == code, "%s: %s", text,
+                  d.text);
+    ck_assert_ptr_null(tr.t);
+    return d;
+}
+
+START_TEST(formats3_trace_reading_is_strict)
+{
+    /* issue 10's malformed traces, each refused where it goes wrong */
+    ft_diag d = trace_refused_as("t,rho,mu\n0,0.5,0\ninf,0.6,0.1\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "t = inf: not a number");
+    d = trace_refused_as("t,rho\n1,0.5\n2,0.5\n", FT_ERR_RANGE);
+    ck_diag(d, FT_ERR_RANGE, 2, 1, "t = 1: expected t = 0");
+    d = trace_refused_as("t,rho\n0,0.5\n2,0.5\n", FT_ERR_RANGE);
+    ck_diag(d, FT_ERR_RANGE, 3, 1, "expected t = 1");
+    d = trace_refused_as("t,rho\n0,0.5\n1,0.5\n1,0.5\n", FT_ERR_RANGE);
+    ck_diag(d, FT_ERR_RANGE, 4, 1, "expected t = 2");
+    d = trace_refused_as("t,rho\n0,0.5\n4.0,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 2, "unexpected characters after the number");
+    d = trace_refused_as("t,rho\n0,0.5\n0x1,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 2, "unexpected characters");
+    d = trace_refused_as("t,rho\n0,0.5\n  1,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "not a number");
+    d = trace_refused_as("t,rho\n0,0.5\n-1,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "not a number");
+    d = trace_refused_as("t,rho\n0,0.5\n1,nan\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "rho = nan: not a number");
+    d = trace_refused_as("t,rho\n0,0.5\n1,inf\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "rho = inf");
+    d = trace_refused_as("t,mu\n0,0.5\n1,1e999\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "mu = 1e999: too large");
+    d = trace_refused_as("t,rho\n0,0.5\n1,1e-400\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "underflows");
+    d = trace_refused_as("t,rho\n0,0.5\n1,1.5\n", FT_ERR_RANGE);
+    ck_diag(d, FT_ERR_RANGE, 3, 3, "rho = 1.5: out of range, must be in [0, 1]");
+    d = trace_refused_as("t,R\n0,0.5\n1,-0\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "R = -0: not a number");
+    d = trace_refused_as("t,N\n0,5\n1,5.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 4, "N = 5.5");
+    d = trace_refused_as("t,N\n0,5\n1,99999999999\n", FT_ERR_RANGE);
+    ck_diag(d, FT_ERR_RANGE, 3, 3, "more grains than a box has sites");
+    /* a 7th value under a 6-column header; a missing value */
+    d = trace_refused_as("t,rho,mu,R,phi,N\n0,1,1,1,1,1\n1,1,1,1,1,1,1\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "7 values, the header has 6 columns");
+    d = trace_refused_as("t,rho,mu\n0,1,1\n1,1\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "2 values, the header has 3 columns");
+    d = trace_refused_as("t,rho\n0,0.5\n1,\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "rho = : not a number");
+    /* blank lines: in the middle and at the end */
+    d = trace_refused_as("t,rho\n0,0.5\n\n1,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "blank line");
+    d = trace_refused_as("t,rho\n0,0.5\n1,0.5\n\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 4, 1, "blank line");
+    /* section 0's text rules: a CR, a byte outside ASCII, a long line */
+    d = trace_refused_as("t,rho\r\n0,0.5\n1,0.5\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 1, 6, "carriage return");
+    d = trace_refused_as("t,rho\n0,0.5\n1,0.5\xc3\n", FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 6, "byte 0xc3");
+    char longline[1200];
+    memset(longline, '0', sizeof longline);
+    memcpy(longline, "t\n0\n1", 5);
+    longline[sizeof longline - 1] = '\0';
+    d = trace_refused_as(longline, FT_ERR_SYNTAX);
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1025, "line longer than 1024 bytes");
+    /* what is accepted: hexadecimal reals, exponents, a fraction without
+     * an integer part, and a last line without its LF */
+    ft_trace tr;
+    const char *ok = "t,rho,mu\n0,0x1p-1,.25\n1,5e-1,1E-2\n2,1,0";
+    ck_assert_int_eq(ft_trace_parse(ok, strlen(ok), "t.csv", &tr, &d), FT_OK);
+    ck_assert_uint_eq(tr.n, 3);
+    ck_assert(tr.rho[0] == 0.5 && tr.mu[0] == 0.25 && tr.rho[1] == 0.5 && tr.mu[1] == 0.01);
+    ft_trace_clear(&tr);
+}
+END_TEST
+
+START_TEST(formats3_trace_read_in_pieces_is_read_whole)
+{
+    /* The stream reader cut at every byte, and in random pieces, gives the
+     * trace (or the refusal) that the whole text gives: a line split across
+     * pieces is read as one. */
+    static const char *const texts[] = {
+        "t,rho,mu,R,phi,N\n0,0.5,0,0.25,0.5,3\n1,0.75,0.125,0.5,1,3\n2,1,1,0,0,4",
+        "t,rho\n0,0.5\n1,0.5\n\n", "t,rho\n0,0.5\n2,0.5\n", "t,mu\n0,0\n1,1e999\n"};
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        const char *text = texts[i];
+        size_t len = strlen(text);
+        ft_trace whole;
+        ft_diag dw;
+        ft_error ew = ft_trace_parse(text, len, "t.csv", &whole, &dw);
+        for (size_t cut = 0; cut <= len; cut++) {
+            ft_trace_reader *r = NULL;
+            ck_assert_int_eq(ft_trace_reader_new("t.csv", &r), FT_OK);
+            ft_diag d;
+            ft_error e = ft_trace_reader_feed(r, text, cut, &d);
+            if (e == FT_OK)
+                e = ft_trace_reader_feed(r, text + cut, len - cut, &d);
+            ft_trace tr;
+            if (e == FT_OK)
+                e = ft_trace_reader_finish(r, &tr, &d);
+            ck_assert_msg(e == ew, "text %zu cut at %zu: %d, whole: %d", i, cut, e, ew);
+            if (e == FT_OK) {
+                ck_assert_uint_eq(tr.n, whole.n);
+                for (size_t k = 0; k < tr.n; k++)
+                    ck_assert(tr.t[k] == whole.t[k] && tr.rho[k] == whole.rho[k]);
+                ft_trace_clear(&tr);
+                /* finished: a reader reads one trace */
+                ck_assert_int_eq(ft_trace_reader_feed(r, "x", 1, NULL), FT_ERR_STATE);
+            } else {
+                ck_assert_uint_eq(d.line, dw.line);
+                ck_assert_uint_eq(d.column, dw.column);
+                ck_assert_str_eq(d.text, dw.text);
+            }
+            ft_trace_reader_free(r);
+        }
+        ft_trace_clear(&whole);
+    }
+    ft_trace_reader_free(NULL);
+}
+END_TEST
+
+START_TEST(formats0_one_number_grammar)
+{
+    /* ft_number_*: the grammar of every format (FORMATS.md section 0) */
+    static const struct {
+        const char *s;
+        ft_number_verdict v;
+        double d;
+        size_t stop;
+    } reals[] = {{"0", FT_NUMBER_OK, 0, 1},
+                 {"0.5", FT_NUMBER_OK, 0.5, 3},
+                 {".5", FT_NUMBER_OK, 0.5, 2},
+                 {"5.", FT_NUMBER_OK, 5, 2},
+                 {"1e3", FT_NUMBER_OK, 1000, 3},
+                 {"1E+3", FT_NUMBER_OK, 1000, 4},
+                 {"0x1p-1", FT_NUMBER_OK, 0.5, 6},
+                 {"0X1.8P1", FT_NUMBER_OK, 3, 7},
+                 {"", FT_NUMBER_NONE, 0, 0},
+                 {" 1", FT_NUMBER_NONE, 0, 0},
+                 {"+1", FT_NUMBER_NONE, 0, 0},
+                 {"-1", FT_NUMBER_NONE, 0, 0},
+                 {"nan", FT_NUMBER_NONE, 0, 0},
+                 {"inf", FT_NUMBER_NONE, 0, 0},
+                 {".", FT_NUMBER_NONE, 0, 0},
+                 {"1 ", FT_NUMBER_TRAILING, 0, 1},
+                 {"1e", FT_NUMBER_TRAILING, 0, 1},
+                 {"1,2", FT_NUMBER_TRAILING, 0, 1},
+                 {"0x", FT_NUMBER_NONE, 0, 0},
+                 {"1e999", FT_NUMBER_OVERFLOW, 0, 5},
+                 {"1e-999", FT_NUMBER_UNDERFLOW, 0, 6},
+                 {"0e-999", FT_NUMBER_OK, 0, 6}};
+    for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++) {
+        double d = -1;
+        size_t stop = 99;
+        ft_number_verdict v = ft_number_real(reals[i].s, strlen(reals[i].s), &d, &stop);
+        ck_assert_msg(v == reals[i].v && stop == reals[i].stop, "'%s': verdict %d stop %zu",
+                      reals[i].s, v, stop);
+        if (v == FT_NUMBER_OK)
+            ck_assert(d == reals[i].d);
+        ck_assert_ptr_nonnull(ft_number_verdict_text(v));
+    }
+    static const struct {
+        const char *s;
+        ft_number_verdict v;
+        uint64_t u;
+    } ints[] = {{"0", FT_NUMBER_OK, 0},
+                {"007", FT_NUMBER_OK, 7},
+                {"18446744073709551615", FT_NUMBER_OK, UINT64_MAX},
+                {"18446744073709551616", FT_NUMBER_OVERFLOW, 0},
+                {"4.0", FT_NUMBER_TRAILING, 0},
+                {"0x4", FT_NUMBER_TRAILING, 0},
+                {" 4", FT_NUMBER_NONE, 0},
+                {"+4", FT_NUMBER_NONE, 0},
+                {"", FT_NUMBER_NONE, 0},
+                {"4e0", FT_NUMBER_TRAILING, 0}};
+    for (size_t i = 0; i < sizeof ints / sizeof ints[0]; i++) {
+        uint64_t u = 99;
+        size_t stop = 0;
+        ck_assert_msg(ft_number_uint(ints[i].s, strlen(ints[i].s), &u, &stop) == ints[i].v, "'%s'",
+                      ints[i].s);
+        if (ints[i].v == FT_NUMBER_OK)
+            ck_assert(u == ints[i].u);
+    }
+    /* a field longer than the stack copy */
+    char big[300];
+    memset(big, '0', sizeof big);
+    big[298] = '1';
+    big[299] = '\0';
+    double d = 0;
+    size_t stop = 0;
+    ck_assert_int_eq(ft_number_real(big, strlen(big), &d, &stop), FT_NUMBER_OK);
+    ck_assert(d == 1.0);
+}
+END_TEST
+
 /* --------------------------------------------- loads dumps (section 4) */
 
 START_TEST(formats4_loads_dump_round_trip_is_exact)
@@ -521,6 +720,9 @@ int main(void)
     tcase_add_test(tc, csv_fields_round_trip);
     tcase_add_test(tc, formats3_trace_round_trip_is_exact);
     tcase_add_test(tc, formats3_trace_refusals);
+    tcase_add_test(tc, formats3_trace_reading_is_strict);
+    tcase_add_test(tc, formats3_trace_read_in_pieces_is_read_whole);
+    tcase_add_test(tc, formats0_one_number_grammar);
     tcase_add_test(tc, formats4_loads_dump_round_trip_is_exact);
     tcase_add_test(tc, formats4_loads_dump_refusals);
     tcase_add_test(tc, formats8_index_round_trip);

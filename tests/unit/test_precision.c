@@ -12,17 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The rain of R8 on an L x H box (seed s), relaxed. */
-static ft_config *rain(int32_t L, int32_t H, uint32_t s)
-{
-    ft_config *cfg = NULL;
-    ft_rng *r = NULL;
-    ck_assert_int_eq(ft_config_new(L, H, &cfg), FT_OK);
-    ck_assert_int_eq(ft_rng_new(s, &r), FT_OK);
-    ck_assert_int_eq(ft_deposit_rain(cfg, FT_NO_CAP, r, NULL, NULL), FT_OK);
-    ft_rng_free(r);
-    return cfg;
-}
 
 static ft_exact_error compare(const ft_config *cfg, double w_c, double q, ft_precision p)
 {
@@ -67,7 +56,7 @@ START_TEST(R15_exact_against_itself_and_double_mode_is_R10)
 {
     /* The yardstick is consistent: exact against exact is zero everywhere,
      * and DOUBLE mode's loads are ft_loads_compute's, bit for bit. */
-    ft_config *cfg = rain(30, 40, 3);
+    ft_config *cfg = ts_rain(30, 40, 3);
     ft_exact_error e = compare(cfg, 9.0, 0.1, FT_PRECISION_EXACT);
     ck_assert(e.max_abs == 0 && e.totals_abs == 0 && e.conservation == 0 && e.frozen_differ == 0);
     ck_assert_uint_eq(e.grains, ft_config_grain_count(cfg));
@@ -104,7 +93,7 @@ START_TEST(R10_binary64_is_exact_within_the_theorem)
     size_t checked = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         for (uint32_t s = 1; s <= 3; s++) {
-            ft_config *cfg = rain(cases[k].L, cases[k].H, s);
+            ft_config *cfg = ts_rain(cases[k].L, cases[k].H, s);
             size_t n = ft_config_grain_count(cfg);
             ck_assert_msg(theorem_bits(n, cases[k].m, cases[k].H) <= 53.0,
                           "case %zu outside the theorem", k);
@@ -146,7 +135,7 @@ START_TEST(R10_binary64_rounds_beyond_the_theorem_within_the_bound)
      * a load or of the sum of the totals, stays within R10's rigorous bound
      * 3 N^2 u / (1 - 3 N u): rounding errors are moved, split and added
      * but never amplified, so none exceeds their total. */
-    ft_config *cfg = rain(20, 120, 4);
+    ft_config *cfg = ts_rain(20, 120, 4);
     size_t n = ft_config_grain_count(cfg);
     ft_exact_error e = compare(cfg, INFINITY, 0.1, FT_PRECISION_DOUBLE);
     ck_assert_msg(e.max_abs > 0, "binary64 exact at q = 0.1?");
@@ -165,7 +154,7 @@ START_TEST(R15_modes_order_as_their_roundoffs)
      * exact.  Each is at most a few hundred roundoffs (the loads of a
      * 300-row pile gather a few hundred rounded shares along their longest
      * chains: 2000 u is a generous ceiling), and they order strictly. */
-    ft_config *cfg = rain(16, 300, 8);
+    ft_config *cfg = ts_rain(16, 300, 8);
     for (int k = 0; k < 2; k++) {
         double q = k ? 0.7 : 0.1;
         ft_exact_error f = compare(cfg, INFINITY, q, FT_PRECISION_FLOAT);
@@ -186,7 +175,7 @@ START_TEST(R15_exact_ties_freeze)
     /* R10's tie rule (load = w_c is frozen) in exact arithmetic: with q =
      * 1/2 on a small pile every load is exact in binary64 too, so w_c set
      * to a grain's load freezes that grain in every mode alike. */
-    ft_config *cfg = rain(6, 8, 2);
+    ft_config *cfg = ts_rain(6, 8, 2);
     ft_loads ld;
     ck_assert_int_eq(ft_loads_init(&ld, cfg), FT_OK);
     ck_assert_int_eq(

@@ -939,17 +939,17 @@ static void random_scene(ts_rand *r, ft_scene *sc)
     sc->params.taps = k == 0 ? 0 : k == 1 ? FT_MAX_TAPS : ts_below(r, FT_MAX_TAPS + 1);
     sc->params.init = (ft_init)ts_below(r, 3);
     if (sc->params.init == FT_INIT_MAP) {
-        /* printable paths, no " #" and no trailing space (FORMATS 1) */
-        static const char chars[] = "abcXYZ019_-./#= ";
+        /* Any path at all (FORMATS 0, "Quoted paths"): the characters the
+         * line syntax gives a meaning (" #", a trailing space, quotes,
+         * backslashes, '='), and half the time any byte but NUL; the
+         * writer quotes what needs it, and the text reads back. */
+        static const char chars[] = "abcXYZ019_-./#= \"\\:x";
         char path[96];
         size_t n = 1 + (size_t)ts_below(r, 80);
-        for (size_t i = 0; i < n; i++) {
-            char c;
-            do
-                c = chars[ts_below(r, sizeof chars - 1)];
-            while ((c == '#' && i > 0 && path[i - 1] == ' ') || (c == ' ' && i == n - 1));
-            path[i] = c;
-        }
+        bool any_byte = ts_below(r, 2) == 0;
+        for (size_t i = 0; i < n; i++)
+            path[i] = any_byte && ts_below(r, 4) == 0 ? (char)(1 + ts_below(r, 255))
+                                                      : chars[ts_below(r, sizeof chars - 1)];
         path[n] = '\0';
         ck_assert_int_eq(ft_scene_set_map(sc, path), FT_OK);
     }

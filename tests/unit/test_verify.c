@@ -342,18 +342,18 @@ START_TEST(vectors_generator_refuses_unwritable_places)
     ft_diag d;
     /* a folder under a regular file cannot be made */
     put("file", "x");
-    ck_assert_int_eq(ft_vectors_generate(P("file/vectors"), &d), FT_ERR_IO);
+    ck_assert_int_eq(ft_vectors_generate(P("file/vectors"), &d), FT_ERR_PATH); /* exit 2 */
     ck_has(d.text, "cannot create");
     /* a subfolder that is a file */
     ck_assert_int_eq(system("true"), 0);
     char cmd[256];
     snprintf(cmd, sizeof cmd, "mkdir -p '%s/v' && touch '%s/v/trajectories'", dir, dir);
     ck_assert_int_eq(system(cmd), 0);
-    ck_assert_int_eq(ft_vectors_generate(P("v"), &d), FT_ERR_IO);
+    ck_assert_int_eq(ft_vectors_generate(P("v"), &d), FT_ERR_PATH);
     /* a file where one is to be written is a folder */
     snprintf(cmd, sizeof cmd, "mkdir -p '%s/w/rng.json'", dir);
     ck_assert_int_eq(system(cmd), 0);
-    ck_assert_int_eq(ft_vectors_generate(P("w"), &d), FT_ERR_IO);
+    ck_assert_int_eq(ft_vectors_generate(P("w"), &d), FT_ERR_PATH);
     ck_has(d.file, "rng.json");
     /* and a good place works */
     ck_assert_int_eq(ft_vectors_generate(P("good"), &d), FT_OK);

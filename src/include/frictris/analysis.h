@@ -86,7 +86,10 @@ FT_EXPORT double ft_fit_mobility_at(const double *value, double rho_inf, double 
 /* Splits increasing times t[0..n) into log-spaced windows, per_decade of
  * them per factor 10 (t < 1 each alone), each holding at least one point:
  * start[k] is the first index of window k, start[count] = n.  start has
- * room for max + 1 entries.  Returns count (<= max). */
+ * room for max + 1 entries.  Returns count (<= max).  A t that is not
+ * finite (NaN, inf) ends the windows: they cover the times before it
+ * (start[count] is its index), so that forged input cannot make the split
+ * loop; traces read by ft_trace_parse never hold one. */
 FT_EXPORT size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t max,
                                     size_t *start);
 

@@ -1,8 +1,9 @@
 /* common.h - what every layer of frictris shares: error codes, diagnostics,
  * buffers the libraries return, and the text conventions of the formats
  * (spec/FORMATS.md section 0): line splitting, the checks every line of a
- * scene, map or sweep file passes, the one lexer of `key = value` lines and
- * the splitting of CSV lines.  Part of libfrictris_model; libc only.
+ * scene, map or sweep file passes, the one lexer of `key = value` lines,
+ * quoted paths, the one number grammar and the splitting of CSV lines.
+ * Part of libfrictris_model; libc only.
  *
  * Conventions of the whole interface (every header of frictris):
  *  - Names: ft_, then the module's noun, then the verb (ft_config_place,
@@ -29,9 +30,11 @@
  *  - The libraries never print, never exit and never abort on any input or
  *    argument they document.  What can still stop the process: a broken
  *    invariant in a Debug build (FT_ASSERT, compiled out in release builds;
- *    a bug of frictris's, never input), and GMP's own response to memory
- *    exhaustion in frictris_exact (exact.h).  They keep no global state but
- *    GSL's error handler, swapped during a fit (analysis.h).
+ *    a bug of frictris's, never input), and, in frictris_exact, GMP's own
+ *    response to memory exhaustion unless the program installs a handler
+ *    (ft_exact_set_out_of_memory, exact.h).  They keep no global state but
+ *    GSL's error handler, swapped during a fit (analysis.h), and GMP's
+ *    memory functions with their counters once that handler is installed.
  *  - Units: positions are lattice points (x, y) of spec/MODEL.md R1; loads
  *    are in grain weights (w_b = 1); times are in taps.
  */
@@ -40,6 +43,7 @@
 
 #include "frictris/export.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -70,8 +74,17 @@ typedef enum ft_error {
     FT_ERR_OCCUPIED,     /* placing a grain on an occupied site */
     FT_ERR_EMPTY,        /* no grain where one was required */
     FT_ERR_INADMISSIBLE, /* a placement or move that R4 forbids */
-    FT_ERR_CONVERGE      /* a fit did not converge */
+    FT_ERR_CONVERGE,     /* a fit did not converge */
+    FT_ERR_PATH          /* a path that cannot be opened or created as asked:
+                           a missing folder, not a folder, no permission
+                           (the user's input, unlike FT_ERR_IO: a device
+                           that fails while being written or read) */
 } ft_error;
+
+/* The error for a failed open(), mkdir() or rename() with errno e:
+ * FT_ERR_IO for a failing device (ENOSPC, EIO, EDQUOT, EFBIG), FT_ERR_NOMEM
+ * for ENOMEM, FT_ERR_PATH otherwise.  One policy for every layer. */
+FT_EXPORT ft_error ft_error_of_errno(int e);
 
 /* A static English sentence for an error code; never NULL ("unknown
  * error" for a value outside the enum). */
@@ -150,6 +163,72 @@ typedef struct ft_text_kv {
 } ft_text_kv;
 
 FT_EXPORT void ft_text_kv_lex(const char *line, size_t len, ft_text_kv *out);
+
+/* Quoted strings (section 0, "Quoted paths"): a '"' at the start of a word
+ * (after a space, an '=' or "map:"'s ':') opens a string that runs to the
+ * next '"' not escaped; inside it, a space and " #" are ordinary, and the
+ * escapes are \\ (a backslash), \" (a double quote) and \xNN (the byte
+ * NN in hexadecimal, not 00).  The lexer above skips them when it looks
+ * for a comment. */
+
+/* The end of the space-separated word of s[0 .. len) that starts at i,
+ * a quoted string counting as part of its word. */
+FT_EXPORT size_t ft_text_word_end(const char *s, size_t len, size_t i);
+
+/* Unquotes s[0 .. len), which starts with '"' and must end with the
+ * closing '"', into out (NUL-terminated, at most size - 1 bytes).  Returns
+ * the length, or -1 with *stop (the offset in s of the problem) and *why (a
+ * static phrase). */
+FT_EXPORT long ft_text_unquote(const char *s, size_t len, char *out, size_t size, size_t *stop,
+                               const char **why);
+
+/* Whether a path must be quoted to be written in a scene or sweep file:
+ * empty, starting with '"', ending with a space, holding " #", a '"' where
+ * it would open a string, or a byte outside printable ASCII. */
+FT_EXPORT bool ft_text_needs_quotes(const char *s);
+
+/* s quoted: '"', s with '"' and '\\' escaped and bytes outside printable
+ * ASCII as \xNN, '"'.  Writes at most size bytes (NUL-terminated when size
+ * > 0); returns the length the whole needs, without the NUL (as snprintf). */
+FT_EXPORT size_t ft_text_quote(const char *s, char *out, size_t size);
+
+/* ------------------------------------ numbers (spec/FORMATS.md section 0) */
+
+/* The verdict on a field read as a number. */
+typedef enum ft_number_verdict {
+    FT_NUMBER_OK = 0,
+    FT_NUMBER_NONE,      /* the field does not start with a number (a sign,
+                           a space, "nan", "inf", "", a letter) */
+    FT_NUMBER_TRAILING,  /* a number, then other characters (at *stop) */
+    FT_NUMBER_OVERFLOW,  /* an integer above 2^64 - 1, a real that
+                           overflows binary64 (1e999) */
+    FT_NUMBER_UNDERFLOW, /* a non-zero real that rounds to 0 */
+    FT_NUMBER_LOCALE,    /* strtod disagrees with the grammar (LC_NUMERIC) */
+    FT_NUMBER_NOMEM      /* a copy of a very long field could not be made */
+} ft_number_verdict;
+
+/* The whole of s[0 .. len) as an unsigned decimal integer: one or more
+ * digits 0-9 and nothing else (no sign, space, 0x, fraction or exponent;
+ * leading zeros allowed).  *stop: the offset of the first byte that is not
+ * part of the number (0 for FT_NUMBER_NONE).  *out is set on FT_NUMBER_OK
+ * only.  Ranges are the caller's. */
+FT_EXPORT ft_number_verdict ft_number_uint(const char *s, size_t len, uint64_t *out, size_t *stop);
+
+/* The whole of s[0 .. len) as a finite binary64, rounded to nearest by
+ * strtod in the C locale: decimal (digits, an optional fraction '.', an
+ * optional exponent e[+-]digits; at least one digit before or after the
+ * point) or C99 hexadecimal (0x, hex digits, an optional fraction, an
+ * optional exponent p[+-]digits).  No sign, no "inf" or "nan" (readers
+ * that accept "inf" test for it first).  *stop, *out as ft_number_uint. */
+FT_EXPORT ft_number_verdict ft_number_real(const char *s, size_t len, double *out, size_t *stop);
+
+/* The length of the longest prefix of s[0 .. len) that the real grammar
+ * reads (0 if none); *nonzero (may be NULL): whether a digit of the
+ * mantissa is not 0. */
+FT_EXPORT size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero);
+
+/* A static phrase for a verdict ("not a number", "too large", ...). */
+FT_EXPORT const char *ft_number_verdict_text(ft_number_verdict v);
 
 /* ------------------------------------------------------------------- CSV */
 

@@ -144,11 +144,29 @@ typedef struct ft_trace {
 } ft_trace;
 
 /* Parses a trace into *tr (any content replaced, not released: clear it
- * first).  At least t = 0 and one tap.  FT_ERR_SYNTAX with diag, or
- * FT_ERR_NOMEM; *tr is empty on error. */
+ * first), as strictly as FORMATS.md section 3 "Reading" says: t = 0, 1,
+ * 2, ... one line per tap, every value by the number grammar of section 0,
+ * observables in [0, 1], as many values as the header has columns, no
+ * blank line.  At least t = 0 and one tap.  FT_ERR_SYNTAX or FT_ERR_RANGE
+ * with diag naming file, line and column, or FT_ERR_NOMEM; *tr is empty on
+ * error.  The same reader as ft_trace_reader, fed the whole text. */
 FT_EXPORT ft_error ft_trace_parse(const char *text, size_t len, const char *file, ft_trace *tr,
                                   ft_diag *diag);
 FT_EXPORT void ft_trace_clear(ft_trace *tr);
+
+/* A trace read as a stream: the bytes of the file fed in pieces of any
+ * size, so that a long trace is never held as text (the rows cost 40 bytes
+ * each).  new: FT_OK or FT_ERR_NOMEM (file, for messages, is copied).
+ * feed: FT_OK, or the first error with diag (as ft_trace_parse), which
+ * every later call returns again.  finish: the trace into *tr (the caller
+ * owns it: ft_trace_clear), or the error; a reader reads one trace.  free
+ * accepts NULL. */
+typedef struct ft_trace_reader ft_trace_reader;
+FT_EXPORT ft_error ft_trace_reader_new(const char *file, ft_trace_reader **out);
+FT_EXPORT ft_error ft_trace_reader_feed(ft_trace_reader *r, const char *bytes, size_t n,
+                                        ft_diag *diag);
+FT_EXPORT ft_error ft_trace_reader_finish(ft_trace_reader *r, ft_trace *tr, ft_diag *diag);
+FT_EXPORT void ft_trace_reader_free(ft_trace_reader *r);
 
 /* -------------------------------------------- loads dumps (FORMATS.md 4) */
 
@@ -198,11 +216,25 @@ typedef struct ft_sweep ft_sweep;
 
 /* Parses a sweep file.  Paths in it (scene, out, init = map:) are relative
  * to base_dir (the sweep file's folder; may be NULL).  Every value is
- * checked as a scene key would be; errors (FT_ERR_SYNTAX, FT_ERR_KEY,
- * FT_ERR_RANGE, FT_ERR_SIZE) name file, line and column; FT_ERR_NOMEM. */
+ * checked as a scene key would be, a value listed twice (however spelt) is
+ * refused, and so are two values that give runs one name, and names
+ * longer than FT_SWEEP_NAME_MAX; errors (FT_ERR_SYNTAX, FT_ERR_KEY,
+ * FT_ERR_RANGE, FT_ERR_SIZE) name file, line and column; FT_ERR_NOMEM,
+ * with diag too. */
 FT_EXPORT ft_error ft_sweep_parse(const char *text, size_t len, const char *file,
                                   const char *base_dir, ft_sweep **out, ft_diag *diag);
 FT_EXPORT void ft_sweep_free(ft_sweep *sw);
+
+/* The sweep's canonical text: seed, seeds, maps, then every listed key
+ * with its values as kept (map paths joined to the sweep's folder), one
+ * `key = values` line each; what a sweep folder's manifest records.  FT_OK
+ * or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_write(const ft_sweep *sw, FILE *out);
+
+/* The longest run name ft_sweep_parse accepts, in bytes: with ".csv" and a
+ * temporary's suffix (".tmp.PID@HOSTHASH.XXXXXX", at most 28 bytes:
+ * FORMATS.md section 6) it stays within a file name's 255 bytes. */
+#define FT_SWEEP_NAME_MAX 220
 
 /* The base scene file ("" if none), the output folder, whether final maps
  * are kept, and the number of runs (grid points x seeds). */
@@ -256,6 +288,52 @@ FT_EXPORT const char *ft_sweep_index_header(const ft_sweep_index *idx, size_t c)
 FT_EXPORT const char *ft_sweep_index_cell(const ft_sweep_index *idx, size_t r, size_t c);
 /* The column named name, or -1. */
 FT_EXPORT int ft_sweep_index_find(const ft_sweep_index *idx, const char *name);
+
+/* --------------------------- sweep folders' manifests (FORMATS.md 8) */
+
+/* The checksum of the manifest: 64-bit FNV-1a over len bytes, continuing
+ * from h (FT_CHECKSUM_INIT to start). */
+#define FT_CHECKSUM_INIT UINT64_C(0xcbf29ce484222325)
+FT_EXPORT uint64_t ft_checksum(uint64_t h, const void *data, size_t len);
+
+/* A file of a sweep folder as its manifest records it. */
+typedef struct ft_manifest_file {
+    uint64_t size, sum; /* bytes, and ft_checksum of them */
+} ft_manifest_file;
+
+/* A finished run: its name (ft_sweep_name), its trace and its map. */
+typedef struct ft_manifest_run {
+    const char *name;
+    ft_manifest_file trace, map;
+    int has_map;
+    size_t line; /* where it stands in the manifest */
+} ft_manifest_run;
+
+/* A manifest read back. */
+typedef struct ft_manifest ft_manifest;
+
+/* Parses a manifest (the text is copied).  A last line without its LF (an
+ * entry cut short) is ignored; a run listed twice counts as its last
+ * entry.  FT_ERR_SYNTAX with diag naming file, line and column;
+ * FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_manifest_parse(const char *text, size_t len, const char *file,
+                                     ft_manifest **out, ft_diag *diag);
+FT_EXPORT void ft_manifest_free(ft_manifest *m);
+/* The canonical texts recorded (ft_sweep_write's, ft_scene_write's), their
+ * lines ended by LF; the index's size and checksum. */
+FT_EXPORT const char *ft_manifest_sweep(const ft_manifest *m);
+FT_EXPORT const char *ft_manifest_scene(const ft_manifest *m);
+FT_EXPORT ft_manifest_file ft_manifest_index(const ft_manifest *m);
+/* The number of runs listed (each name once), and the entry of a name
+ * (NULL if none). */
+FT_EXPORT size_t ft_manifest_runs(const ft_manifest *m);
+FT_EXPORT const ft_manifest_run *ft_manifest_find(const ft_manifest *m, const char *name);
+/* Writes the manifest's first lines: the version, the two canonical texts
+ * and the index's line; then one line per finished run.  FT_OK or
+ * FT_ERR_IO. */
+FT_EXPORT ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
+                                          ft_manifest_file index, FILE *out);
+FT_EXPORT ft_error ft_manifest_write_run(const ft_manifest_run *run, FILE *out);
 
 /* ------------------------------------------------------------------ CSV */
 
