@@ -134,9 +134,11 @@ static ft_error load_trace(void *ctx, size_t folder, const char *trace, ft_trace
 {
     (void)diag; /* problems are reported here, with the program's messages */
     loader *ld = ctx;
-    char path[PATH_MAX + 512];
+    char path[2 * PATH_MAX];
     snprintf(path, sizeof path, "%s/%s", ld->args->sweeps[folder], trace);
-    ld->status = read_trace(path, tr);
+    ld->status = cli_path_check(path, "a trace of an index");
+    if (ld->status == 0)
+        ld->status = read_trace(path, tr);
     uint64_t taps = ld->args->taps;
     if (ld->status == 0 && taps != UINT64_MAX) {
         if (tr->n < 2 || tr->t[tr->n - 1] < (double)taps) {
@@ -168,12 +170,18 @@ static int report_error(ft_error err, const ft_diag *diag)
 static int check_run_file(const char *dir, const char *path, const char *what,
                           const ft_manifest_file *want, const char *name)
 {
-    char full[PATH_MAX + 600];
+    char full[2 * PATH_MAX];
     snprintf(full, sizeof full, "%s/%s", dir, path);
+    int st = cli_path_check(full, "a path of an index");
+    if (st != 0)
+        return st;
     ft_manifest_file got;
-    if (sweepdir_file_sum(full, &got) != 0) {
+    int sum = sweepdir_file_sum(full, &got);
+    if (sum != 0) {
         cli_say("%s: error: run %s: its %s %s", dir, name, what,
-                errno == ENOENT ? "is missing" : strerror(errno));
+                sum == -2         ? "is not a regular file"
+                : errno == ENOENT ? "is missing"
+                                  : strerror(errno));
         return EXIT_INPUT;
     }
     if (got.size != want->size || got.sum != want->sum) {
@@ -186,8 +194,68 @@ static int check_run_file(const char *dir, const char *path, const char *what,
     return 0;
 }
 
-/* The folder dir against its manifest: the index as its sweep wrote it,
- * every run it lists finished, its files as the manifest records them. */
+/* The first line where the texts a (the index) and b (the one expected)
+ * differ, from 1, and b's line there (or "" past its end) into want. */
+static size_t first_line_apart(const char *a, size_t alen, const char *b, size_t blen, char *want,
+                               size_t size)
+{
+    size_t line = 1, i = 0;
+    for (; i < alen && i < blen && a[i] == b[i]; i++)
+        line += a[i] == '\n';
+    size_t start = i;
+    while (start > 0 && b[start - 1] != '\n')
+        start--;
+    const char *nl = start < blen ? memchr(b + start, '\n', blen - start) : NULL;
+    size_t n = start < blen ? (nl ? (size_t)(nl - b) : blen) - start : 0;
+    snprintf(want, size, "%.*s", (int)(n > 200 ? 200 : n), b + start);
+    return line;
+}
+
+/* The index path is the one the sweep the manifest m records writes: the
+ * same header, every run's values and files, each run once, in order. */
+static int check_index_text(const char *dir, const char *path, const ft_manifest *m)
+{
+    char file[PATH_MAX + 16], *want = NULL, *text = NULL;
+    size_t want_len = 0, len = 0;
+    snprintf(file, sizeof file, "%s/manifest", dir);
+    const char *sweep_text = ft_manifest_sweep(m);
+    ft_sweep *sw = NULL;
+    ft_diag diag;
+    ft_error err = ft_sweep_parse(sweep_text, strlen(sweep_text), file, NULL, &sw, &diag);
+    if (err != FT_OK) {
+        cli_say("%s: error: its sweep does not read back: %s", file, diag.text);
+        return cli_exit_status(err);
+    }
+    int st = sweepdir_check_listed(dir, m, sw);
+    FILE *mem = st == 0 ? open_memstream(&want, &want_len) : NULL;
+    if (st == 0 && (mem == NULL || ft_sweep_index_write(sw, mem) != FT_OK || fclose(mem) != 0)) {
+        cli_say("error: out of memory");
+        st = EXIT_RUNTIME;
+    }
+    ft_sweep_free(sw);
+    if (st == 0)
+        st = cli_read_file(path, INDEX_MAX_BYTES, NULL, &text, &len);
+    if (st == 0 && (len != want_len || memcmp(text, want, len) != 0)) {
+        char line[256];
+        size_t k = first_line_apart(text, len, want, want_len, line, sizeof line);
+        if (line[0] != '\0')
+            cli_say("%s:%zu:1: error: not the index of the runs its manifest records (its sweep "
+                    "gives: %s)",
+                    path, k, line);
+        else
+            cli_say("%s:%zu:1: error: not the index of the runs its manifest records (a line "
+                    "more than its sweep's runs)",
+                    path, k);
+        st = EXIT_INPUT;
+    }
+    free(text);
+    free(want);
+    return st;
+}
+
+/* The folder dir against its manifest: the index as its sweep wrote it
+ * (the manifest's index line, and the index its sweep text gives), every
+ * run it lists finished, its files as the manifest records them. */
 static int check_folder(const char *dir, const ft_sweep_index *idx)
 {
     ft_manifest *m = NULL;
@@ -206,6 +274,18 @@ static int check_folder(const char *dir, const ft_sweep_index *idx)
                 path);
         st = EXIT_INPUT;
     }
+    int c_path[2] = {ft_sweep_index_find(idx, "trace"), ft_sweep_index_find(idx, "map")};
+    for (size_t r = 0; st == 0 && r < ft_sweep_index_rows(idx); r++)
+        for (int k = 0; k < 2 && st == 0; k++) { /* the one validator of paths */
+            char full[2 * PATH_MAX];
+            if (c_path[k] >= 0)
+                snprintf(full, sizeof full, "%s/%s", dir,
+                         ft_sweep_index_cell(idx, r, (size_t)c_path[k]));
+            if (c_path[k] >= 0)
+                st = cli_path_check(full, "a path of an index");
+        }
+    if (st == 0)
+        st = check_index_text(dir, path, m);
     int c_trace = ft_sweep_index_find(idx, "trace"), c_map = ft_sweep_index_find(idx, "map");
     for (size_t r = 0; st == 0 && r < ft_sweep_index_rows(idx); r++) {
         const char *trace = ft_sweep_index_cell(idx, r, (size_t)c_trace);
@@ -266,8 +346,21 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
                                     "fit it when its sweep has ended");
         }
         snprintf(path, sizeof path, "%s/index.csv", dir);
+        if (st == 0 && lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+            cli_say("%s: error: not a regular file", path); /* a FIFO would hang the reader */
+            st = EXIT_INPUT;
+        }
         if (st == 0)
             st = cli_parse_file(path, INDEX_MAX_BYTES, NULL, parse_index, &idx[d]);
+        struct stat other;
+        for (size_t e = 0; e < d && st == 0; e++)
+            if (stat(dir, &sb) == 0 && stat(fa->sweeps[e], &other) == 0 &&
+                sb.st_dev == other.st_dev && sb.st_ino == other.st_ino) {
+                /* its runs pooled twice would shrink every error bar */
+                cli_say("%s: error: the same sweep folder as %s: give each once", dir,
+                        fa->sweeps[e]);
+                st = EXIT_INPUT;
+            }
         if (st == 0 && ft_sweep_index_rows(idx[d]) == 0) {
             cli_say("%s: error: no finished runs (its index lists none)", dir);
             st = EXIT_INPUT;
@@ -306,10 +399,11 @@ static int check_out(const char *out)
     return 0;
 }
 
-/* The folder tmp beside out, with windows/ and mobility/. */
-static int make_out_dirs(const char *out, char *tmp, size_t size)
+/* The folder tmp beside out, with windows/ and mobility/ (the sweep
+ * folders read are never taken for a dead attempt's). */
+static int make_out_dirs(const char *out, const fit_args *fa, char *tmp, size_t size)
 {
-    int st = sweepdir_temp_folder(out, tmp, size);
+    int st = sweepdir_temp_folder(out, fa->sweeps, fa->n_sweeps, tmp, size);
     char sub[PATH_MAX + 64];
     snprintf(sub, sizeof sub, "%s/windows", tmp);
     if (st == 0 && mkdir(sub, 0777) != 0)
@@ -393,17 +487,20 @@ static int fit_sweep(const fit_args *fa)
     ft_diag diag;
     ft_diag_clear(&diag);
     int st = fa->out != NULL ? cli_path_check(fa->out, "option '--out'") : 0;
+    char out[PATH_MAX], tmp[PATH_MAX + 32], lock_path[PATH_MAX + 8], given[PATH_MAX];
+    if (fa->out != NULL)
+        snprintf(given, sizeof given, "%s", fa->out);
+    else
+        snprintf(given, sizeof given, "%.*s/analysis", PATH_MAX - 16, fa->sweeps[0]);
+    /* OUT/ as OUT, a link as the folder it points to: before any work */
+    if (st == 0)
+        st = sweepdir_out_folder(given, out, sizeof out);
     if (st == 0)
         st = read_indexes(fa, idx, lock);
     ft_error err = FT_OK;
     if (st == 0 && (err = ft_sweep_analysis_new((const ft_sweep_index *const *)idx, fa->sweeps,
                                                 fa->n_sweeps, &a, &diag)) != FT_OK)
         st = report_error(err, &diag);
-    char out[PATH_MAX], tmp[PATH_MAX + 32], lock_path[PATH_MAX + 8];
-    if (fa->out != NULL)
-        snprintf(out, sizeof out, "%s", fa->out);
-    else
-        snprintf(out, sizeof out, "%.*s/analysis", PATH_MAX - 16, fa->sweeps[0]);
     if (st == 0)
         st = check_seeds(a, fa);
     /* the tables are built in a folder beside OUT, which replaces OUT whole
@@ -416,7 +513,7 @@ static int fit_sweep(const fit_args *fa)
         st = check_out(out);
     bool made = false;
     if (st == 0)
-        made = (st = make_out_dirs(out, tmp, sizeof tmp)) == 0;
+        made = (st = make_out_dirs(out, fa, tmp, sizeof tmp)) == 0;
     loader ld = {fa, 0};
     ft_diag_clear(&diag);
     if (st == 0 &&
@@ -431,7 +528,7 @@ static int fit_sweep(const fit_args *fa)
     if (made)
         sweepdir_remove_folder(tmp);
     if (st == 0)
-        printf("tables in %s: points.csv, %ssummary.txt, windows/, mobility/\n", out,
+        printf("tables in %s: points.csv, %ssummary.txt, windows/, mobility/\n", given,
                ft_sweep_analysis_has_boxes(a) ? "thresholds.csv, " : "");
     sweepdir_lock_release(&out_lock);
     ft_sweep_analysis_free(a);
@@ -462,7 +559,7 @@ static int parse_taps(const char *v, fit_args *fa)
 {
     uint64_t tt = 0;
     if (!cli_parse_uint(v, strlen(v), 1, FT_MAX_TAPS, &tt))
-        return cli_usage_error("--taps %s: expected a number of taps >= 1", v);
+        return cli_usage_error("--taps %s: expected a number of taps in [1, 10^12]", v);
     fa->taps = tt;
     return 0;
 }
@@ -530,8 +627,9 @@ int cmd_fit(int argc, char **argv)
         return st;
     if ((fa.n_sweeps == 0) == (n_traces == 0))
         return cli_usage_error("fit takes either traces or --sweep DIR (repeated to pool sweeps)");
-    if (subset && fa.n_sweeps == 0)
-        return cli_usage_error("--seeds and --taps need --sweep DIR");
+    if ((subset || fa.out != NULL) && fa.n_sweeps == 0)
+        return cli_usage_error("--seeds, --taps and --out need --sweep DIR: a fit of traces "
+                               "prints its results");
     if (fa.n_sweeps > 0)
         return fit_sweep(&fa);
     return fit_traces(n_traces, argv + first_trace);

@@ -8,6 +8,8 @@
 #include "sweepdir.h"
 
 #include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -70,7 +72,7 @@ static int copy_file(const char *from, const char *to, const ft_manifest_file *w
 
 /* Opens the shard folder: a folder, locked shared, with a manifest of this
  * sweep and base scene. */
-static int open_shard(shard *sh, const char *sweep_text, const char *scene_text)
+static int open_shard(shard *sh, const ft_sweep *sw, const char *const *texts)
 {
     int st = cli_path_check(sh->dir, "a shard folder DIR");
     if (st != 0)
@@ -95,18 +97,38 @@ static int open_shard(shard *sh, const char *sweep_text, const char *scene_text)
         st = EXIT_INPUT;
     }
     if (st == 0)
-        st = sweepdir_check_origin(sh->dir, sh->m, sweep_text, scene_text, "");
+        st = sweepdir_check_origin(sh->dir, sh->m, texts[0], texts[1], texts[2], "");
+    if (st == 0)
+        st = sweepdir_check_listed(sh->dir, sh->m, sw);
     return st;
 }
 
+/* A problem of locate's: the first one kept as its message, the others
+ * counted. */
+typedef struct problems {
+    char first[PATH_MAX + 600];
+    size_t n;
+} problems;
+
+static void problem(problems *p, const char *fmt, ...) FT_PRINTF(2, 3);
+static void problem(problems *p, const char *fmt, ...)
+{
+    if (p->n++ > 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(p->first, sizeof p->first, fmt, ap);
+    va_end(ap);
+}
+
 /* where[i]: the shard that holds run i finished, entry[i] its files.
- * Returns the exit status after the messages (the first ten of each kind)
- * for the runs missing, present twice, or whose files do not match their
- * manifest. */
+ * Returns the exit status after the message, one line: the first run
+ * missing, present twice, or whose files do not match their manifest, and
+ * how many more problems there are. */
 static int locate(const ft_sweep *sw, const shard *sh, size_t n, int *where, ft_manifest_run *entry)
 {
-    size_t missing = 0, twice = 0, damaged = 0, total = ft_sweep_runs(sw);
-    for (size_t i = 0; i < total; i++) {
+    problems p = {"", 0};
+    for (size_t i = 0; i < ft_sweep_runs(sw); i++) {
         where[i] = -1;
         char name[FT_SWEEP_NAME_MAX + 1], why[400];
         ft_sweep_name(sw, i, name, sizeof name);
@@ -116,29 +138,25 @@ static int locate(const ft_sweep *sw, const shard *sh, size_t n, int *where, ft_
             if (e == NULL)
                 continue;
             if (!sweepdir_run_ok(sw, sh[d].dir, i, e, why, sizeof why)) {
-                if (damaged++ < 10)
-                    cli_say("merge: run %s in %s: %s", name, sh[d].dir, why);
+                problem(&p, "run %s in %s: %s", name, sh[d].dir, why);
                 bad = true;
-                continue;
+            } else if (where[i] >= 0) {
+                problem(&p, "run %s is in both %s and %s", name, sh[where[i]].dir, sh[d].dir);
+            } else {
+                where[i] = (int)d;
+                entry[i] = *e;
             }
-            if (where[i] >= 0) {
-                if (twice++ < 10)
-                    cli_say("merge: run %s is in both %s and %s", name, sh[where[i]].dir,
-                            sh[d].dir);
-                continue;
-            }
-            where[i] = (int)d;
-            entry[i] = *e;
         }
-        if (where[i] < 0 && !bad && missing++ < 10)
-            cli_say("merge: run %s is in none of the folders", name);
+        if (where[i] < 0 && !bad)
+            problem(&p, "run %s is in none of the folders", name);
     }
-    if (damaged > 0)
-        cli_say("merge: %zu runs whose files do not match their manifest: nothing merged", damaged);
-    else if (missing > 0 || twice > 0)
-        cli_say("merge: %zu of %zu runs missing, %zu present more than once: nothing merged",
-                missing, total, twice);
-    return missing + twice + damaged > 0 ? EXIT_INPUT : 0;
+    if (p.n == 0)
+        return 0;
+    char more[64] = "";
+    if (p.n > 1)
+        snprintf(more, sizeof more, " (and %zu more)", p.n - 1);
+    cli_say("merge: %s%s: nothing merged", p.first, more);
+    return EXIT_INPUT;
 }
 
 /* Copies every run (its map, then its trace) into the folder tmp. */
@@ -201,12 +219,19 @@ static int check_out(const ft_sweep *sw, const char *out, const char *manifest_t
 }
 
 /* Builds OUT beside it and renames it into place. */
-static int build_out(const ft_sweep *sw, const shard *sh, const int *where,
-                     const ft_manifest_run *entry, const char *out, const char *sweep_text,
-                     const char *scene_text)
+static int build_out(const ft_sweep *sw, const shard *sh, size_t n, const int *where,
+                     const ft_manifest_run *entry, const char *out, const char *const *texts)
 {
     char tmp[PATH_MAX + 32], runs_dir[PATH_MAX + 40];
-    int st = sweepdir_temp_folder(out, tmp, sizeof tmp);
+    const char **inputs = malloc((n ? n : 1) * sizeof *inputs);
+    if (inputs == NULL) {
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    for (size_t d = 0; d < n; d++)
+        inputs[d] = sh[d].dir; /* never removed as a dead attempt's folder */
+    int st = sweepdir_temp_folder(out, inputs, n, tmp, sizeof tmp);
+    free(inputs);
     if (st != 0)
         return st;
     snprintf(runs_dir, sizeof runs_dir, "%s/runs", tmp);
@@ -224,7 +249,7 @@ static int build_out(const ft_sweep *sw, const shard *sh, const int *where,
     for (size_t i = 0; st == 0 && i < ft_sweep_runs(sw); i++)
         all[i] = true;
     if (st == 0)
-        st = sweepdir_write_manifest(sw, tmp, sweep_text, scene_text, index, entry, all);
+        st = sweepdir_write_manifest(sw, tmp, texts, index, entry, all);
     free(all);
     if (st == 0)
         st = sweepdir_install_folder(tmp, out);
@@ -240,6 +265,9 @@ int cmd_merge(int argc, char **argv)
     int st = cli_path_check(argv[2], "the sweep file SWEEP");
     if (st == 0)
         st = cli_path_check(argv[3], "the output folder OUT");
+    char out[PATH_MAX]; /* OUT/ as OUT, a link as the folder it points to */
+    if (st == 0)
+        st = sweepdir_out_folder(argv[3], out, sizeof out);
     if (st != 0)
         return st;
     ft_sweep *sw = NULL;
@@ -247,13 +275,14 @@ int cmd_merge(int argc, char **argv)
         return st;
     ft_scene base;
     cli_scene_origin origin;
-    const char *scene_file = ft_sweep_base_scene(sw);
-    st = cli_load_scene(scene_file[0] ? scene_file : NULL, &base, &origin);
-    char *sweep_text = NULL, *scene_text = NULL, *manifest = NULL;
+    st = sweepdir_load_base(sw, argv[2], &base, &origin);
+    char *texts[3] = {NULL, NULL, NULL}, *manifest = NULL;
+    const char *const *ctexts = (const char *const *)texts;
     size_t manifest_len = 0;
+    if (st == 0) /* the runs checked as sweep checks them, every map read */
+        st = sweepdir_check_runs(sw, argv[2], &base, &origin, &texts[2]);
     if (st == 0)
-        st = sweepdir_canon(sw, &base, &sweep_text, &scene_text);
-    const char *out = argv[3];
+        st = sweepdir_canon(sw, &base, &texts[0], &texts[1]);
     size_t n = (size_t)(argc - 4), total = ft_sweep_runs(sw);
     shard *sh = calloc(n, sizeof *sh);
     int *where = malloc(total * sizeof *where);
@@ -266,7 +295,7 @@ int cmd_merge(int argc, char **argv)
     for (size_t d = 0; d < n && st == 0; d++) {
         sh[d].dir = argv[4 + d];
         sh[d].lock.fd = -1;
-        st = open_shard(&sh[d], sweep_text, scene_text);
+        st = open_shard(&sh[d], sw, ctexts);
     }
     if (st == 0)
         st = locate(sw, sh, n, where, entry);
@@ -293,15 +322,14 @@ int cmd_merge(int argc, char **argv)
     for (size_t i = 0; st == 0 && i < total; i++)
         all[i] = true;
     if (st == 0)
-        st = sweepdir_manifest_text(sw, sweep_text, scene_text, index, entry, all, &manifest,
-                                    &manifest_len);
+        st = sweepdir_manifest_text(sw, ctexts, index, entry, all, &manifest, &manifest_len);
     bool done = false;
     if (st == 0)
         st = check_out(sw, out, manifest, manifest_len, entry, &done);
     if (st == 0 && !done)
-        st = build_out(sw, sh, where, entry, out, sweep_text, scene_text);
+        st = build_out(sw, sh, n, where, entry, out, ctexts);
     if (st == 0)
-        printf("merged %zu runs from %zu folders into %s\n", total, n, out);
+        printf("merged %zu runs from %zu folders into %s\n", total, n, argv[3]);
     sweepdir_lock_release(&out_lock);
     for (size_t d = 0; sh != NULL && d < n; d++) {
         sweepdir_lock_release(&sh[d].lock);
@@ -312,8 +340,8 @@ int cmd_merge(int argc, char **argv)
     free(entry);
     free(all);
     free(manifest);
-    free(sweep_text);
-    free(scene_text);
+    for (int k = 0; k < 3; k++)
+        free(texts[k]);
     ft_scene_clear(&base);
     ft_sweep_free(sw);
     return st;

@@ -99,8 +99,8 @@ static int make_options(const render_args *ra, ft_render_options *opt)
         const char *c = ra->cell;
         uint64_t v = 0;
         if (!cli_parse_uint(c, strlen(c), FT_RENDER_CELL_MIN, FT_RENDER_CELL_MAX, &v)) {
-            cli_say("--cell %s: error: out of range, must be an integer in [%d, %d] (the cell size "
-                    "in pixels)",
+            cli_say("--cell %s: error: expected an integer in [%d, %d] (the cell size in "
+                    "pixels)",
                     c, FT_RENDER_CELL_MIN, FT_RENDER_CELL_MAX);
             return EXIT_INPUT;
         }
@@ -162,7 +162,10 @@ int cmd_render(int argc, char **argv)
     }
 
     cli_output out;
-    status = cli_output_open(&out, ra.png, "--png");
+    const char *files[2] = {ra.map, ra.png}, *labels[2] = {"the map", "--png"};
+    status = cli_outputs_distinct(files, labels, 2, 3u, 1u); /* not over the map it draws */
+    if (status == 0)
+        status = cli_output_open(&out, ra.png, "--png");
     if (status != 0) {
         ft_config_free(cfg);
         return status;

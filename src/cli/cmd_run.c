@@ -17,17 +17,23 @@ double cli_now(void)
 
 enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
 
-/* Opens the outputs asked for (the trace always: stdout without a path). */
-static int open_outputs(const cli_run_outputs *out, cli_output *outs)
+/* Opens the outputs asked for (the trace always: stdout without a path),
+ * none of them one of the run's inputs (the scene file, the initial map). */
+static int open_outputs(const cli_run_outputs *out, const char *map_in, cli_output *outs)
 {
-    const char *paths[N_OUT] = {out->trace, out->map, out->loads, out->draws};
-    const char *const labels[N_OUT] = {out->trace ? "--trace" : "the trace", "--final-map",
-                                       "--final-loads", "--draws"};
+    const char *paths[N_OUT + 2] = {out->trace, out->map,   out->loads,
+                                    out->draws, out->scene, map_in};
+    const char *const labels[N_OUT + 2] = {out->trace ? "--trace" : "the trace",
+                                           "--final-map",
+                                           "--final-loads",
+                                           "--draws",
+                                           "the scene",
+                                           "the initial map"};
     memset(outs, 0, N_OUT * sizeof *outs);
     unsigned given = 1u; /* the trace always */
-    for (int k = 1; k < N_OUT; k++)
+    for (int k = 1; k < N_OUT + 2; k++)
         given |= paths[k] != NULL ? 1u << k : 0u;
-    int status = cli_outputs_distinct(paths, labels, N_OUT, given);
+    int status = cli_outputs_distinct(paths, labels, N_OUT + 2, given, 3u << N_OUT);
     if (status != 0)
         return status;
     status = cli_output_open(&outs[OUT_TRACE], paths[OUT_TRACE], "--trace");
@@ -49,8 +55,10 @@ static int close_outputs(cli_output *outs, bool ok)
 {
     int closing = 0;
     for (int k = 0; k < N_OUT; k++)
-        if (outs[k].f != NULL)
+        if (outs[k].f != NULL) {
+            outs[k].quiet = closing != 0; /* the first failure is the message */
             closing |= cli_output_finish(&outs[k]);
+        }
     for (int k = 1; k <= N_OUT; k++)
         closing |= cli_output_commit(&outs[k % N_OUT], ok && closing == 0);
     return closing;
@@ -135,7 +143,7 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
         status = cli_exact_guard(p, NULL, NULL, &origin->at[3]);
     cli_output outs[N_OUT];
     if (status == 0)
-        status = open_outputs(out, outs);
+        status = open_outputs(out, p->init == FT_INIT_MAP ? scene->init_map : NULL, outs);
     if (status != 0) {
         ft_config_free(initial);
         return status;
@@ -177,7 +185,7 @@ int cmd_run(int argc, char **argv)
     cli_scene_origin origin;
     int status = cli_scene_of_args(argc, argv, "set trace final-map final-loads draws progress",
                                    &op, &scene, &origin);
-    cli_run_outputs out = {op.trace, op.final_map, op.final_loads, op.draws};
+    cli_run_outputs out = {op.trace, op.final_map, op.final_loads, op.draws, op.positional};
     cli_progress mode = op.progress             ? CLI_PROGRESS_LOG
                         : isatty(STDERR_FILENO) ? CLI_PROGRESS_TERMINAL
                                                 : CLI_PROGRESS_NONE;

@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #ifdef __linux__
 #include <sys/prctl.h>
@@ -97,6 +98,9 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
         return st;
     if (sa->file == NULL)
         return cli_usage_error("sweep needs a sweep file");
+    if (sa->status_only && (jobs_seen || sa->wait)) /* it runs nothing, and waits for nothing */
+        return cli_usage_error("option '--status' takes no %s: it only reports",
+                               jobs_seen ? "-j" : "--wait");
     if (sa->out != NULL && (st = cli_path_check(sa->out, "option '--out'")) != 0)
         return st;
     sa->shard_i = 0;
@@ -108,20 +112,13 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
     return 0;
 }
 
-/* Every run's scene is checked before anything runs. */
-static int check_runs(const ft_sweep *sw, const ft_scene *base)
-{
-    ft_scene sc;
-    ft_scene_init(&sc);
-    int st = 0;
-    for (size_t i = 0; st == 0 && i < ft_sweep_runs(sw); i++) {
-        ft_diag diag;
-        if (ft_sweep_scene(sw, i, base, &sc, &diag) != FT_OK)
-            st = cli_report(&diag);
-    }
-    ft_scene_clear(&sc);
-    return st;
-}
+/* What every run starts from: the base scene, where it sets the keys of
+ * the box, and the sweep file's path (the places of the sweep's keys). */
+typedef struct run_base {
+    const ft_scene *scene;
+    const cli_scene_origin *origin;
+    const char *file;
+} run_base;
 
 /* Removes the temporaries an interrupted attempt left for run i. */
 static void remove_stale(const ft_sweep *sw, const char *dir, size_t i)
@@ -148,19 +145,19 @@ static void remove_stale(const ft_sweep *sw, const char *dir, size_t i)
 
 /* The child: one run.  cli_run renames the trace into place last, so that
  * the trace's presence means the run is complete. */
-static int run_one(const ft_sweep *sw, const ft_scene *base, const char *dir, size_t i)
+static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, size_t i)
 {
     ft_scene scene;
     ft_scene_init(&scene);
     ft_diag diag;
-    if (ft_sweep_scene(sw, i, base, &scene, &diag) != FT_OK)
+    if (ft_sweep_scene(sw, i, base->scene, &scene, &diag) != FT_OK)
         return cli_report(&diag);
     char trace[PATH_MAX + 1100], map[PATH_MAX + 1100];
     sweepdir_run_path(sw, dir, i, "csv", trace, sizeof trace);
     sweepdir_run_path(sw, dir, i, "map", map, sizeof map);
-    cli_scene_origin origin;
-    memset(&origin, 0, sizeof origin);
-    cli_run_outputs out = {trace, ft_sweep_maps(sw) ? map : NULL, NULL, NULL};
+    cli_scene_origin origin; /* the box and its map as checked before the runs */
+    sweepdir_run_origin(sw, base->file, i, base->origin, &origin);
+    cli_run_outputs out = {trace, ft_sweep_maps(sw) ? map : NULL, NULL, NULL, NULL};
     int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE);
     ft_scene_clear(&scene);
     return st;
@@ -226,6 +223,17 @@ static int count_runs(const ft_sweep *sw, const char *dir, const sweep_args *sa,
         t->shard_done += finished;
         if (!finished)
             t->todo[t->n_todo++] = i;
+        for (int k = 0; !finished && !sa->status_only && k < 2; k++) {
+            /* a run writes regular files only: a pipe would hang it, a
+             * link would be written through and never be finished */
+            char path[PATH_MAX + 1100];
+            struct stat st;
+            sweepdir_run_path(sw, dir, i, k == 0 ? "csv" : "map", path, sizeof path);
+            if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+                cli_say("%s: error: not a regular file: remove it to run the run again", path);
+                return EXIT_INPUT;
+            }
+        }
     }
     return 0;
 }
@@ -259,7 +267,7 @@ typedef struct pool {
 } pool;
 
 /* Starts run i in a child. */
-static void start_child(pool *pl, const ft_sweep *sw, const ft_scene *base, const char *dir,
+static void start_child(pool *pl, const ft_sweep *sw, const run_base *base, const char *dir,
                         size_t i, const struct sigaction *old_int, const struct sigaction *old_term)
 {
     remove_stale(sw, dir, i);
@@ -336,7 +344,7 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
 /* Runs the shard's unfinished runs, jobs at a time.  A stop signal ends the
  * children (whose own handlers remove their temporaries) and then the
  * sweep.  Returns the runs that failed. */
-static size_t run_pool(const ft_sweep *sw, const ft_scene *base, const char *dir, long jobs,
+static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir, long jobs,
                        tally *t)
 {
     struct sigaction sa, old_int, old_term;
@@ -379,8 +387,10 @@ static size_t run_pool(const ft_sweep *sw, const ft_scene *base, const char *dir
 typedef struct sweep_state {
     ft_sweep *sw;
     ft_scene base;
+    cli_scene_origin origin; /* where the base scene sets its keys */
     const char *dir;
-    char *sweep_text, *scene_text;
+    char dir_buf[PATH_MAX]; /* OUT/ as OUT, a link as the folder it points to */
+    char *texts[3];         /* the sweep's, the base scene's and the maps' canonical text */
     sweepdir_lock lock;
     ft_manifest *m;
     ft_manifest_file index;
@@ -395,14 +405,15 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
     int st = sweepdir_load(sa->file, &ss->sw);
     if (st != 0)
         return st;
-    cli_scene_origin origin;
-    const char *scene_file = ft_sweep_base_scene(ss->sw);
-    st = cli_load_scene(scene_file[0] ? scene_file : NULL, &ss->base, &origin);
-    ss->dir = sa->out ? sa->out : ft_sweep_out_dir(ss->sw);
+    st = sweepdir_load_base(ss->sw, sa->file, &ss->base, &ss->origin);
+    ss->dir = ss->dir_buf;
     if (st == 0)
-        st = check_runs(ss->sw, &ss->base);
+        st = sweepdir_out_folder(sa->out ? sa->out : ft_sweep_out_dir(ss->sw), ss->dir_buf,
+                                 sizeof ss->dir_buf);
     if (st == 0)
-        st = sweepdir_canon(ss->sw, &ss->base, &ss->sweep_text, &ss->scene_text);
+        st = sweepdir_check_runs(ss->sw, sa->file, &ss->base, &ss->origin, &ss->texts[2]);
+    if (st == 0)
+        st = sweepdir_canon(ss->sw, &ss->base, &ss->texts[0], &ss->texts[1]);
     char path[PATH_MAX + 8];
     snprintf(path, sizeof path, "%s/runs", ss->dir);
     if (st == 0 && !sa->status_only)
@@ -414,8 +425,10 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
     if (st == 0)
         st = sweepdir_read_manifest(ss->dir, &ss->m);
     if (st == 0 && ss->m != NULL)
-        st = sweepdir_check_origin(ss->dir, ss->m, ss->sweep_text, ss->scene_text,
+        st = sweepdir_check_origin(ss->dir, ss->m, ss->texts[0], ss->texts[1], ss->texts[2],
                                    ": restore it, or give another --out");
+    if (st == 0 && ss->m != NULL)
+        st = sweepdir_check_listed(ss->dir, ss->m, ss->sw);
     if (st == 0 && !sa->status_only)
         st = sweepdir_write_index(ss->sw, ss->dir, &ss->index);
     return st;
@@ -424,7 +437,7 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
 /* The manifest rewritten: its head and the finished runs, in run order. */
 static int write_manifest(const sweep_state *ss, const tally *t)
 {
-    return sweepdir_write_manifest(ss->sw, ss->dir, ss->sweep_text, ss->scene_text, ss->index,
+    return sweepdir_write_manifest(ss->sw, ss->dir, (const char *const *)ss->texts, ss->index,
                                    t->entry, t->ok);
 }
 
@@ -451,7 +464,8 @@ int cmd_sweep(int argc, char **argv)
     if (st == 0 && sa.status_only) {
         st = print_status(sw, &sa, &t);
     } else if (st == 0) {
-        size_t failed = run_pool(sw, &ss.base, dir, sa.jobs, &t);
+        run_base base = {&ss.base, &ss.origin, sa.file};
+        size_t failed = run_pool(sw, &base, dir, sa.jobs, &t);
         int written = write_manifest(&ss, &t); /* in run order, whatever the runs' */
         if (t.manifest_status != 0 || written != 0) {
             st = t.manifest_status != 0 ? t.manifest_status : written;
@@ -467,8 +481,8 @@ int cmd_sweep(int argc, char **argv)
     free(t.entry);
     free(t.ok);
     ft_manifest_free(ss.m);
-    free(ss.sweep_text);
-    free(ss.scene_text);
+    for (int k = 0; k < 3; k++)
+        free(ss.texts[k]);
     sweepdir_lock_release(&ss.lock);
     ft_scene_clear(&ss.base);
     ft_sweep_free(sw);

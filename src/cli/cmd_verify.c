@@ -12,6 +12,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #ifndef FT_VECTORS_FROM_BINDIR
@@ -25,6 +26,9 @@ int cmd_vectors(int argc, char **argv)
     if (argc != 3 || (argv[2][0] == '-' && argv[2][1] != '\0'))
         return cli_usage_error("usage: frictris vectors DIR");
     int status = cli_path_check(argv[2], "vectors' folder DIR");
+    struct stat st;
+    if (status == 0 && lstat(argv[2], &st) == 0 && S_ISLNK(st.st_mode) && stat(argv[2], &st) != 0)
+        status = cli_mkdirs(argv[2]); /* a dangling link: the link rule (FORMATS.md 6) */
     if (status != 0)
         return status;
     ft_diag diag;

@@ -233,11 +233,36 @@ void cli_install_signal_cleanup(void)
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
         struct sigaction sa;
+        /* A SIGPIPE the caller ignores stays ignored: a closed pipe is then
+         * a failed write (EPIPE), reported with exit status 1. */
+        if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
+            continue;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = remove_temporaries_and_die;
         sigemptyset(&sa.sa_mask);
         (void)sigaction(sigs[i], &sa, NULL);
     }
+}
+
+/* The descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N,
+ * /proc/self/fd/N), or -1: output to it goes to the descriptor as it is
+ * open (at its offset, appending if the caller opened it so), never to a
+ * temporary renamed over the file behind it. */
+static int cli_descriptor_of(const char *path)
+{
+    if (strcmp(path, "/dev/stdout") == 0)
+        return STDOUT_FILENO;
+    if (strcmp(path, "/dev/stderr") == 0)
+        return STDERR_FILENO;
+    static const char *const dirs[] = {"/dev/fd/", "/proc/self/fd/"};
+    for (size_t i = 0; i < 2; i++) {
+        size_t n = strlen(dirs[i]);
+        uint64_t fd = 0;
+        if (strncmp(path, dirs[i], n) == 0 &&
+            cli_parse_uint(path + n, strlen(path + n), 0, 1 << 20, &fd))
+            return (int)fd;
+    }
+    return -1;
 }
 
 /* The file that output to path reaches (spec/FORMATS.md section 6,
@@ -316,10 +341,35 @@ static void cli_host(char *host, size_t size)
     snprintf(host, size, "%08x", (unsigned)h);
 }
 
+void cli_host_tag(char *out, size_t size) { cli_host(out, size); }
+
+/* The longest suffix of a temporary: ".tmp." PID (at most 7 digits) "@"
+ * the host's 8 digits "." and mkstemp's 6: 28 bytes; and the name of a
+ * temporary for an output whose name is too long to carry it. */
+#define TMP_SUFFIX_MAX 28
+#define LONG_TMP_NAME ".frictris"
+
 /* Removes the temporaries of the output FOLDER/NAME that dead processes of
  * this host left (a SIGKILL removes nothing): NAME.tmp.PID@HOST.XXXXXX
  * whose PID no longer runs.  Another host's, or a live process's, are
  * left alone. */
+/* Whether entry is a temporary (prefix, then PID@HOST.XXXXXX) that a dead
+ * process of this host left. */
+static bool cli_dead_temporary(const char *entry, const char *prefix, const char *host)
+{
+    size_t plen = strlen(prefix), hlen = strlen(host);
+    if (strncmp(entry, prefix, plen) != 0)
+        return false;
+    const char *at = strchr(entry + plen, '@');
+    uint64_t pid = 0;
+    if (at == NULL ||
+        !cli_parse_uint(entry + plen, (size_t)(at - entry - (ptrdiff_t)plen), 1, INT32_MAX, &pid))
+        return false;
+    if (strncmp(at + 1, host, hlen) != 0 || at[1 + hlen] != '.' || strlen(at + 2 + hlen) != 6)
+        return false;
+    return (pid_t)pid != getpid() && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
+}
+
 static void cli_remove_dead_temporaries(const char *path)
 {
     char dir[PATH_MAX], host[64], prefix[PATH_MAX];
@@ -333,18 +383,14 @@ static void cli_remove_dead_temporaries(const char *path)
     if (d == NULL)
         return;
     for (struct dirent *e; (e = readdir(d)) != NULL;) {
-        if (strncmp(e->d_name, prefix, (size_t)plen) != 0)
-            continue;
-        char *end;
-        long pid = strtol(e->d_name + plen, &end, 10);
-        size_t hlen = strlen(host);
-        if (end == e->d_name + plen || *end != '@' || strncmp(end + 1, host, hlen) != 0 ||
-            end[1 + hlen] != '.' || strlen(end + 2 + hlen) != 6 || pid <= 0 ||
-            (pid_t)pid == getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+        if (!cli_dead_temporary(e->d_name, prefix, host) &&
+            !cli_dead_temporary(e->d_name, LONG_TMP_NAME ".tmp.", host))
             continue;
         char full[2 * PATH_MAX];
+        struct stat st;
         snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
-        (void)unlink(full);
+        if (lstat(full, &st) == 0 && S_ISREG(st.st_mode)) /* a file, never a folder or link */
+            (void)unlink(full);
     }
     closedir(d);
 }
@@ -355,9 +401,18 @@ static void cli_remove_dead_temporaries(const char *path)
 static FILE *cli_output_temporary(cli_output *o, const char *path, const struct stat *st,
                                   bool exists)
 {
-    char host[64];
+    char host[64], dir[PATH_MAX];
     cli_host(host, sizeof host);
-    int k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld@%s.XXXXXX", path, (long)getpid(), host);
+    const char *slash = strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    int k;
+    if (strlen(name) + TMP_SUFFIX_MAX <= NAME_MAX) {
+        k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld@%s.XXXXXX", path, (long)getpid(), host);
+    } else { /* a name too long to carry the suffix: the folder's own temporary */
+        cli_dirname(path, dir, sizeof dir);
+        k = snprintf(o->tmp, sizeof o->tmp, "%s/" LONG_TMP_NAME ".tmp.%ld@%s.XXXXXX", dir,
+                     (long)getpid(), host);
+    }
     if (k < 0 || (size_t)k >= sizeof o->tmp) {
         errno = ENAMETOOLONG;
         o->tmp[0] = '\0';
@@ -398,6 +453,19 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
         return status;
     snprintf(o->path_copy, sizeof o->path_copy, "%s", path);
     o->path = path = o->path_copy;
+    int fd = cli_descriptor_of(path);
+    if (fd >= 0) { /* a descriptor: written where it stands */
+        int copy = dup(fd);
+        o->f = copy >= 0 ? fdopen(copy, "wb") : NULL;
+        if (o->f == NULL) {
+            int saved = errno;
+            if (copy >= 0)
+                close(copy);
+            cli_say("%s: error: cannot write: %s", path, strerror(saved));
+            return cli_exit_status(ft_error_of_errno(saved));
+        }
+        return 0;
+    }
     if ((status = cli_output_resolve(path, o->target, sizeof o->target)) != 0)
         return status;
     if (o->target[0] != '\0')
@@ -445,7 +513,15 @@ static int output_identify(const char *path, output_id *id)
 {
     memset(id, 0, sizeof *id);
     struct stat st;
-    if (path == NULL || strcmp(path, "-") == 0) {
+    int fd = path != NULL ? cli_descriptor_of(path) : -1;
+    if (fd >= 0 && fd != STDOUT_FILENO) { /* another descriptor: the file it is */
+        id->kind = fstat(fd, &st) != 0 ? 2 : S_ISCHR(st.st_mode) ? 3 : 1;
+        id->dev = id->kind != 2 ? st.st_dev : 0;
+        id->ino = id->kind != 2 ? st.st_ino : 0;
+        snprintf(id->name, sizeof id->name, "%s", id->kind == 2 ? path : "");
+        return 0;
+    }
+    if (path == NULL || strcmp(path, "-") == 0 || fd == STDOUT_FILENO) {
         /* standard output, and the file or pipe it is, if it is one */
         if (fstat(STDOUT_FILENO, &st) == 0 && (S_ISREG(st.st_mode) || S_ISFIFO(st.st_mode))) {
             id->dev = st.st_dev;
@@ -478,7 +554,7 @@ static int output_identify(const char *path, output_id *id)
 }
 
 int cli_outputs_distinct(const char *const *paths, const char *const *labels, size_t n,
-                         unsigned given)
+                         unsigned given, unsigned inputs)
 {
     output_id ids[16];
     if (n > sizeof ids / sizeof ids[0])
@@ -486,11 +562,32 @@ int cli_outputs_distinct(const char *const *paths, const char *const *labels, si
     for (size_t i = 0; i < n; i++) {
         if (!((given >> i) & 1u))
             continue;
-        int status = output_identify(paths[i], &ids[i]);
-        if (status != 0)
-            return status;
+        struct stat st;
+        if ((inputs >> i) & 1u) { /* an input: the file it is, if it exists */
+            memset(&ids[i], 0, sizeof ids[i]);
+            ids[i].kind = paths[i] != NULL && stat(paths[i], &st) == 0 && S_ISREG(st.st_mode) ? 1
+                                                                                              : -1;
+            ids[i].dev = ids[i].kind == 1 ? st.st_dev : 0;
+            ids[i].ino = ids[i].kind == 1 ? st.st_ino : 0;
+        } else {
+            int status = output_identify(paths[i], &ids[i]);
+            if (status != 0)
+                return status;
+        }
         for (size_t j = 0; j < i; j++) {
+            if ((inputs >> i) & (inputs >> j) & 1u)
+                continue; /* two inputs may be one file */
             const output_id *a = &ids[j], *b = &ids[i];
+            if (a->kind < 0 || b->kind < 0)
+                continue;
+            if (((inputs >> i) | (inputs >> j)) & 1u) {
+                if (a->kind == 1 && b->kind == 1 && a->dev == b->dev && a->ino == b->ino &&
+                    (given >> j) & 1u)
+                    return cli_usage_error("%s %s and %s %s are the same file: the input would be "
+                                           "overwritten",
+                                           labels[j], paths[j], labels[i], paths[i]);
+                continue;
+            }
             bool inode = a->dev == b->dev && a->ino == b->ino;
             bool same = a->kind == b->kind
                             ? a->kind == 0 ||
@@ -544,7 +641,7 @@ int cli_output_finish(cli_output *o)
         saved = saved ? saved : errno; /* the first error is the cause */
     }
     o->f = NULL;
-    if (bad && !(o->path == NULL && stdout_reported))
+    if (bad && !o->quiet && !(o->path == NULL && stdout_reported))
         cli_say("%s: error: write failed: %s", name, strerror(saved ? saved : EIO));
     if (bad && o->path == NULL)
         stdout_reported = true;
@@ -603,7 +700,17 @@ int cli_mkdirs(const char *path)
             continue;
         char c = *p;
         *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+        char target[PATH_MAX];
+        struct stat st;
+        if (lstat(buf, &st) == 0 && S_ISLNK(st.st_mode) && stat(buf, &st) != 0) {
+            /* a dangling link: the folder is made where it points, if that
+             * folder's own folder exists (the link rule, FORMATS.md 6) */
+            if ((status = cli_output_resolve(buf, target, sizeof target)) != 0)
+                return status;
+        } else {
+            snprintf(target, sizeof target, "%s", buf);
+        }
+        if (mkdir(target, 0777) != 0 && errno != EEXIST) {
             int saved = errno;
             cli_say("%s: error: cannot create the folder: %s", buf, strerror(saved));
             return cli_exit_status(ft_error_of_errno(saved));

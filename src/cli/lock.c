@@ -49,11 +49,23 @@ int sweepdir_lock_take(sweepdir_lock *l, const char *path, const char *folder, b
     l->exclusive = exclusive;
     bool said_waiting = false;
     for (;;) {
-        int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        /* never through a link (it would write the file it points to),
+         * never a pipe or a device (O_NONBLOCK: a FIFO does not hang) */
+        int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0666);
         if (fd < 0 && !exclusive && (errno == EACCES || errno == EROFS || errno == EPERM))
             return 0; /* a folder nobody can write: nobody is writing it */
+        if (fd < 0 && errno == ELOOP) {
+            cli_say("%s: error: the lock file is a symbolic link: remove it", path);
+            return EXIT_INPUT;
+        }
         if (fd < 0) {
             cli_say("%s: error: cannot create the lock file: %s", path, strerror(errno));
+            return EXIT_INPUT;
+        }
+        struct stat a, b;
+        if (fstat(fd, &a) != 0 || !S_ISREG(a.st_mode)) {
+            cli_say("%s: error: not a regular file: the lock file must be one", path);
+            close(fd);
             return EXIT_INPUT;
         }
         int how = exclusive ? LOCK_EX : LOCK_SH;
@@ -86,11 +98,10 @@ int sweepdir_lock_take(sweepdir_lock *l, const char *path, const char *folder, b
         }
         /* the file locked must still be the one at the path: its last
          * holder may have removed it meanwhile */
-        struct stat a, b;
-        if (fstat(fd, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
-            a.st_ino == b.st_ino) {
+        if (lstat(path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
             l->fd = fd;
-            if (ftruncate(fd, 0) == 0 && exclusive) {
+            /* the pid of an exclusive holder; a shared one leaves it */
+            if (exclusive && ftruncate(fd, 0) == 0) {
                 char pid[32];
                 int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
                 (void)!pwrite(fd, pid, (size_t)n, 0);

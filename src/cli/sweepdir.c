@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +21,33 @@ static ft_error parse_sweep(const char *text, size_t len, const char *file, cons
 int sweepdir_load(const char *path, ft_sweep **sw)
 {
     return cli_parse_file(path, FT_SCENE_MAX_BYTES, NULL, parse_sweep, sw);
+}
+
+int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
+                       cli_scene_origin *origin)
+{
+    const char *path = ft_sweep_base_scene(sw);
+    char why[300] = "";
+    struct stat st;
+    int fd = -1;
+    if (path[0] != '\0' && stat(path, &st) != 0)
+        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
+    else if (path[0] != '\0' && S_ISDIR(st.st_mode))
+        snprintf(why, sizeof why, "is a directory, not a file");
+    else if (path[0] != '\0' && (fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC)) < 0)
+        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
+    if (fd >= 0)
+        close(fd);
+    if (why[0] != '\0') { /* at the sweep's scene line, as a map at its init */
+        ft_scene_init(base);
+        memset(origin, 0, sizeof *origin);
+        size_t line, col;
+        ft_sweep_path_place(sw, 0, &line, &col);
+        ft_diag d;
+        ft_diag_set(&d, FT_ERR_RANGE, file, line, col, "the scene %.300s: %s", path, why);
+        return cli_report(&d);
+    }
+    return cli_load_scene(path[0] ? path : NULL, base, origin);
 }
 
 void sweepdir_run_path(const ft_sweep *sw, const char *dir, size_t i, const char *ext, char *buf,
@@ -96,6 +124,156 @@ int sweepdir_canon(const ft_sweep *sw, const ft_scene *base, char **sweep_text, 
     return st;
 }
 
+void sweepdir_run_origin(const ft_sweep *sw, const char *file, size_t i,
+                         const cli_scene_origin *base, cli_scene_origin *origin)
+{
+    static const char *const keys[4] = {"width", "height", "init", "precision"};
+    static const unsigned bits[4] = {FT_KEY_WIDTH, FT_KEY_HEIGHT, FT_KEY_INIT, FT_KEY_PRECISION};
+    *origin = *base;
+    for (size_t k = 0; k + 1 < ft_sweep_columns(sw); k++)
+        for (int j = 0; j < 4; j++)
+            if (strcmp(ft_sweep_column(sw, k), keys[j]) == 0) {
+                size_t line, col;
+                ft_sweep_place(sw, i, k, &line, &col);
+                ft_diag_set(&origin->at[j], FT_OK, file, line, col, "%s", "");
+                origin->given |= bits[j];
+            }
+}
+
+/* A map the runs start from, read once. */
+typedef struct seen_map {
+    char *path;
+    int32_t width, height;
+    ft_manifest_file file;
+} seen_map;
+
+typedef struct seen_maps {
+    seen_map *map;
+    size_t n, cap;
+} seen_maps;
+
+static int file_sum(const char *path, bool follow, ft_manifest_file *f);
+
+/* The map path as the runs' origin gives it: read (at the place of init),
+ * its box, its size and checksum; *out its entry in maps.  0 or an exit
+ * status after the message. */
+static int see_map(seen_maps *maps, const char *path, const ft_diag *at, seen_map **out)
+{
+    for (size_t k = maps->n; k-- > 0;)
+        if (strcmp(maps->map[k].path, path) == 0) {
+            *out = &maps->map[k];
+            return 0;
+        }
+    ft_config *cfg = NULL;
+    int st = cli_load_map(path, at, &cfg);
+    if (st != 0)
+        return st;
+    seen_map m = {NULL, ft_config_width(cfg), ft_config_height(cfg), {0, 0}};
+    ft_config_free(cfg);
+    if (file_sum(path, true, &m.file) != 0) {
+        ft_diag d = *at;
+        d.code = FT_ERR_IO;
+        snprintf(d.text, sizeof d.text, "the map %.300s: cannot read: %s", path, strerror(errno));
+        return cli_report(&d);
+    }
+    if (maps->n == maps->cap) {
+        size_t cap = maps->cap ? 2 * maps->cap : 8;
+        seen_map *bigger = realloc(maps->map, cap * sizeof *bigger);
+        if (bigger == NULL) {
+            cli_say("error: out of memory");
+            return EXIT_RUNTIME;
+        }
+        maps->map = bigger;
+        maps->cap = cap;
+    }
+    if ((m.path = strdup(path)) == NULL) {
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    maps->map[maps->n] = m;
+    *out = &maps->map[maps->n++];
+    return 0;
+}
+
+/* Run i's scene as it will run (sc), with its map's box checked against
+ * the width and height set (FORMATS.md section 1, as cli_load_initial). */
+static int check_run(const ft_sweep *sw, const char *file, size_t i, const ft_scene *base,
+                     const cli_scene_origin *base_origin, seen_maps *maps, ft_scene *sc)
+{
+    ft_diag diag;
+    if (ft_sweep_scene(sw, i, base, sc, &diag) != FT_OK)
+        return cli_report(&diag);
+    cli_scene_origin o;
+    sweepdir_run_origin(sw, file, i, base_origin, &o);
+    if (sc->params.init == FT_INIT_MAP) {
+        seen_map *m = NULL;
+        int st = see_map(maps, sc->init_map, &o.at[2], &m);
+        if (st != 0)
+            return st;
+        bool bad_w = (o.given & FT_KEY_WIDTH) && sc->params.width != m->width;
+        bool bad_h = (o.given & FT_KEY_HEIGHT) && sc->params.height != m->height;
+        if (bad_w || bad_h) {
+            diag = o.at[bad_w ? 0 : 1];
+            diag.code = FT_ERR_RANGE;
+            snprintf(diag.text, sizeof diag.text,
+                     "%s = %ld disagrees with the map %.300s, which is width %ld x height %ld "
+                     "(leave width and height out to take the map's)",
+                     bad_w ? "width" : "height",
+                     (long)(bad_w ? sc->params.width : sc->params.height), sc->init_map,
+                     (long)m->width, (long)m->height);
+            return cli_report(&diag);
+        }
+        sc->params.width = m->width;
+        sc->params.height = m->height;
+    }
+    return cli_exact_guard(&sc->params, NULL, NULL, &o.at[3]);
+}
+
+/* The maps' lines of the manifest: "PATH SIZE SUM" each. */
+static int maps_text(const seen_maps *maps, char **text)
+{
+    size_t n = 0;
+    FILE *f = open_memstream(text, &n);
+    for (size_t k = 0; f != NULL && k < maps->n; k++) {
+        const char *path = maps->map[k].path;
+        char quoted[4 * PATH_MAX + 8];
+        if (ft_text_needs_quotes(path) || strchr(path, ' ') != NULL)
+            ft_text_quote(path, quoted, sizeof quoted);
+        else
+            snprintf(quoted, sizeof quoted, "%s", path);
+        fprintf(f, "%s %llu %016llx\n", quoted, (unsigned long long)maps->map[k].file.size,
+                (unsigned long long)maps->map[k].file.sum);
+    }
+    if (f == NULL || fclose(f) != 0) {
+        if (f == NULL)
+            *text = NULL;
+        free(*text);
+        *text = NULL;
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *base,
+                        const cli_scene_origin *base_origin, char **map_text)
+{
+    *map_text = NULL;
+    ft_scene sc;
+    ft_scene_init(&sc);
+    seen_maps maps = {NULL, 0, 0};
+    int st = 0;
+    for (size_t i = 0; st == 0 && i < ft_sweep_runs(sw); i++)
+        st = check_run(sw, file, i, base, base_origin, &maps, &sc);
+    ft_scene_clear(&sc);
+    if (st == 0)
+        st = maps_text(&maps, map_text);
+    for (size_t k = 0; k < maps.n; k++)
+        free(maps.map[k].path);
+    free(maps.map);
+    return st;
+}
+
 static ft_error parse_manifest(const char *text, size_t len, const char *file, const char *base_dir,
                                void *out, ft_diag *diag)
 {
@@ -111,6 +289,10 @@ int sweepdir_read_manifest(const char *dir, ft_manifest **m)
     struct stat st;
     if (lstat(path, &st) != 0 && errno == ENOENT)
         return 0;
+    if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) { /* a FIFO would hang the reader */
+        cli_say("%s: error: not a regular file", path);
+        return EXIT_INPUT;
+    }
     return cli_parse_file(path, (size_t)1 << 30, NULL, parse_manifest, m);
 }
 
@@ -159,8 +341,38 @@ static bool first_difference(const char *a, const char *b, char *buf, size_t siz
     return false;
 }
 
+/* The first map line of now ("PATH SIZE SUM") that there does not have
+ * alike, its PATH into path; false if every one has. */
+static bool map_difference(const char *there, const char *now, char *path, size_t size,
+                           bool *recorded)
+{
+    for (const char *p = now; *p;) {
+        const char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p) : strlen(p), plen = n;
+        for (int sp = 0; sp < 2 && plen > 0;) /* PATH: before the last two fields */
+            sp += p[--plen] == ' ';
+        bool same = false;
+        *recorded = false;
+        for (const char *q = there; *q && !same;) {
+            const char *qn = strchr(q, '\n');
+            size_t m = qn ? (size_t)(qn - q) : strlen(q);
+            if (m > plen && strncmp(q, p, plen) == 0 && q[plen] == ' ') {
+                *recorded = true;
+                same = m == n && strncmp(q, p, n) == 0;
+            }
+            q += m + (qn != NULL);
+        }
+        if (!same) {
+            snprintf(path, size, "%.*s", (int)(plen > 300 ? 300 : plen), p);
+            return true;
+        }
+        p += n + (nl != NULL);
+    }
+    return false;
+}
+
 int sweepdir_check_origin(const char *where, const ft_manifest *m, const char *sweep_text,
-                          const char *scene_text, const char *hint)
+                          const char *scene_text, const char *map_text, const char *hint)
 {
     char diff[700];
     if (first_difference(ft_manifest_sweep(m), sweep_text, diff, sizeof diff)) {
@@ -171,19 +383,92 @@ int sweepdir_check_origin(const char *where, const ft_manifest *m, const char *s
         cli_say("%s: error: made from another base scene (%s)%s", where, diff, hint);
         return EXIT_INPUT;
     }
+    bool recorded = false;
+    if (map_text != NULL &&
+        map_difference(ft_manifest_maps(m), map_text, diff, sizeof diff, &recorded)) {
+        cli_say("%s: error: made from another map %s (%s)%s", where, diff,
+                recorded ? "its content changed" : "the manifest does not record it", hint);
+        return EXIT_INPUT;
+    }
     return 0;
 }
 
-int sweepdir_file_sum(const char *path, ft_manifest_file *f)
+/* A run's name's hash, and the run. */
+typedef struct name_hash {
+    uint64_t h;
+    size_t run;
+} name_hash;
+
+static int cmp_hash(const void *a, const void *b)
 {
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    const name_hash *x = a, *y = b;
+    return x->h < y->h ? -1 : x->h > y->h;
+}
+
+/* Whether name is the name of a run of sw (hashes: every run's, sorted). */
+static bool is_run(const ft_sweep *sw, const name_hash *hashes, const char *name)
+{
+    uint64_t h = ft_checksum(FT_CHECKSUM_INIT, name, strlen(name));
+    size_t lo = 0, hi = ft_sweep_runs(sw);
+    while (lo < hi) { /* the first of hash h */
+        size_t mid = lo + (hi - lo) / 2;
+        if (hashes[mid].h < h)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    char mine[FT_SWEEP_NAME_MAX + 1];
+    for (; lo < ft_sweep_runs(sw) && hashes[lo].h == h; lo++) {
+        ft_sweep_name(sw, hashes[lo].run, mine, sizeof mine);
+        if (strcmp(mine, name) == 0)
+            return true;
+    }
+    return false;
+}
+
+int sweepdir_check_listed(const char *dir, const ft_manifest *m, const ft_sweep *sw)
+{
+    size_t n = ft_sweep_runs(sw);
+    name_hash *hashes = malloc((n ? n : 1) * sizeof *hashes);
+    if (hashes == NULL) {
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    char name[FT_SWEEP_NAME_MAX + 1];
+    for (size_t i = 0; i < n; i++) {
+        ft_sweep_name(sw, i, name, sizeof name);
+        hashes[i].h = ft_checksum(FT_CHECKSUM_INIT, name, strlen(name));
+        hashes[i].run = i;
+    }
+    qsort(hashes, n, sizeof *hashes, cmp_hash);
+    const ft_manifest_run *first = NULL; /* the first line of a stranger */
+    for (size_t k = 0; k < ft_manifest_runs(m); k++) {
+        const ft_manifest_run *e = ft_manifest_run_at(m, k);
+        if ((first == NULL || e->line < first->line) && !is_run(sw, hashes, e->name))
+            first = e;
+    }
+    free(hashes);
+    if (first != NULL) {
+        cli_say("%s/manifest:%zu:5: error: run %s is not a run of the sweep: the manifest lists "
+                "the runs of its sweep only",
+                dir, first->line, first->name);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* sweepdir_file_sum, following links or not. */
+static int file_sum(const char *path, bool follow, ft_manifest_file *f)
+{
+    /* a sweep folder's files are regular files: never a link followed, a
+     * FIFO opened without blocking and refused */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK | (follow ? 0 : O_NOFOLLOW));
     if (fd < 0)
-        return -1;
+        return errno == ELOOP ? -2 : -1;
     struct stat st;
     if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         close(fd);
-        errno = EISDIR;
-        return -1;
+        return -2;
     }
     f->size = 0;
     f->sum = FT_CHECKSUM_INIT;
@@ -207,13 +492,19 @@ int sweepdir_file_sum(const char *path, ft_manifest_file *f)
     return 0;
 }
 
+int sweepdir_file_sum(const char *path, ft_manifest_file *f) { return file_sum(path, false, f); }
+
 /* Whether the file at path matches f; why if not. */
 static bool file_ok(const char *path, const char *what, const ft_manifest_file *f, char *why,
                     size_t size)
 {
     ft_manifest_file now;
-    if (sweepdir_file_sum(path, &now) != 0) {
-        snprintf(why, size, "its %s %s", what, errno == ENOENT ? "is missing" : strerror(errno));
+    int got = sweepdir_file_sum(path, &now);
+    if (got != 0) {
+        snprintf(why, size, "its %s %s", what,
+                 got == -2         ? "is not a regular file"
+                 : errno == ENOENT ? "is missing"
+                                   : strerror(errno));
         return false;
     }
     if (now.size != f->size) {
@@ -255,15 +546,16 @@ int sweepdir_run_entry(const ft_sweep *sw, const char *dir, size_t i, ft_manifes
     entry->name = name;
     char path[PATH_MAX + 1100];
     sweepdir_run_path(sw, dir, i, "csv", path, sizeof path);
-    if (sweepdir_file_sum(path, &entry->trace) != 0) {
-        snprintf(why, size, "%s: %s", path, strerror(errno));
+    int got = sweepdir_file_sum(path, &entry->trace);
+    if (got != 0) {
+        snprintf(why, size, "%s: %s", path, got == -2 ? "not a regular file" : strerror(errno));
         return -1;
     }
     if (ft_sweep_maps(sw)) {
         entry->has_map = 1;
         sweepdir_run_path(sw, dir, i, "map", path, sizeof path);
-        if (sweepdir_file_sum(path, &entry->map) != 0) {
-            snprintf(why, size, "%s: %s", path, strerror(errno));
+        if ((got = sweepdir_file_sum(path, &entry->map)) != 0) {
+            snprintf(why, size, "%s: %s", path, got == -2 ? "not a regular file" : strerror(errno));
             return -1;
         }
     }
@@ -271,11 +563,10 @@ int sweepdir_run_entry(const ft_sweep *sw, const char *dir, size_t i, ft_manifes
 }
 
 /* The manifest, written to f. */
-static ft_error manifest_to(FILE *f, const ft_sweep *sw, const char *sweep_text,
-                            const char *scene_text, ft_manifest_file index,
-                            const ft_manifest_run *entry, const bool *ok)
+static ft_error manifest_to(FILE *f, const ft_sweep *sw, const char *const *texts,
+                            ft_manifest_file index, const ft_manifest_run *entry, const bool *ok)
 {
-    ft_error err = ft_manifest_write_head(sweep_text, scene_text, index, f);
+    ft_error err = ft_manifest_write_head(texts[0], texts[1], texts[2], index, f);
     for (size_t i = 0; i < ft_sweep_runs(sw) && err == FT_OK; i++) {
         if (!ok[i])
             continue;
@@ -288,25 +579,23 @@ static ft_error manifest_to(FILE *f, const ft_sweep *sw, const char *sweep_text,
     return err;
 }
 
-int sweepdir_write_manifest(const ft_sweep *sw, const char *dir, const char *sweep_text,
-                            const char *scene_text, ft_manifest_file index,
-                            const ft_manifest_run *entry, const bool *ok)
+int sweepdir_write_manifest(const ft_sweep *sw, const char *dir, const char *const *texts,
+                            ft_manifest_file index, const ft_manifest_run *entry, const bool *ok)
 {
     cli_output o;
     int st = cli_output_open_in(&o, dir, "manifest", "the manifest");
     if (st != 0)
         return st;
-    (void)manifest_to(o.f, sw, sweep_text, scene_text, index, entry, ok);
+    (void)manifest_to(o.f, sw, texts, index, entry, ok);
     return cli_output_close(&o, true);
 }
 
-int sweepdir_manifest_text(const ft_sweep *sw, const char *sweep_text, const char *scene_text,
-                           ft_manifest_file index, const ft_manifest_run *entry, const bool *ok,
-                           char **text, size_t *len)
+int sweepdir_manifest_text(const ft_sweep *sw, const char *const *texts, ft_manifest_file index,
+                           const ft_manifest_run *entry, const bool *ok, char **text, size_t *len)
 {
     *text = NULL;
     FILE *f = open_memstream(text, len);
-    ft_error err = f ? manifest_to(f, sw, sweep_text, scene_text, index, entry, ok) : FT_ERR_NOMEM;
+    ft_error err = f ? manifest_to(f, sw, texts, index, entry, ok) : FT_ERR_NOMEM;
     if (f == NULL || fclose(f) != 0 || err != FT_OK) {
         free(*text);
         *text = NULL;
@@ -344,39 +633,37 @@ int sweepdir_append_run(const char *dir, const ft_manifest_run *entry)
 
 /* --------------------------------------------- folders built aside */
 
-void sweepdir_remove_folder(const char *path)
+#define TEMP_MARKER ".frictris-temporary"
+
+/* Removes the entry name of the folder parent and, if it is a folder (a
+ * real one: links are unlinked, never followed), what it holds, depth
+ * levels down at most. */
+static void remove_at(int parent, const char *name, int depth)
 {
-    DIR *d = opendir(path);
-    if (d == NULL) {
-        (void)unlink(path);
+    int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOTDIR || errno == ELOOP)
+            (void)unlinkat(parent, name, 0); /* a file, or a link itself */
         return;
     }
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        char sub[PATH_MAX + 300];
-        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-        struct stat st;
-        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode)) {
-            DIR *d2 = opendir(sub);
-            struct dirent *e2;
-            while (d2 != NULL && (e2 = readdir(d2)) != NULL) {
-                char leaf[2 * PATH_MAX];
-                snprintf(leaf, sizeof leaf, "%s/%s", sub, e2->d_name);
-                if (strcmp(e2->d_name, ".") != 0 && strcmp(e2->d_name, "..") != 0)
-                    (void)unlink(leaf);
-            }
-            if (d2 != NULL)
-                closedir(d2);
-            (void)rmdir(sub);
-        } else {
-            (void)unlink(sub);
-        }
+    DIR *d = depth > 0 ? fdopendir(fd) : NULL;
+    if (d == NULL) {
+        close(fd);
+        (void)unlinkat(parent, name, AT_REMOVEDIR);
+        return;
     }
+    /* the marker of a temporary folder last: one removed half way is still
+     * recognised as one */
+    for (struct dirent *e; (e = readdir(d)) != NULL;)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0 &&
+            strcmp(e->d_name, TEMP_MARKER) != 0)
+            remove_at(dirfd(d), e->d_name, depth - 1);
+    (void)unlinkat(dirfd(d), TEMP_MARKER, 0);
     closedir(d);
-    (void)rmdir(path);
+    (void)unlinkat(parent, name, AT_REMOVEDIR);
 }
+
+void sweepdir_remove_folder(const char *path) { remove_at(AT_FDCWD, path, 4); }
 
 int sweepdir_is_empty(const char *path)
 {
@@ -391,29 +678,111 @@ int sweepdir_is_empty(const char *path)
     return empty;
 }
 
-int sweepdir_temp_folder(const char *out, char *tmp, size_t size)
+/* Whether name (an entry of a folder) is a temporary folder's name of out's
+ * base name base: BASE.tmp.PID@HOST.XXXXXX, this host's, whose PID no
+ * longer runs. */
+static bool dead_temporary_name(const char *name, const char *base)
 {
-    char dir[PATH_MAX], base[PATH_MAX];
+    char host[64];
+    cli_host_tag(host, sizeof host);
+    size_t blen = strlen(base), hlen = strlen(host);
+    if (strncmp(name, base, blen) != 0 || strncmp(name + blen, ".tmp.", 5) != 0)
+        return false;
+    const char *p = name + blen + 5, *at = strchr(p, '@');
+    uint64_t pid = 0;
+    size_t stop = 0;
+    if (at == NULL || ft_number_uint(p, (size_t)(at - p), &pid, &stop) != FT_NUMBER_OK ||
+        pid == 0 || pid > INT_MAX || strncmp(at + 1, host, hlen) != 0 || at[1 + hlen] != '.' ||
+        strlen(at + 2 + hlen) != 6)
+        return false;
+    for (const char *x = at + 2 + hlen; *x; x++)
+        if (!((*x >= 'a' && *x <= 'z') || (*x >= 'A' && *x <= 'Z') || (*x >= '0' && *x <= '9')))
+            return false;
+    return (pid_t)pid != getpid() && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
+}
+
+/* Whether the folder path (real) is, or holds, one of the inputs. */
+static bool holds_input(const char *path, const char *const *inputs, size_t n)
+{
+    char real[PATH_MAX], in[PATH_MAX];
+    if (realpath(path, real) == NULL)
+        return true; /* in doubt, kept */
+    size_t len = strlen(real);
+    for (size_t k = 0; k < n; k++)
+        if (inputs[k] != NULL && realpath(inputs[k], in) != NULL && strncmp(in, real, len) == 0 &&
+            (in[len] == '\0' || in[len] == '/'))
+            return true;
+    return false;
+}
+
+/* Removes the temporary folders beside out that processes of this host
+ * left when they died (a SIGKILL): only real folders (never through a
+ * link) with the name of one and the marker inside, or empty, that are
+ * not among, and do not hold, the inputs. */
+static void remove_dead_temporaries(const char *out, const char *const *inputs, size_t n)
+{
+    char dir[PATH_MAX];
     cli_dirname(out, dir, sizeof dir);
     const char *slash = strrchr(out, '/');
-    snprintf(base, sizeof base, "%s.tmp.", slash ? slash + 1 : out);
-    /* the temporaries of processes that died (their lock is ours now) */
+    const char *base = slash ? slash + 1 : out;
     DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d != NULL && (e = readdir(d)) != NULL) {
-        if (strncmp(e->d_name, base, strlen(base)) == 0 && strlen(e->d_name) == strlen(base) + 6) {
-            char p[2 * PATH_MAX];
-            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+    if (d == NULL)
+        return;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        struct stat st, mk;
+        if (!dead_temporary_name(e->d_name, base) ||
+            fstatat(dirfd(d), e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(st.st_mode))
+            continue;
+        char p[PATH_MAX], marker[PATH_MAX];
+        if (snprintf(p, sizeof p, "%s/%s", dir, e->d_name) >= (int)sizeof p ||
+            snprintf(marker, sizeof marker, "%s/%s", p, TEMP_MARKER) >= (int)sizeof marker ||
+            holds_input(p, inputs, n))
+            continue;
+        if (lstat(marker, &mk) == 0 && S_ISREG(mk.st_mode))
             sweepdir_remove_folder(p);
-        }
+        else
+            (void)rmdir(p); /* killed before its marker was made: empty */
     }
-    if (d != NULL)
-        closedir(d);
-    if (snprintf(tmp, size, "%s.tmp.XXXXXX", out) >= (int)size) {
-        cli_say("%s: error: path too long", out);
-        return EXIT_INPUT;
+    closedir(d);
+}
+
+/* Creates the marker file inside the folder path. */
+static int put_marker(const char *path)
+{
+    char marker[PATH_MAX];
+    if (snprintf(marker, sizeof marker, "%s/%s", path, TEMP_MARKER) >= (int)sizeof marker) {
+        errno = ENAMETOOLONG;
+        return -1;
     }
-    if (mkdtemp(tmp) == NULL) {
+    int fd = open(marker, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+    if (fd < 0)
+        return -1;
+    close(fd);
+    return 0;
+}
+
+/* A fresh temporary name beside out, OUT.tmp.PID@HOST.XXXXXX, made a folder
+ * by mkdtemp: 0 or -1 (errno). */
+static int make_temp_dir(const char *out, char *tmp, size_t size)
+{
+    char host[64];
+    cli_host_tag(host, sizeof host);
+    int k = snprintf(tmp, size, "%s.tmp.%ld@%s.XXXXXX", out, (long)getpid(), host);
+    if (k < 0 || (size_t)k >= size) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    return mkdtemp(tmp) != NULL ? 0 : -1;
+}
+
+int sweepdir_temp_folder(const char *out, const char *const *inputs, size_t n_inputs, char *tmp,
+                         size_t size)
+{
+    char dir[PATH_MAX];
+    cli_dirname(out, dir, sizeof dir);
+    /* the temporaries of processes that died (their lock is ours now) */
+    remove_dead_temporaries(out, inputs, n_inputs);
+    if (make_temp_dir(out, tmp, size) != 0) {
         int saved = errno;
         struct stat st;
         if (saved == ENOENT && stat(dir, &st) != 0)
@@ -422,14 +791,31 @@ int sweepdir_temp_folder(const char *out, char *tmp, size_t size)
             cli_say("%s: error: cannot create a folder beside it: %s", out, strerror(saved));
         return EXIT_INPUT;
     }
+    if (put_marker(tmp) != 0) {
+        int saved = errno;
+        (void)rmdir(tmp);
+        cli_say("%s: error: cannot create a folder beside it: %s", out, strerror(saved));
+        return ft_error_of_errno(saved) == FT_ERR_IO ? EXIT_RUNTIME : EXIT_INPUT;
+    }
     mode_t mask = umask(0);
     umask(mask);
     (void)chmod(tmp, 0777 & ~mask);
     return 0;
 }
 
+/* Removes the folder old (out's earlier content, moved aside), marked
+ * first so that an attempt killed meanwhile leaves it to the next. */
+static void remove_old(const char *old)
+{
+    (void)put_marker(old);
+    sweepdir_remove_folder(old);
+}
+
 int sweepdir_install_folder(const char *tmp, const char *out)
 {
+    char marker[PATH_MAX];
+    if (snprintf(marker, sizeof marker, "%s/%s", tmp, TEMP_MARKER) < (int)sizeof marker)
+        (void)unlink(marker);  /* not part of the result */
     if (rename(tmp, out) == 0) /* out absent, or an empty folder */
         return 0;
     if (errno != ENOTEMPTY && errno != EEXIST) {
@@ -440,22 +826,81 @@ int sweepdir_install_folder(const char *tmp, const char *out)
     }
     /* out holds an earlier result: swapped whole, then removed */
     if (renameat2(AT_FDCWD, tmp, AT_FDCWD, out, RENAME_EXCHANGE) == 0) {
-        sweepdir_remove_folder(tmp);
+        remove_old(tmp);
         return 0;
     }
-    char old[PATH_MAX + 32];
-    snprintf(old, sizeof old, "%s.tmp.XXXXXX", out);
-    int fd = mkstemp(old); /* a name the next attempt removes */
-    if (fd >= 0) {
-        close(fd);
-        unlink(old);
-    }
-    if (fd < 0 || rename(out, old) != 0 || rename(tmp, out) != 0) {
+    char old[PATH_MAX + 64];
+    int made = make_temp_dir(out, old, sizeof old); /* a name the next attempt removes */
+    if (made == 0)
+        (void)rmdir(old);
+    if (made != 0 || rename(out, old) != 0) {
         cli_say("%s: error: cannot rename the finished folder into place: %s", out,
                 strerror(errno));
         sweepdir_remove_folder(tmp);
         return EXIT_RUNTIME;
     }
-    sweepdir_remove_folder(old);
+    if (rename(tmp, out) != 0) {
+        int saved = errno;
+        (void)rename(old, out);
+        cli_say("%s: error: cannot rename the finished folder into place: %s", out,
+                strerror(saved));
+        sweepdir_remove_folder(tmp);
+        return EXIT_RUNTIME;
+    }
+    remove_old(old);
     return 0;
+}
+
+/* The path a symbolic link at cur points to, joined to cur's folder, into
+ * next; its trailing slashes dropped. */
+static void link_next(const char *cur, const char *link, char *next, size_t size)
+{
+    char dir[PATH_MAX];
+    cli_dirname(cur, dir, sizeof dir);
+    bool here = link[0] == '/' || strcmp(dir, ".") == 0;
+    snprintf(next, size, "%s%s%s", here ? "" : dir, here ? "" : "/", link);
+    for (size_t n = strlen(next); n > 1 && next[n - 1] == '/';)
+        next[--n] = '\0';
+}
+
+int sweepdir_out_folder(const char *given, char *out, size_t size)
+{
+    char cur[PATH_MAX], link[PATH_MAX], next[2 * PATH_MAX], dir[PATH_MAX], real[PATH_MAX];
+    if (snprintf(cur, sizeof cur, "%s", given) >= (int)sizeof cur) {
+        cli_say("%s: error: path too long", given);
+        return EXIT_INPUT;
+    }
+    for (size_t n = strlen(cur); n > 1 && cur[n - 1] == '/';)
+        cur[--n] = '\0'; /* OUT/ is OUT ("/" stays) */
+    for (int hops = 0; hops <= 40; hops++) {
+        struct stat st;
+        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode)) {
+            if (snprintf(out, size, "%s", cur) >= (int)size) {
+                cli_say("%s: error: path too long", given);
+                return EXIT_INPUT;
+            }
+            return 0; /* absent, or not a link: the folder itself */
+        }
+        ssize_t n = readlink(cur, link, sizeof link - 1);
+        if (n < 0) {
+            cli_say("%s: error: cannot read the symbolic link: %s", given, strerror(errno));
+            return EXIT_INPUT;
+        }
+        link[n] = '\0';
+        link_next(cur, link, next, sizeof next);
+        cli_dirname(next, dir, sizeof dir);
+        if (realpath(dir, real) == NULL) {
+            cli_say("%s: error: a symbolic link to %s, whose folder %s does not exist", given, link,
+                    dir);
+            return EXIT_INPUT;
+        }
+        if (strlen(next) >= sizeof cur) {
+            cli_say("%s: error: the target of the symbolic link is longer than %d bytes", given,
+                    PATH_MAX - 1);
+            return EXIT_INPUT;
+        }
+        snprintf(cur, sizeof cur, "%s", next);
+    }
+    cli_say("%s: error: too many levels of symbolic links", given);
+    return EXIT_INPUT;
 }

@@ -9,6 +9,14 @@
 /* Reads and parses the sweep file at path: 0 or an exit status. */
 int sweepdir_load(const char *path, ft_sweep **sw);
 
+/* The sweep's base scene (the defaults if it names none) and where it
+ * sets its keys; one that cannot be read is refused at the sweep's scene
+ * line ("SWEEP:LINE:COLUMN: error: the scene X: cannot read: ..."; file:
+ * the sweep file's path).  base is initialised in every case (clear it).
+ * 0 or an exit status after the message. */
+int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
+                       cli_scene_origin *origin);
+
 /* The path of run i's trace (ext "csv") or map ("map") under dir. */
 void sweepdir_run_path(const ft_sweep *sw, const char *dir, size_t i, const char *ext, char *buf,
                        size_t size);
@@ -40,6 +48,20 @@ int sweepdir_lock_take(sweepdir_lock *l, const char *path, const char *folder, b
 /* Releases it (the last holder removes the file); harmless if not held. */
 void sweepdir_lock_release(sweepdir_lock *l);
 
+/* Run i's origin (util.h): where its width, height, init and precision
+ * are set, the sweep file's places (file: the sweep file's path) for the
+ * keys the sweep lists, else the base scene's (base). */
+void sweepdir_run_origin(const ft_sweep *sw, const char *file, size_t i,
+                         const cli_scene_origin *base, cli_scene_origin *origin);
+/* Every run checked before anything runs: its scene, the map it starts
+ * from (each distinct map read once, refused at the place of its init)
+ * against the width and height set, and exact's memory (cli_exact_guard),
+ * each refusal at the sweep's or the base scene's FILE:LINE:COLUMN; and
+ * the manifest's map lines (malloc'ed, "" if none): "PATH SIZE SUM" per
+ * map.  0 or an exit status after the message. */
+int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *base,
+                        const cli_scene_origin *base_origin, char **map_text);
+
 /* --------------------------------------------------------- manifests */
 
 /* The canonical texts a manifest records: the sweep's (ft_sweep_write)
@@ -50,11 +72,17 @@ int sweepdir_canon(const ft_sweep *sw, const ft_scene *base, char **sweep_text, 
 int sweepdir_read_manifest(const char *dir, ft_manifest **m);
 /* The folder's manifest records these texts; else, EXIT_INPUT after
  * "WHERE: error: made from another sweep|base scene (KEY = A there, KEY =
- * B now)HINT". */
+ * B now)HINT", or "made from another map PATH (its content changed)HINT"
+ * (map_text: sweepdir_check_runs's; NULL: not compared). */
 int sweepdir_check_origin(const char *where, const ft_manifest *m, const char *sweep_text,
-                          const char *scene_text, const char *hint);
-/* The size and checksum of the regular file path: 0, or -1 (errno set;
- * EISDIR, say, when it is not a regular file). */
+                          const char *scene_text, const char *map_text, const char *hint);
+/* Every run the manifest m of the folder dir lists is a run of sw; else
+ * EXIT_INPUT after "DIR/manifest:LINE:5: error: run NAME is not a run of
+ * the sweep ...". */
+int sweepdir_check_listed(const char *dir, const ft_manifest *m, const ft_sweep *sw);
+/* The size and checksum of the regular file path: 0, -1 (errno set), or
+ * -2 when it is not a regular file (a link is not followed, a FIFO not
+ * waited for). */
 int sweepdir_file_sum(const char *path, ft_manifest_file *f);
 /* Whether run i's files in dir match entry (NULL: not finished): true, or
  * false with why (e.g. "its trace has 12 bytes, the manifest says 480";
@@ -64,30 +92,42 @@ bool sweepdir_run_ok(const ft_sweep *sw, const char *dir, size_t i, const ft_man
 /* Run i's entry from its files as they are now: 0, or -1 with why. */
 int sweepdir_run_entry(const ft_sweep *sw, const char *dir, size_t i, ft_manifest_run *entry,
                        char *name, size_t name_size, char *why, size_t size);
-/* Writes DIR/manifest through a temporary: the head, then the entries of
- * the runs whose ok[i] is set, in run order (entry[i]). */
-int sweepdir_write_manifest(const ft_sweep *sw, const char *dir, const char *sweep_text,
-                            const char *scene_text, ft_manifest_file index,
-                            const ft_manifest_run *entry, const bool *ok);
+/* Writes DIR/manifest through a temporary: the head (texts: the sweep's,
+ * the base scene's and the maps' text), then the entries of the runs whose
+ * ok[i] is set, in run order (entry[i]). */
+int sweepdir_write_manifest(const ft_sweep *sw, const char *dir, const char *const *texts,
+                            ft_manifest_file index, const ft_manifest_run *entry, const bool *ok);
 /* The same manifest's text in memory (malloc'ed, *len bytes); 0 or
  * EXIT_RUNTIME. */
-int sweepdir_manifest_text(const ft_sweep *sw, const char *sweep_text, const char *scene_text,
-                           ft_manifest_file index, const ft_manifest_run *entry, const bool *ok,
-                           char **text, size_t *len);
+int sweepdir_manifest_text(const ft_sweep *sw, const char *const *texts, ft_manifest_file index,
+                           const ft_manifest_run *entry, const bool *ok, char **text, size_t *len);
 /* Appends one finished run's line to DIR/manifest, in one write. */
 int sweepdir_append_run(const char *dir, const ft_manifest_run *entry);
 
 /* ------------------------------------------------ folders built aside */
 
-/* Makes a temporary folder beside out, OUT.tmp.XXXXXX, into tmp (after
- * removing those of processes that died: call it holding OUT.lock).
- * 0 or an exit status after the message. */
-int sweepdir_temp_folder(const char *out, char *tmp, size_t size);
+/* The output folder OUT as given (a usage path, checked): trailing slashes
+ * dropped ("/" stays), and a symbolic link (or a chain) resolved to the
+ * folder it points to, which is written there, the link kept (FORMATS.md
+ * section 6, "Links"); a link whose target's folder does not exist is
+ * refused ("GIVEN: error: a symbolic link to T, whose folder D does not
+ * exist").  0, or EXIT_INPUT after the message. */
+int sweepdir_out_folder(const char *given, char *out, size_t size);
+/* Makes a temporary folder beside out, OUT.tmp.PID@HOST.XXXXXX, with the
+ * marker file .frictris-temporary inside, into tmp, after removing those
+ * that processes of this host left when they died (call it holding
+ * OUT.lock): only real folders of that name (never through a link) whose
+ * PID no longer runs, that hold the marker, and that neither are nor hold
+ * one of the n_inputs paths inputs.  0 or an exit status after the
+ * message. */
+int sweepdir_temp_folder(const char *out, const char *const *inputs, size_t n_inputs, char *tmp,
+                         size_t size);
 /* Puts the finished folder tmp in out's place (out absent, empty, or
  * replaced whole, atomically where the system can), then removes what
  * out held.  0 or an exit status after the message. */
 int sweepdir_install_folder(const char *tmp, const char *out);
-/* Removes the folder path and what it holds (two levels). */
+/* Removes the folder path and what it holds (four levels), never
+ * following a link (a link is removed itself). */
 void sweepdir_remove_folder(const char *path);
 /* 1 if path is a folder that holds nothing, 0 if not, -1 if it does not
  * exist. */

@@ -74,6 +74,8 @@ typedef struct cli_output {
     char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
     char tmp[PATH_MAX + 32];
     FILE *f;
+    bool quiet; /* finish reports no write error (another output of the
+                   command has reported one: one message per failure) */
 } cli_output;
 
 /* Opens o for path (NULL or "-": stdout; option names the option that gave
@@ -85,15 +87,17 @@ int cli_output_open(cli_output *o, const char *path, const char *option);
 int cli_output_finish(cli_output *o);
 int cli_output_commit(cli_output *o, bool keep);
 int cli_output_close(cli_output *o, bool keep);
-/* The outputs of one command: paths[i] (NULL or "-": standard output) for
+/* The files of one command: paths[i] (NULL or "-": standard output) for
  * the option labels[i] (e.g. "--trace"), for each i whose bit is set in
- * given (n <= 16).  Refuses two that reach the same file, after following
- * symbolic links as cli_output_open does: both standard output, the same
- * existing file (its device and inode, whatever the names), or the same new
- * file (the same folder and name).  Character devices (/dev/null) may take
- * several.  Returns 0, or EXIT_INPUT after the message. */
+ * given (n <= 16); those whose bit is set in inputs are files it reads.
+ * Refuses two outputs that reach the same file, after following symbolic
+ * links as cli_output_open does: both standard output (also as
+ * /dev/stdout), the same existing file (its device and inode, whatever the
+ * names), or the same new file (the same folder and name); and an output
+ * that is one of the inputs.  Character devices (/dev/null) may take
+ * several outputs.  Returns 0, or EXIT_INPUT after the message. */
 int cli_outputs_distinct(const char *const *paths, const char *const *labels, size_t n,
-                         unsigned given);
+                         unsigned given, unsigned inputs);
 /* The end of every command (ft_cli_main): flushes stdout; a write error
  * not yet reported is reported ("standard output: error: write failed:
  * WHY") and turns a status of 0 into EXIT_RUNTIME.  Returns the status. */
@@ -105,6 +109,10 @@ int cli_output_open_in(cli_output *o, const char *dir, const char *name, const c
 void cli_install_signal_cleanup(void);
 /* Removes them now (for a handler that ends the program, e.g. exact's). */
 void cli_remove_temporaries(void);
+
+/* This host as temporaries' names carry it (NAME.tmp.PID@HOST.XXXXXX):
+ * 8 hexadecimal digits of the 32-bit FNV-1a hash of gethostname(). */
+void cli_host_tag(char *out, size_t size);
 
 /* The folder of path ("." if none), and mkdir -p (a message and
  * EXIT_INPUT for the folder that cannot be made). */
@@ -169,6 +177,7 @@ int cli_scene_of_args(int argc, char **argv, const char *allowed, cli_options *o
 /* The outputs of a run: the trace (NULL: stdout) and those with a path. */
 typedef struct cli_run_outputs {
     const char *trace, *map, *loads, *draws;
+    const char *scene; /* the scene file read (NULL: none), which no output may be */
 } cli_run_outputs;
 
 /* How a run reports its progress on stderr: not at all; one line redrawn

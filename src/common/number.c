@@ -21,6 +21,9 @@ static bool is_hex(char c)
 
 ft_number_verdict ft_number_uint(const char *s, size_t len, uint64_t *out, size_t *stop)
 {
+    *stop = 0;
+    if (len > 0 && (s[0] == '-' || s[0] == '+'))
+        return FT_NUMBER_SIGN;
     size_t i = 0;
     uint64_t n = 0;
     bool overflow = false;
@@ -82,6 +85,9 @@ size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero)
 ft_number_verdict ft_number_real(const char *s, size_t len, double *out, size_t *stop)
 {
     bool nonzero = false;
+    *stop = 0;
+    if (len > 0 && (s[0] == '-' || s[0] == '+'))
+        return FT_NUMBER_SIGN;
     size_t n = ft_number_real_prefix(s, len, &nonzero);
     *stop = n;
     if (n == 0)
@@ -120,6 +126,7 @@ const char *ft_number_verdict_text(ft_number_verdict v)
     case FT_NUMBER_UNDERFLOW: return "underflows to 0 in binary64";
     case FT_NUMBER_LOCALE: return "not read as a number (is LC_NUMERIC the C locale?)";
     case FT_NUMBER_NOMEM: return "out of memory";
+    case FT_NUMBER_SIGN: return "a sign is not allowed (every value is non-negative)";
     }
     return "not a number";
 }

@@ -4,6 +4,7 @@
 #include "frictris/io.h"
 
 #include <errno.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,32 +32,24 @@ void ft_loads_dump_clear(ft_loads_dump *dump)
     memset(dump, 0, sizeof *dump);
 }
 
-/* The real number that is the whole of s[0 .. len) (as strtod reads it). */
+/* The real that is the whole of s[0 .. len), by the number grammar of
+ * every format (FORMATS.md section 0: no sign, nan or inf; a load is never
+ * negative). */
 static int read_real(const char *s, size_t len, double *out)
 {
-    char buf[128];
-    if (len == 0 || len >= sizeof buf)
-        return 0;
-    memcpy(buf, s, len);
-    buf[len] = '\0';
-    char *end;
-    errno = 0;
-    *out = strtod(buf, &end);
-    return end == buf + len && errno == 0;
+    size_t stop = 0;
+    return ft_number_real(s, len, out, &stop) == FT_NUMBER_OK;
 }
 
 /* A decimal integer that is the whole of s[0 .. len), in [lo, hi]. */
 static int read_int(const char *s, size_t len, long long lo, long long hi, long long *out)
 {
-    char buf[32];
-    if (len == 0 || len >= sizeof buf || (s[0] == '+'))
+    uint64_t v = 0;
+    size_t stop = 0;
+    if (ft_number_uint(s, len, &v, &stop) != FT_NUMBER_OK || v > (uint64_t)hi || (long long)v < lo)
         return 0;
-    memcpy(buf, s, len);
-    buf[len] = '\0';
-    char *end;
-    errno = 0;
-    *out = strtoll(buf, &end, 10);
-    return end == buf + len && errno == 0 && *out >= lo && *out <= hi;
+    *out = (long long)v;
+    return 1;
 }
 
 /* One of the five header lines, "KEY VALUE". */
@@ -132,7 +125,9 @@ ft_error ft_loads_dump_parse(const char *text, size_t len, const char *file, ft_
                         "the dump ends before its %s line", keys[k]);
             return FT_ERR_SYNTAX;
         }
-        err = read_total(&ln, keys[k], file, dump, totals[k], diag);
+        err = ft_text_check_line(ln.start, ln.len, file, ln.number, SIZE_MAX, diag);
+        if (err == FT_OK)
+            err = read_total(&ln, keys[k], file, dump, totals[k], diag);
     }
     /* Room for the grains the text can hold, not for the N it claims: a
      * short file announcing millions of grains allocates nothing large. */
@@ -146,7 +141,9 @@ ft_error ft_loads_dump_parse(const char *text, size_t len, const char *file, ft_
             ft_diag_set(diag, FT_ERR_SYNTAX, file, number + 1, 0,
                         "the dump ends after %zu of its %zu grains", k, dump->n);
             err = FT_ERR_SYNTAX;
-        } else if ((err = read_grain(&ln, file, &dump->grain[k], diag)) == FT_OK &&
+        } else if ((err = ft_text_check_line(ln.start, ln.len, file, ln.number, SIZE_MAX, diag)) ==
+                       FT_OK &&
+                   (err = read_grain(&ln, file, &dump->grain[k], diag)) == FT_OK &&
                    !in_site_order(dump->grain, k)) {
             ft_diag_set(diag, FT_ERR_SYNTAX, file, ln.number, 1, "grains out of site order");
             err = FT_ERR_SYNTAX;

@@ -25,6 +25,7 @@ struct ft_manifest {
     char *text;       /* the copy the names point into */
     char *sweep_text; /* the canonical texts, lines ended by LF */
     char *scene_text;
+    char *map_text; /* "PATH SIZE SUM" lines of the maps the runs start from */
     ft_manifest_file index;
     ft_manifest_run *run;
     size_t n_runs;
@@ -39,6 +40,7 @@ void ft_manifest_free(ft_manifest *m)
     free(m->text);
     free(m->sweep_text);
     free(m->scene_text);
+    free(m->map_text);
     free(m->run);
     free(m->by_name);
     free(m);
@@ -46,6 +48,7 @@ void ft_manifest_free(ft_manifest *m)
 
 const char *ft_manifest_sweep(const ft_manifest *m) { return m->sweep_text; }
 const char *ft_manifest_scene(const ft_manifest *m) { return m->scene_text; }
+const char *ft_manifest_maps(const ft_manifest *m) { return m->map_text; }
 ft_manifest_file ft_manifest_index(const ft_manifest *m) { return m->index; }
 size_t ft_manifest_runs(const ft_manifest *m) { return m->n_names; }
 
@@ -54,6 +57,11 @@ static int cmp_run(const void *a, const void *b)
     const ft_manifest_run *x = *(ft_manifest_run *const *)a, *y = *(ft_manifest_run *const *)b;
     int c = strcmp(x->name, y->name);
     return c != 0 ? c : x->line < y->line ? -1 : x->line > y->line;
+}
+
+const ft_manifest_run *ft_manifest_run_at(const ft_manifest *m, size_t k)
+{
+    return k < m->n_names ? m->by_name[k] : NULL;
 }
 
 const ft_manifest_run *ft_manifest_find(const ft_manifest *m, const char *name)
@@ -89,19 +97,11 @@ static char *word(char *line, char **p, size_t *col)
     return w;
 }
 
+/* A size: an integer of FORMATS.md section 0 (leading zeros allowed). */
 static bool parse_size(const char *w, uint64_t *out)
 {
-    uint64_t n = 0;
-    size_t len = strlen(w);
-    if (len == 0 || len > 18 || (w[0] == '0' && len > 1))
-        return false;
-    for (size_t i = 0; i < len; i++) {
-        if (w[i] < '0' || w[i] > '9')
-            return false;
-        n = n * 10 + (uint64_t)(w[i] - '0');
-    }
-    *out = n;
-    return true;
+    size_t stop = 0;
+    return ft_number_uint(w, strlen(w), out, &stop) == FT_NUMBER_OK;
 }
 
 static bool parse_sum(const char *w, uint64_t *out)
@@ -169,10 +169,68 @@ static ft_error append_text(char **t, size_t *len, const char *line, size_t n)
     return FT_OK;
 }
 
+/* Fields separated by exactly one space, none at the end of the line. */
+static ft_error check_spacing(const char *line, size_t len, const char *file, size_t number,
+                              ft_diag *diag)
+{
+    for (size_t i = 0; i < len; i++)
+        if (line[i] == ' ' && (i + 1 == len || line[i + 1] == ' ')) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, number, i + 1 == len ? i + 1 : i + 2,
+                        "%s: the fields are separated by one space",
+                        i + 1 == len ? "a space at the end" : "two spaces");
+            return FT_ERR_SYNTAX;
+        }
+    return FT_OK;
+}
+
+/* "map PATH SIZE SUM": a map the runs start from (PATH quoted when it
+ * holds a space or needs quotes), kept as "PATH SIZE SUM". */
+static ft_error parse_map_line(char *line, size_t len, const char *file, size_t number,
+                               ft_diag *diag)
+{
+    size_t end = ft_text_word_end(line, len, 4);
+    char path[FT_PATH_MAX];
+    size_t stop = 0;
+    const char *why = "expected a map's path";
+    bool ok = end > 4 && (line[4] != '"' ||
+                          ft_text_unquote(line + 4, end - 4, path, sizeof path, &stop, &why) >= 0);
+    if (!ok) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, number, 5 + stop, "map: %s", why);
+        return FT_ERR_SYNTAX;
+    }
+    ft_error err = check_spacing(line + end, len - end, file, number, diag);
+    if (err != FT_OK) {
+        diag->column += end;
+        return err;
+    }
+    char *p = line + end;
+    ft_manifest_file f;
+    if (*p != ' ') {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, number, end + 1, "map: expected its size in bytes");
+        return FT_ERR_SYNTAX;
+    }
+    p = line + end + 1;
+    size_t col = (size_t)(p - line) + 1;
+    char *w = word(line, &p, &col);
+    if (w == NULL || !parse_size(w, &f.size)) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, number, col, "map: expected its size in bytes");
+        return FT_ERR_SYNTAX;
+    }
+    w = word(line, &p, &col);
+    if (w == NULL || !parse_sum(w, &f.sum) || *p != '\0') {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, number, w == NULL ? (size_t)(p - line) + 1 : col,
+                    "map: expected its checksum, 16 lowercase hexadecimal digits, and nothing "
+                    "after it");
+        return FT_ERR_SYNTAX;
+    }
+    return FT_OK;
+}
+
 typedef struct reader {
     ft_manifest *m;
-    size_t sweep_len, scene_len, cap;
-    int part; /* 0 header, 1 sweep, 2 scene, 3 index read, runs */
+    size_t sweep_len, scene_len, map_len, cap;
+    int part;       /* 0 header, 1 sweep, 2 scene (and maps), 3 index read, runs */
+    bool maps_seen; /* a map line: no scene line after it */
     const char *file;
 } reader;
 
@@ -196,13 +254,21 @@ static ft_error read_line(reader *r, char *line, size_t len, size_t number, ft_d
     ft_error err = FT_OK;
     if (strncmp(line, "sweep ", 6) == 0 && r->part == 1) {
         err = append_text(&m->sweep_text, &r->sweep_len, line + 6, len - 6);
-    } else if (strncmp(line, "scene ", 6) == 0 && r->part <= 2) {
+    } else if (strncmp(line, "scene ", 6) == 0 && r->part <= 2 && !r->maps_seen) {
         r->part = 2;
         err = append_text(&m->scene_text, &r->scene_len, line + 6, len - 6);
+    } else if (strncmp(line, "map ", 4) == 0 && r->part <= 2) {
+        r->part = 2;
+        r->maps_seen = true;
+        err = append_text(&m->map_text, &r->map_len, line + 4, len - 4);
+        if (err == FT_OK)
+            err = parse_map_line(line, len, r->file, number, diag);
     } else if (strncmp(line, "index ", 6) == 0 && r->part <= 2) {
         r->part = 3;
         char *p = line;
-        err = parse_file(line, &p, "index", &m->index, r->file, number, diag);
+        err = check_spacing(line, len, r->file, number, diag);
+        if (err == FT_OK)
+            err = parse_file(line, &p, "index", &m->index, r->file, number, diag);
         if (err == FT_OK && *p != '\0') {
             ft_diag_set(diag, FT_ERR_SYNTAX, r->file, number, (size_t)(p - line) + 1,
                         "text after the index's checksum");
@@ -222,6 +288,9 @@ static ft_error read_line(reader *r, char *line, size_t len, size_t number, ft_d
         run->line = number;
         char *p = line + 4;
         size_t col = 5;
+        err = check_spacing(line, len, r->file, number, diag);
+        if (err != FT_OK)
+            return err;
         char *name = word(line, &p, &col);
         if (name == NULL || !valid_name(name)) {
             ft_diag_set(diag, FT_ERR_SYNTAX, r->file, number, col,
@@ -244,7 +313,7 @@ static ft_error read_line(reader *r, char *line, size_t len, size_t number, ft_d
             m->n_runs++;
     } else {
         ft_diag_set(diag, FT_ERR_SYNTAX, r->file, number, 1,
-                    r->part < 3 ? "expected a 'sweep', 'scene' or 'index' line"
+                    r->part < 3 ? "expected a 'sweep', 'scene', 'map' or 'index' line"
                                 : "expected a 'run' line");
         err = FT_ERR_SYNTAX;
     }
@@ -279,7 +348,7 @@ ft_error ft_manifest_parse(const char *text, size_t len, const char *file, ft_ma
     ft_error err = m != NULL ? FT_OK : FT_ERR_NOMEM;
     if (err == FT_OK && (m->text = malloc(len + 1)) == NULL)
         err = FT_ERR_NOMEM;
-    reader r = {m, 0, 0, 0, 0, file ? file : ""};
+    reader r = {m, 0, 0, 0, 0, 0, false, file ? file : ""};
     if (err == FT_OK) {
         memcpy(m->text, text, len);
         m->text[len] = '\0';
@@ -303,11 +372,13 @@ ft_error ft_manifest_parse(const char *text, size_t len, const char *file, ft_ma
             err = FT_ERR_SYNTAX;
         }
     }
-    if (err == FT_OK && (m->sweep_text == NULL || m->scene_text == NULL)) {
+    if (err == FT_OK) {
         /* an empty text: no line of its kind */
         if (m->sweep_text == NULL && (m->sweep_text = calloc(1, 1)) == NULL)
             err = FT_ERR_NOMEM;
         if (m->scene_text == NULL && (m->scene_text = calloc(1, 1)) == NULL)
+            err = FT_ERR_NOMEM;
+        if (m->map_text == NULL && (m->map_text = calloc(1, 1)) == NULL)
             err = FT_ERR_NOMEM;
     }
     if (err == FT_OK)
@@ -334,11 +405,12 @@ static void write_lines(const char *prefix, const char *text, FILE *out)
 }
 
 ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
-                                ft_manifest_file index, FILE *out)
+                                const char *map_text, ft_manifest_file index, FILE *out)
 {
     fputs(MANIFEST_HEADER "\n", out);
     write_lines("sweep", sweep_text, out);
     write_lines("scene", scene_text, out);
+    write_lines("map", map_text ? map_text : "", out);
     fprintf(out, "index %llu %016llx\n", (unsigned long long)index.size,
             (unsigned long long)index.sum);
     return ferror(out) ? FT_ERR_IO : FT_OK;

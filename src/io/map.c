@@ -33,17 +33,16 @@ static ft_error header_number(const ft_text_line *ln, const char *name, int64_t 
                     echo_len(ln->len, 32), ln->start, echo_more(ln->len, 32));
         return FT_ERR_SYNTAX;
     }
-    int64_t v = 0;
-    for (size_t i = nlen + 1; i < ln->len; i++) {
-        char c = ln->start[i];
-        if (c < '0' || c > '9') {
-            ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, i + 1,
-                        "expected '%s N' with N a decimal integer, found '%c'", name, c);
-            return FT_ERR_SYNTAX;
-        }
-        if (v <= hi)
-            v = v * 10 + (c - '0');
+    uint64_t u = 0;
+    size_t stop = 0; /* the number grammar of every format (FORMATS.md section 0) */
+    ft_number_verdict nv = ft_number_uint(ln->start + nlen + 1, ln->len - nlen - 1, &u, &stop);
+    if (nv != FT_NUMBER_OK && nv != FT_NUMBER_OVERFLOW) {
+        ft_diag_set(diag, FT_ERR_SYNTAX, file, ln->number, nlen + 2 + stop,
+                    "expected '%s N' with N a decimal integer, found '%c'", name,
+                    ln->start[nlen + 1 + stop]);
+        return FT_ERR_SYNTAX;
     }
+    int64_t v = nv == FT_NUMBER_OVERFLOW || u > (uint64_t)hi ? hi + 1 : (int64_t)u;
     if (v < lo || v > hi) {
         /* As for the scene keys: a width or height outside its range is
          * FT_ERR_RANGE; FT_ERR_SIZE is kept for the box's site cap. */

@@ -21,8 +21,9 @@ typedef struct column {
     char key[32];
     size_t n; /* values listed (0 for a tie) */
     char *value[MAX_VALUES];
-    int tie;          /* index of the column it copies, or -1 */
-    size_t line, col; /* where it was set, for messages */
+    size_t value_col[MAX_VALUES]; /* each value's column */
+    int tie;                      /* index of the column it copies, or -1 */
+    size_t line, col;             /* where it was set, for messages */
 } column;
 
 struct ft_sweep {
@@ -35,6 +36,7 @@ struct ft_sweep {
     column col[MAX_COLUMNS];
     size_t n_cols;
     size_t runs;
+    size_t own_line[2], own_col[2]; /* where scene and out are set (0: not) */
 };
 
 void ft_sweep_free(ft_sweep *sw)
@@ -102,6 +104,18 @@ static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, 
     }
     memcpy(buf, val, vlen);
     buf[vlen] = '\0';
+    if (k <= 1 && val[0] == '"') { /* a quoted path (FORMATS.md section 0) */
+        size_t stop = 0;
+        const char *why = NULL;
+        if (ft_text_unquote(val, vlen, buf, sizeof buf, &stop, &why) < 0) {
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col + stop, "%s: %s", own[k], why);
+            return FT_ERR_SYNTAX;
+        }
+    }
+    if (k <= 1) {
+        sw->own_line[k] = line;
+        sw->own_col[k] = col;
+    }
     switch (k) {
     case 0:
         return ft_io_join_checked(sw->base_scene, base_dir, buf, "scene", file, line, col, diag);
@@ -261,7 +275,8 @@ static ft_error add_value(ft_sweep *sw, column *c, const char *val, size_t vlen,
         ft_diag_set(diag, FT_ERR_NOMEM, sw->file, line, col, "out of memory");
         return FT_ERR_NOMEM;
     }
-    memcpy(c->value[c->n++], text, n);
+    memcpy(c->value[c->n], text, n);
+    c->value_col[c->n++] = col;
     return FT_OK;
 }
 
@@ -500,14 +515,30 @@ ft_error ft_sweep_write(const ft_sweep *sw, FILE *out)
         fprintf(out, "%s =", c->key);
         if (c->tie >= 0)
             fprintf(out, " @%s", sw->col[c->tie].key);
-        for (size_t j = 0; j < c->n; j++)
-            fprintf(out, " %s", c->value[j]);
+        for (size_t j = 0; j < c->n; j++) {
+            /* every value one word, as a sweep file reads it: a map path
+             * with a space (kept as --set takes it) quoted */
+            const char *v = c->value[j];
+            if (strncmp(v, "map:", 4) == 0 && v[4] != '"' && strchr(v, ' ') != NULL) {
+                char quoted[4 * FT_PATH_MAX + 8];
+                ft_text_quote(v + 4, quoted, sizeof quoted);
+                fprintf(out, " map:%s", quoted);
+            } else {
+                fprintf(out, " %s", v);
+            }
+        }
         fputc('\n', out);
     }
     return ferror(out) ? FT_ERR_IO : FT_OK;
 }
 
 const char *ft_sweep_base_scene(const ft_sweep *sw) { return sw->base_scene; }
+
+void ft_sweep_path_place(const ft_sweep *sw, int out, size_t *line, size_t *col)
+{
+    *line = sw->own_line[out != 0];
+    *col = sw->own_col[out != 0];
+}
 const char *ft_sweep_out_dir(const ft_sweep *sw) { return sw->out; }
 int ft_sweep_maps(const ft_sweep *sw) { return sw->maps; }
 size_t ft_sweep_runs(const ft_sweep *sw) { return sw->runs; }
@@ -542,6 +573,18 @@ void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t si
     }
     size_t c = sw->col[k].tie >= 0 ? (size_t)sw->col[k].tie : k;
     snprintf(buf, size, "%s", sw->col[c].value[coordinate(sw, i, c)]);
+}
+
+void ft_sweep_place(const ft_sweep *sw, size_t i, size_t k, size_t *line, size_t *col)
+{
+    *line = *col = 0;
+    if (i >= sw->runs || k >= sw->n_cols)
+        return;
+    const column *c = &sw->col[k];
+    *line = c->line;
+    *col = c->col; /* a tie: its own "@KEY" */
+    if (c->tie < 0)
+        *col = c->value_col[coordinate(sw, i, k)];
 }
 
 void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size)

@@ -148,7 +148,7 @@ static ft_error read_field(ft_trace_reader *r, int c, const char *f, size_t n, s
         ft_diag_set(&r->diag, nv == FT_NUMBER_NOMEM ? FT_ERR_NOMEM : FT_ERR_SYNTAX, r->file,
                     r->number, col + (nv == FT_NUMBER_TRAILING ? stop : 0), "%s = %.*s: %s%s", name,
                     (int)(n > 40 ? 40 : n), f, ft_number_verdict_text(nv),
-                    integer ? " (expected a decimal integer)" : "");
+                    integer && nv != FT_NUMBER_SIGN ? " (expected a decimal integer)" : "");
         return r->diag.code;
     }
     if (integer)
@@ -185,9 +185,12 @@ static ft_error read_data_line(ft_trace_reader *r)
     }
     double v[6] = {NAN, NAN, NAN, NAN, NAN, NAN};
     int k = 0;
+    size_t extra = r->len + 1; /* the column of the first value too many, or past the end */
     for (const char *q = p;; k++) {
         const char *comma = memchr(q, ',', (size_t)(e - q));
         const char *end = comma ? comma : e;
+        if (k == r->ncols)
+            extra = (size_t)(q - p) + 1;
         if (k < r->ncols) {
             ft_error err = read_field(r, k, q, (size_t)(end - q), (size_t)(q - p) + 1, &v[k]);
             if (err != FT_OK)
@@ -198,7 +201,7 @@ static ft_error read_data_line(ft_trace_reader *r)
         q = comma + 1;
     }
     if (k + 1 != r->ncols) {
-        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, 0,
+        ft_diag_set(&r->diag, FT_ERR_SYNTAX, r->file, r->number, extra,
                     "%d values, the header has %d columns", k + 1, r->ncols);
         return FT_ERR_SYNTAX;
     }

@@ -65,6 +65,8 @@ OOM='^frictris: error: out of memory in exact precision \([0-9.]+ MiB held, [0-9
 ulimit -c 0 2>/dev/null
 (
     ulimit -v 40000 || exit 3
+    # a sanitizer build reserves terabytes of shadow memory: no ulimit -v
+    "$F" version >/dev/null 2>&1 || exit 3
     expect "check out of memory under ulimit -v" 1 "$OOM" \
         "$F" check g300.map --set precision=exact --set q=0.3
     expect "run out of memory: no output, no temporary left" 1 "$OOM" \
@@ -72,7 +74,7 @@ ulimit -c 0 2>/dev/null
     exit $fails
 )
 case $? in
-3) echo "skip: ulimit -v is not available" ;;
+3) echo "skip: ulimit -v is not available (or the build is a sanitizer's)" ;;
 0) ;;
 *) fails=$((fails + 1)) ;;
 esac

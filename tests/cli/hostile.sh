@@ -64,6 +64,51 @@ else
     fail "dangling link: status $st, '$out', $(ls)"
 fi
 
+# --- folders follow the same rule (vectors, paper) -----------------------------
+ln -s made-here vlink
+ln -s no/such/place vbad
+"$F" vectors vlink >/dev/null 2>err.txt
+st=$?
+out=$("$F" vectors vbad 2>&1)
+st2=$?
+if [ $st = 0 ] && [ -L vlink ] && [ -f made-here/rng.json ] && [ ! -s err.txt ] && [ $st2 = 2 ] &&
+    [ ! -e no ] && [ "$out" = "frictris: vbad: error: a symbolic link to no/such/place, whose folder no/such does not exist" ]; then
+    ok "an output folder through a link: made where it points, or refused as files are"
+else
+    fail "folder links: $st $(cat err.txt) / $st2 $out"
+fi
+
+# --- descriptors: written where they stand, never replaced -------------------
+echo old >appended.txt
+# shellcheck disable=SC2086
+"$F" run $SMALL --trace /dev/stdout >>appended.txt 2>err.txt
+{ echo header; "$F" run $SMALL --trace /dev/stdout 2>>err.txt; echo footer; } >framed.txt
+if [ "$(head -n 1 appended.txt)" = old ] && [ "$(tail -n +2 appended.txt)" = "$(cat want.csv)" ] &&
+    [ "$(head -n 1 framed.txt)" = header ] && [ "$(tail -n 1 framed.txt)" = footer ] && [ ! -s err.txt ]; then
+    ok "--trace /dev/stdout appends to the caller's file instead of replacing it"
+else
+    fail "/dev/stdout: $(head -c 200 appended.txt) / $(cat err.txt)"
+fi
+
+# --- an output name too long for the temporary's suffix (230 to 255 bytes) ---
+long=$(printf '%0250d' 0).csv
+# shellcheck disable=SC2086
+"$F" run $SMALL --trace "$long" 2>err.txt
+if cmp -s "$long" want.csv && [ ! -s err.txt ] && [ "$(find . -name '*.tmp.*' | wc -l | tr -d ' ')" = 0 ]; then
+    ok "a 254-byte output name is written (through .frictris.tmp.*)"
+else
+    fail "254-byte name: $(cat err.txt)"
+fi
+rm -f "$long"
+
+# --- an ignored SIGPIPE: a closed pipe is a write error, exit 1 -----------------
+st=$( (trap '' PIPE && { "$F" run --set width=100 --set height=100 --set taps=2000 2>err.txt; echo $? >pipe.st; } | head -n 1 >/dev/null) ; cat pipe.st)
+if [ "$st" = 1 ] && [ "$(wc -l <err.txt)" = 1 ] && grep -q 'standard output: error: write failed: Broken pipe' err.txt; then
+    ok "SIGPIPE ignored by the caller: exit 1 and one message"
+else
+    fail "ignored SIGPIPE: status $st, $(cat err.txt)"
+fi
+
 # --- temporaries of a killed run (NAME.tmp.PID@HOST.XXXXXX) -------------------
 "$F" run --set width=300 --set height=300 --set taps=1000000 --trace killed.csv 2>/dev/null &
 pid=$!
@@ -135,7 +180,14 @@ else
 fi
 
 # --- inputs read with bounded memory -------------------------------------------
-for cmd in "fit /dev/zero" "run /dev/zero" "check /dev/zero" "fit --sweep /dev/zero"; do
+# (a sanitizer build reserves terabytes of shadow memory: no ulimit -v there)
+if ! (ulimit -v 400000 && "$F" version >/dev/null 2>&1); then
+    echo "skip: bounded memory (ulimit -v unavailable, or a sanitizer build)"
+    set --
+else
+    set -- x
+fi
+[ $# = 1 ] && for cmd in "fit /dev/zero" "run /dev/zero" "check /dev/zero" "fit --sweep /dev/zero"; do
     # shellcheck disable=SC2086
     out=$(ulimit -v 400000 && timeout 20 "$F" $cmd 2>&1 >/dev/null)
     st=$?

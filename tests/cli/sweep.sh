@@ -110,9 +110,10 @@ dups=$(for i in 1 2 3; do ls shard$i/runs/*.csv; done | xargs -n 1 basename | so
 [ $? -eq 0 ] && ok "merge of the three shards" || fail "merge: $(cat merge.err)"
 diff -r small.sweep.out merged >/dev/null && ok "the merged sweep equals the single sweep" || fail "merged differs: $(diff -rq small.sweep.out merged | head -n 2)"
 "$F" merge small.sweep m2 shard1 shard2 >/dev/null 2>merge.err
-[ $? -eq 2 ] && grep -q '4 of 12 runs missing' merge.err && [ ! -e m2 ] && ok "merge refuses a missing shard (exit 2)" || fail "merge with a gap: $(tail -n 1 merge.err)"
+# one line: the first problem, and how many more
+[ $? -eq 2 ] && [ "$(cat merge.err)" = "frictris: merge: run width=6_height=6_w_c=2_taps=30_seed=7 is in none of the folders (and 3 more): nothing merged" ] && [ ! -e m2 ] && ok "merge refuses a missing shard (exit 2, one line)" || fail "merge with a gap: $(cat merge.err)"
 "$F" merge small.sweep m3 shard1 shard2 shard3 shard1 >/dev/null 2>merge.err
-[ $? -eq 2 ] && grep -q 'present more than once' merge.err && ok "merge refuses a run present twice (exit 2)" || fail "merge with a duplicate: $(tail -n 1 merge.err)"
+[ $? -eq 2 ] && [ "$(cat merge.err)" = "frictris: merge: run width=6_height=6_w_c=2_taps=30_seed=5 is in both shard1 and shard1 (and 3 more): nothing merged" ] && ok "merge refuses a run present twice (exit 2, one line)" || fail "merge with a duplicate: $(cat merge.err)"
 "$F" sweep small.sweep --shard 4/3 >/dev/null 2>&1
 [ $? -eq 2 ] && ok "--shard 4/3 refused" || fail "--shard 4/3"
 

@@ -112,12 +112,10 @@ S=$H/status.txt
 size=$(wc -c <"ref/runs/$T.csv" | tr -d ' ')
 "$F" merge s.sweep m3 cut >"$H/out.txt" 2>"$H/err.txt"
 st=$?
+# one line (defect 11 of the second pass): the first problem, and how many more
 [ $st -eq 2 ] && [ ! -e m3 ] && [ ! -s "$H/out.txt" ] &&
-    [ "$(sed -n 1p "$H/err.txt")" = "frictris: merge: run $T in cut: its trace has 100 bytes, the manifest says $size" ] &&
-    [ "$(sed -n 2p "$H/err.txt")" = "frictris: merge: run $M in cut: its map is missing" ] &&
-    [ "$(sed -n 3p "$H/err.txt")" = "frictris: merge: 2 runs whose files do not match their manifest: nothing merged" ] &&
-    [ "$(wc -l <"$H/err.txt" | tr -d ' ')" = 3 ] &&
-    ok "merge refuses a truncated trace and a deleted map, naming the runs (exit 2, no OUT)" ||
+    [ "$(cat "$H/err.txt")" = "frictris: merge: run $T in cut: its trace has 100 bytes, the manifest says $size (and 1 more): nothing merged" ] &&
+    ok "merge refuses a truncated trace and a deleted map, naming the first run, in one line (exit 2, no OUT)" ||
     fail "merge of a damaged folder: exit $st: $(cat "$H/err.txt")"
 refused "fit refuses a truncated trace, naming the run" 2 \
     "frictris: cut: error: run $T: its trace does not match the manifest (100 bytes, the manifest says $(wc -c <"ref/runs/$T.csv" | tr -d ' '))" \
@@ -230,6 +228,269 @@ left=$(ls | grep -c '^fout\.')
     ok "SIGKILL during fit --sweep ($killed of 16 killed mid-way): the tables stay whole, the re-run gives the same bytes" ||
     fail "fit killed: $bad wrong, re-run exit $st, $left leftovers, $(diff -rq fref fout 2>&1 | head -n 2)"
 [ -e kref/lock ] || [ -e k1/lock ] && fail "a lock file left behind" || ok "no lock file left behind"
+
+# === the second hostile pass on sweep folders (issue 10) ======================
+# temporary folders that only a dead attempt's are removed (1), the box of a
+# map (2), every map and exact's memory checked before the first run (3), the
+# maps in the manifest (4), lock files never through a link (5), a sweep text
+# that tells values apart (6), output folders given as links (7) or with a
+# trailing slash (8), a forged index with its manifest line recomputed (9),
+# pipes in a folder (10), one line per failure (11), a strict manifest and
+# quoted paths (12), contradictory options (13)
+mkdir "$tmp/w/p2" && cd "$tmp/w/p2" || exit 1
+cat >a.sweep <<'S'
+width = 6 8
+height = @width
+w_c = 2 inf
+seeds = 2
+taps = 20
+S
+"$F" sweep a.sweep --shard 1/2 --out s1 2>/dev/null || fail "p2: shard 1/2"
+"$F" sweep a.sweep --shard 2/2 --out s2 2>/dev/null || fail "p2: shard 2/2"
+"$F" merge a.sweep aref s1 s2 >/dev/null 2>&1 || fail "p2: merge"
+"$F" fit --sweep aref --out fref >/dev/null 2>&1 || fail "p2: fit"
+R0=width=6_height=6_w_c=2_taps=20_seed=1
+R1=width=6_height=6_w_c=2_taps=20_seed=2
+
+# --- 1. temporary folders: a dead attempt's only ---------------------------------
+# this host's tag, as a killed run's temporary carries it
+"$F" run --set width=300 --set height=300 --set taps=1000000 --trace hk.csv 2>/dev/null &
+p=$!
+i=0
+while [ "$(find . -name 'hk.csv.tmp.*' | wc -l)" = 0 ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+kill -KILL $p
+wait $p 2>/dev/null
+host=$(find . -name "hk.csv.tmp.$p@*" | head -n 1)
+host=${host#*@}
+host=${host%.*}
+rm -f hk.csv.tmp.*
+sh -c 'exit 0' &
+dead=$!
+wait $dead
+mkdir -p data.tmp.backup/sub victim && echo keep >data.tmp.backup/sub/x && echo keep >victim/v
+ln -s victim data.tmp.linkme
+ln -s victim "data.tmp.$dead@$host.linked"
+mkdir "data.tmp.$dead@$host.nomark" && echo keep >"data.tmp.$dead@$host.nomark/x"
+mkdir "data.tmp.$dead@$host.dead01" && touch "data.tmp.$dead@$host.dead01/.frictris-temporary" "data.tmp.$dead@$host.dead01/half"
+cp -R s2 "data.tmp.$dead@$host.shard2" && touch "data.tmp.$dead@$host.shard2/.frictris-temporary"
+"$F" merge a.sweep data s1 "data.tmp.$dead@$host.shard2" >/dev/null 2>"$H/e.txt"
+st=$?
+[ $st -eq 0 ] && diff -r aref data >/dev/null && [ -f data.tmp.backup/sub/x ] && [ -f victim/v ] &&
+    [ -L data.tmp.linkme ] && [ -L "data.tmp.$dead@$host.linked" ] && [ -f "data.tmp.$dead@$host.nomark/x" ] &&
+    [ ! -e "data.tmp.$dead@$host.dead01" ] && diff -r s2/runs "data.tmp.$dead@$host.shard2/runs" >/dev/null &&
+    [ "$(ls -d data.tmp.* | wc -l | tr -d ' ')" = 5 ] &&
+    ok "merge removes a dead attempt's marked folder only: not a look-alike, a link, an unmarked folder or an input" ||
+    fail "temporary folders: exit $st $(cat "$H/e.txt"): $(ls -d data*)"
+cp -R s1 R.tmp.shard1 && cp -R s2 R.tmp.shard2
+"$F" merge a.sweep R R.tmp.shard1 R.tmp.shard2 >/dev/null 2>&1 && diff -r aref R >/dev/null &&
+    diff -r s1 R.tmp.shard1 >/dev/null && diff -r s2 R.tmp.shard2 >/dev/null &&
+    ok "merge into R of the shards R.tmp.shard1 and R.tmp.shard2 keeps its inputs" || fail "merge R: $(ls -d R*)"
+mkdir FD.tmp.thesis && echo keep >FD.tmp.thesis/ch1
+"$F" fit --sweep aref --out FD >/dev/null 2>&1 && diff -r fref FD >/dev/null && [ -f FD.tmp.thesis/ch1 ] &&
+    ok "fit --out FD keeps FD.tmp.thesis" || fail "fit FD: $(ls -d FD*)"
+
+# --- 2. the box of a map, 3. checks before the first run ------------------------
+"$F" run --set width=6 --set height=6 --set taps=0 --final-map m6.map >/dev/null 2>&1
+printf 'width = 4\nheight = 4\ntaps = 1\ninit = map:m6.map\n' >u.sweep
+refused "a sweep whose width disagrees with its map is refused before any run" 2 \
+    "frictris: u.sweep:1:9: error: width = 4 disagrees with the map m6.map, which is width 6 x height 6 (leave width and height out to take the map's)" \
+    "$F" sweep u.sweep --out U
+refused "merge applies the box rule too" 2 \
+    "frictris: u.sweep:1:9: error: width = 4 disagrees with the map m6.map, which is width 6 x height 6 (leave width and height out to take the map's)" \
+    "$F" merge u.sweep U s1
+printf 'init = map:m6.map\n' >m6.scene
+printf 'scene = m6.scene\nwidth = 6 8\ntaps = 1\n' >w.sweep
+refused "a listed width against the base scene's map, at the value" 2 \
+    "frictris: w.sweep:2:11: error: width = 8 disagrees with the map m6.map, which is width 6 x height 6 (leave width and height out to take the map's)" \
+    "$F" sweep w.sweep --out W
+printf 'taps = 1\ninit = map:nosuch.map rain\n' >n.sweep
+refused "a missing map is refused before the rain run, at its init" 2 \
+    "frictris: n.sweep:2:8: error: the map nosuch.map: cannot read: No such file or directory" \
+    "$F" sweep n.sweep --out N
+printf 'x\n' >broken.map
+printf 'taps = 1\ninit = rain map:broken.map\n' >b.sweep
+refused "a broken map is refused before the first run" 2 \
+    "frictris: broken.map:1:1: error: not a frictris map: the first line must be 'frictris-map 1'" \
+    "$F" sweep b.sweep --out B
+printf 'width = 1000\nheight = 1000\nprecision = double exact\nq = 0.3\n' >x.sweep
+refused "exact's memory cap is checked for every run before the first" 2 \
+    "frictris: x.sweep:3:20: error: precision = exact needs up to 3.6 GiB for width 1000 x height 1000 at q = 0.3 (k / 2^54), more than the cap of 2 GiB (MODEL.md R15): take a smaller box or a shorter binary q" \
+    "$F" sweep x.sweep --out X
+
+# --- 4. the maps in the manifest ---------------------------------------------
+cp m6.map mm.map
+printf 'taps = 3\nseeds = 2\ninit = map:mm.map\n' >mm.sweep
+"$F" sweep mm.sweep --shard 1/2 --out M1 2>/dev/null || fail "mm: shard 1/2"
+grep -qx "map mm.map $(wc -c <mm.map | tr -d ' ') [0-9a-f]*" M1/manifest && ok "the manifest records the map's size and checksum" ||
+    fail "no map line: $(grep '^map' M1/manifest)"
+"$F" run --set width=6 --set height=6 --set taps=0 --set seed=7 --final-map mm.map >/dev/null 2>&1
+"$F" sweep mm.sweep --shard 2/2 --out M2 2>/dev/null || fail "mm: shard 2/2"
+refused "merge refuses shards made from two contents of a map" 2 \
+    "frictris: M1: error: made from another map mm.map (its content changed)" \
+    "$F" merge mm.sweep MM M1 M2
+refused "a resume after the map was edited is refused" 2 \
+    "frictris: M1: error: made from another map mm.map (its content changed): restore it, or give another --out" \
+    "$F" sweep mm.sweep --shard 1/2 --out M1
+refused "--status after the map was edited is refused" 2 \
+    "frictris: M1: error: made from another map mm.map (its content changed): restore it, or give another --out" \
+    "$F" sweep mm.sweep --shard 1/2 --out M1 --status
+
+# --- 5. lock files are never written through a link -------------------------
+echo keep >p
+mkdir -p L1/runs && ln -s ../p L1/lock
+refused "sweep refuses a lock file that is a link" 2 \
+    "frictris: L1/lock: error: the lock file is a symbolic link: remove it" \
+    "$F" sweep a.sweep --out L1
+cp -R aref L2 && ln -s ../p L2/lock
+refused "fit's shared lock refuses a link too (it was truncated)" 2 \
+    "frictris: L2/lock: error: the lock file is a symbolic link: remove it" \
+    "$F" fit --sweep L2 --out L2fit
+ln -s p LO.lock
+refused "merge's OUT.lock that is a link is refused" 2 \
+    "frictris: LO.lock: error: the lock file is a symbolic link: remove it" \
+    "$F" merge a.sweep LO s1 s2
+
+# --- 6. the sweep text tells values apart -------------------------------------
+mkdir -p 'd map:e' e && cp m6.map 'd map:e/m.map' && cp m6.map e/m.map && cp m6.map d
+printf 'taps = 2\ninit = map:"d map:e/m.map"\n' >q1.sweep
+printf 'taps = 2\ninit = map:d map:e/m.map\n' >q2.sweep
+"$F" sweep q1.sweep --out Q 2>/dev/null || fail "q1"
+grep -qx 'sweep init = map:"d map:e/m.map"' Q/manifest && ok "a map path with a space is quoted in the manifest" ||
+    fail "manifest: $(grep init Q/manifest)"
+refused "one value with a space and two values are different sweeps" 2 \
+    "frictris: Q: error: made from another sweep (init = map:\"d map:e/m.map\" there, init = map:d map:e/m.map now): restore it, or give another --out" \
+    "$F" sweep q2.sweep --out Q
+
+# --- 7. output folders given as links, 8. a trailing slash ---------------------
+mkdir E && ln -s E LE
+out=$("$F" merge a.sweep LE s1 s2 2>&1)
+[ $? -eq 0 ] && [ "$out" = "merged 8 runs from 2 folders into LE" ] && [ -L LE ] && diff -r aref E >/dev/null &&
+    ok "merge into a link to a folder writes the folder, the link stays" || fail "merge LE: $out"
+ln -s nowhere/x LX
+refused "merge into a link into a missing folder is refused before any work" 2 \
+    "frictris: LX: error: a symbolic link to nowhere/x, whose folder nowhere does not exist" \
+    "$F" merge a.sweep LX s1 s2
+refused "fit --out a link into a missing folder is refused before any work" 2 \
+    "frictris: LX: error: a symbolic link to nowhere/x, whose folder nowhere does not exist" \
+    "$F" fit --sweep aref --out LX
+refused "sweep --out a link into a missing folder is refused" 2 \
+    "frictris: LX: error: a symbolic link to nowhere/x, whose folder nowhere does not exist" \
+    "$F" sweep a.sweep --out LX
+ln -s newdir LS
+"$F" sweep a.sweep --out LS 2>/dev/null && [ -L LS ] && diff -r aref newdir >/dev/null &&
+    ok "sweep --out a dangling link into an existing folder makes the folder it points to" || fail "sweep LS: $(ls -l LS)"
+mkdir FE && ln -s FE LF
+"$F" fit --sweep aref --out LF >/dev/null 2>&1 && [ -L LF ] && diff -r fref FE >/dev/null &&
+    ok "fit --out a link to a folder writes the folder" || fail "fit LF"
+out=$("$F" merge a.sweep M6/ s1 s2 2>&1)
+[ $? -eq 0 ] && [ "$out" = "merged 8 runs from 2 folders into M6/" ] && diff -r aref M6 >/dev/null && [ ! -e M6.lock ] &&
+    ok "merge into OUT/ (a trailing slash)" || fail "merge M6/: $out"
+"$F" fit --sweep aref/ --out F6/ >/dev/null 2>&1 && diff -r fref F6 >/dev/null && ok "fit --out OUT/" || fail "fit F6/"
+
+# --- 9. a forged index whose manifest line is recomputed ---------------------
+# fnv FILE: its 64-bit FNV-1a (FORMATS.md 8), as the manifest writes it
+fnv() {
+    h=-3750763034362895579
+    for b in $(od -An -v -tu1 "$1"); do h=$(((h ^ b) * 1099511628211)); done
+    printf '%016x\n' "$h"
+}
+# forge SED: FG is aref with the index edited by SED, the manifest's index line recomputed
+forge() {
+    rm -rf FG && cp -R aref FG && sed "$1" aref/index.csv >FG/index.csv &&
+        sed "s/^index .*/index $(wc -c <FG/index.csv | tr -d ' ') $(fnv FG/index.csv)/" aref/manifest >FG/manifest
+}
+forge "3s|,runs/.*|,runs/$R0.csv|"
+refused "an index that names one trace twice is refused" 2 \
+    "frictris: FG/index.csv:3:1: error: not the index of the runs its manifest records (its sweep gives: 1,6,6,2,20,2,runs/$R1.csv)" \
+    "$F" fit --sweep FG --out FGfit
+forge '1s|w_c,taps|taps,w_c|'
+refused "an index whose header keys are swapped is refused" 2 \
+    "frictris: FG/index.csv:1:1: error: not the index of the runs its manifest records (its sweep gives: run,width,height,w_c,taps,seed,trace)" \
+    "$F" fit --sweep FG --out FGfit
+forge '2s|^0,6,6,2,|0,6,6,3,|'
+refused "an index value changed (2 to 3) is refused" 2 \
+    "frictris: FG/index.csv:2:1: error: not the index of the runs its manifest records (its sweep gives: 0,6,6,2,20,1,runs/$R0.csv)" \
+    "$F" fit --sweep FG --out FGfit
+forge '2s|^0,6,6,2,|0,6,6,2.0,|'
+refused "an index value respelt (2 as 2.0, splitting a point) is refused" 2 \
+    "frictris: FG/index.csv:2:1: error: not the index of the runs its manifest records (its sweep gives: 0,6,6,2,20,1,runs/$R0.csv)" \
+    "$F" fit --sweep FG --out FGfit
+forge '1s|$|,x|;2,$s|$|,1|'
+refused "an index with an extra column is refused" 2 \
+    "frictris: FG/index.csv:1:1: error: not the index of the runs its manifest records (its sweep gives: run,width,height,w_c,taps,seed,trace)" \
+    "$F" fit --sweep FG --out FGfit
+long=$(printf '%4100s' '' | tr ' ' a)
+forge "2s|runs/[^,]*\.csv|$long|"
+refused "an index path of 4096 bytes or more goes through the path validator" 2 \
+    "frictris: FG/$(printf '%197s' '' | tr ' ' a)...: error: path longer than 4095 bytes" \
+    "$F" fit --sweep FG --out FGfit
+rm -rf FG && cp -R aref FG && echo "run width=99_seed=1 trace 1 0000000000000000" >>FG/manifest
+n=$(wc -l <FG/manifest | tr -d ' ')
+refused "fit refuses a manifest that lists a run its sweep does not have" 2 \
+    "frictris: FG/manifest:$n:5: error: run width=99_seed=1 is not a run of the sweep: the manifest lists the runs of its sweep only" \
+    "$F" fit --sweep FG --out FGfit
+refused "merge refuses it too" 2 \
+    "frictris: FG/manifest:$n:5: error: run width=99_seed=1 is not a run of the sweep: the manifest lists the runs of its sweep only" \
+    "$F" merge a.sweep FGm FG
+refused "and --status" 2 \
+    "frictris: FG/manifest:$n:5: error: run width=99_seed=1 is not a run of the sweep: the manifest lists the runs of its sweep only" \
+    "$F" sweep a.sweep --out FG --status
+
+# --- 10. pipes in a sweep folder ------------------------------------------------
+for f in manifest index.csv "runs/$R0.csv"; do
+    rm -rf FF && cp -R aref FF && rm "FF/$f" && mkfifo "FF/$f"
+    case $f in
+    runs/*) want="frictris: FF: error: run $R0: its trace is not a regular file" ;;
+    *) want="frictris: FF/$f: error: not a regular file" ;;
+    esac
+    refused "fit --sweep refuses a FIFO as $f (it hung)" 2 "$want" timeout 10 "$F" fit --sweep FF --out FFfit
+done
+rm -rf FF && cp -R aref FF && rm FF/manifest && mkfifo FF/manifest
+refused "merge refuses a FIFO manifest" 2 "frictris: FF/manifest: error: not a regular file" timeout 10 "$F" merge a.sweep FFm FF
+rm -rf FF && cp -R aref FF && rm "FF/runs/$R0.csv" && mkfifo "FF/runs/$R0.csv"
+refused "a resume refuses a FIFO as a run's trace (it would hang)" 2 \
+    "frictris: FF/runs/$R0.csv: error: not a regular file: remove it to run the run again" \
+    timeout 10 "$F" sweep a.sweep --out FF
+
+# --- 11. one line for one failure ---------------------------------------------
+refused "merge of overlapping shards: one line" 2 \
+    "frictris: merge: run $R0 is in both s1 and aref (and 7 more): nothing merged" \
+    "$F" merge a.sweep MO s1 s2 aref
+
+# --- 12. a strict manifest; quoted scene and out paths ---------------------------
+rm -rf LZ && cp -R aref LZ && sed 's/^index \([0-9]*\)/index 000\1/;s/ trace \([0-9]*\)/ trace 0\1/' aref/manifest >LZ/manifest
+"$F" fit --sweep LZ --out LZfit >/dev/null 2>&1 && diff -r fref LZfit >/dev/null &&
+    ok "manifest sizes with leading zeros are read (FORMATS.md 0)" || fail "leading zeros"
+n=$(grep -n '^index' aref/manifest | cut -d: -f1)
+rm -rf DS && cp -R aref DS && sed 's/^index /index  /' aref/manifest >DS/manifest
+refused "a manifest line with two spaces is refused" 2 \
+    "frictris: DS/manifest:$n:7: error: two spaces: the fields are separated by one space" \
+    "$F" fit --sweep DS --out DSfit
+sed 's/^\(index .*\)$/\1 /' aref/manifest >DS/manifest
+c=$(grep '^index' DS/manifest | wc -c | tr -d ' ')
+refused "a manifest line with a space at its end is refused" 2 \
+    "frictris: DS/manifest:$n:$((c - 1)): error: a space at the end: the fields are separated by one space" \
+    "$F" fit --sweep DS --out DSfit
+printf 'q = 0.5\n' >'my base.scene'
+printf 'scene = "my base.scene"\nout = "o ut"\ntaps = 2\n' >qs.sweep
+"$F" sweep qs.sweep 2>/dev/null && [ -f "o ut/index.csv" ] && grep -qx 'scene q = 0.5' "o ut/manifest" &&
+    ok "scene and out take quoted paths" || fail "quoted scene/out: $(ls)"
+printf 'taps = 1\nscene = "no such.scene"\n' >ns.sweep
+refused "an unreadable base scene is refused at the sweep's scene line" 2 \
+    "frictris: ns.sweep:2:9: error: the scene no such.scene: cannot read: No such file or directory" \
+    "$F" sweep ns.sweep
+refused "merge too" 2 \
+    "frictris: ns.sweep:2:9: error: the scene no such.scene: cannot read: No such file or directory" \
+    "$F" merge ns.sweep NSm s1
+
+# --- 13. contradictory options -------------------------------------------------
+refused "sweep --status --wait is refused" 2 \
+    "frictris: error: option '--status' takes no --wait: it only reports (see frictris --help)" \
+    "$F" sweep a.sweep --out aref --status --wait
+refused "sweep --status -j 3 is refused" 2 \
+    "frictris: error: option '--status' takes no -j: it only reports (see frictris --help)" \
+    "$F" sweep a.sweep --out aref --status -j 3
+cd "$tmp/w" || exit 1
 
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
 echo "all checks passed"

@@ -237,10 +237,10 @@ START_TEST(formats3_trace_refusals)
     d = trace_refused("t,rho\n0,0.5\n1,x\n");
     ck_diag(d, FT_ERR_SYNTAX, 3, 3, "not a number");
     d = trace_refused("t,rho\n0,0.5\n1,0.5,7\n");
-    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "3 values, the header has 2 columns");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 7, "3 values, the header has 2 columns");
     /* more values than any header can name */
     d = trace_refused("t,rho,mu,R,phi,N\n0,1,1,1,1,1\n1,1,1,1,1,1,1\n");
-    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "7 values, the header has 6 columns");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 13, "7 values, the header has 6 columns");
     d = trace_refused("t,rho\n0,0.5\n");
     ck_diag(d, FT_ERR_SYNTAX, 2, 0, "t = 0 and at least one tap");
     /* a last line without its LF is read */
@@ -280,7 +280,7 @@ START_TEST(formats3_trace_reading_is_strict)
     d = trace_refused_as("t,rho\n0,0.5\n  1,0.5\n", FT_ERR_SYNTAX);
     ck_diag(d, FT_ERR_SYNTAX, 3, 1, "not a number");
     d = trace_refused_as("t,rho\n0,0.5\n-1,0.5\n", FT_ERR_SYNTAX);
-    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "not a number");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 1, "t = -1: a sign is not allowed");
     d = trace_refused_as("t,rho\n0,0.5\n1,nan\n", FT_ERR_SYNTAX);
     ck_diag(d, FT_ERR_SYNTAX, 3, 3, "rho = nan: not a number");
     d = trace_refused_as("t,rho\n0,0.5\n1,inf\n", FT_ERR_SYNTAX);
@@ -292,16 +292,16 @@ START_TEST(formats3_trace_reading_is_strict)
     d = trace_refused_as("t,rho\n0,0.5\n1,1.5\n", FT_ERR_RANGE);
     ck_diag(d, FT_ERR_RANGE, 3, 3, "rho = 1.5: out of range, must be in [0, 1]");
     d = trace_refused_as("t,R\n0,0.5\n1,-0\n", FT_ERR_SYNTAX);
-    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "R = -0: not a number");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 3, "R = -0: a sign is not allowed");
     d = trace_refused_as("t,N\n0,5\n1,5.5\n", FT_ERR_SYNTAX);
     ck_diag(d, FT_ERR_SYNTAX, 3, 4, "N = 5.5");
     d = trace_refused_as("t,N\n0,5\n1,99999999999\n", FT_ERR_RANGE);
     ck_diag(d, FT_ERR_RANGE, 3, 3, "more grains than a box has sites");
     /* a 7th value under a 6-column header; a missing value */
     d = trace_refused_as("t,rho,mu,R,phi,N\n0,1,1,1,1,1\n1,1,1,1,1,1,1\n", FT_ERR_SYNTAX);
-    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "7 values, the header has 6 columns");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 13, "7 values, the header has 6 columns");
     d = trace_refused_as("t,rho,mu\n0,1,1\n1,1\n", FT_ERR_SYNTAX);
-    ck_diag(d, FT_ERR_SYNTAX, 3, 0, "2 values, the header has 3 columns");
+    ck_diag(d, FT_ERR_SYNTAX, 3, 4, "2 values, the header has 3 columns");
     d = trace_refused_as("t,rho\n0,0.5\n1,\n", FT_ERR_SYNTAX);
     ck_diag(d, FT_ERR_SYNTAX, 3, 3, "rho = : not a number");
     /* blank lines: in the middle and at the end */
@@ -394,8 +394,8 @@ START_TEST(formats0_one_number_grammar)
                  {"0X1.8P1", FT_NUMBER_OK, 3, 7},
                  {"", FT_NUMBER_NONE, 0, 0},
                  {" 1", FT_NUMBER_NONE, 0, 0},
-                 {"+1", FT_NUMBER_NONE, 0, 0},
-                 {"-1", FT_NUMBER_NONE, 0, 0},
+                 {"+1", FT_NUMBER_SIGN, 0, 0},
+                 {"-1", FT_NUMBER_SIGN, 0, 0},
                  {"nan", FT_NUMBER_NONE, 0, 0},
                  {"inf", FT_NUMBER_NONE, 0, 0},
                  {".", FT_NUMBER_NONE, 0, 0},
@@ -427,7 +427,7 @@ START_TEST(formats0_one_number_grammar)
                 {"4.0", FT_NUMBER_TRAILING, 0},
                 {"0x4", FT_NUMBER_TRAILING, 0},
                 {" 4", FT_NUMBER_NONE, 0},
-                {"+4", FT_NUMBER_NONE, 0},
+                {"+4", FT_NUMBER_SIGN, 0},
                 {"", FT_NUMBER_NONE, 0},
                 {"4e0", FT_NUMBER_TRAILING, 0}};
     for (size_t i = 0; i < sizeof ints / sizeof ints[0]; i++) {
@@ -516,6 +516,16 @@ START_TEST(formats4_loads_dump_refusals)
     ck_diag(d, FT_ERR_SYNTAX, 2, 3, "F: not a number");
     d = dump_refused("N 2\nWL 0x0p+0\n");
     ck_diag(d, FT_ERR_SYNTAX, 2, 1, "expected 'F VALUE'");
+    /* section 0's text rules and number grammar (issue 10) */
+    d = dump_refused("N 2\r\nF 0x1p+1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 1, 4, "carriage return");
+    d = dump_refused("N 2\nF -0x1p+1\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 3, "F: not a number");
+    d = dump_refused("N 2\nF nan\n");
+    ck_diag(d, FT_ERR_SYNTAX, 2, 3, "F: not a number");
+    snprintf(text, sizeof text, "%s0 0 A 0x1p+0\n2 0 A 0x1p+0\xff\n", head);
+    d = dump_refused(text);
+    ck_diag(d, FT_ERR_SYNTAX, 7, 13, "byte 0xff");
     snprintf(text, sizeof text, "%s0 0 A 0x1p+0\n", head);
     d = dump_refused(text);
     ck_diag(d, FT_ERR_SYNTAX, 7, 0, "ends after 1 of its 2 grains");

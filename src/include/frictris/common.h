@@ -197,14 +197,15 @@ FT_EXPORT size_t ft_text_quote(const char *s, char *out, size_t size);
 /* The verdict on a field read as a number. */
 typedef enum ft_number_verdict {
     FT_NUMBER_OK = 0,
-    FT_NUMBER_NONE,      /* the field does not start with a number (a sign,
-                           a space, "nan", "inf", "", a letter) */
+    FT_NUMBER_NONE,      /* the field does not start with a number (a
+                           space, "nan", "inf", "", a letter) */
     FT_NUMBER_TRAILING,  /* a number, then other characters (at *stop) */
     FT_NUMBER_OVERFLOW,  /* an integer above 2^64 - 1, a real that
                            overflows binary64 (1e999) */
     FT_NUMBER_UNDERFLOW, /* a non-zero real that rounds to 0 */
     FT_NUMBER_LOCALE,    /* strtod disagrees with the grammar (LC_NUMERIC) */
-    FT_NUMBER_NOMEM      /* a copy of a very long field could not be made */
+    FT_NUMBER_NOMEM,     /* a copy of a very long field could not be made */
+    FT_NUMBER_SIGN       /* a leading '-' or '+': no field has a sign */
 } ft_number_verdict;
 
 /* The whole of s[0 .. len) as an unsigned decimal integer: one or more

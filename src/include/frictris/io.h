@@ -239,6 +239,9 @@ FT_EXPORT ft_error ft_sweep_write(const ft_sweep *sw, FILE *out);
 /* The base scene file ("" if none), the output folder, whether final maps
  * are kept, and the number of runs (grid points x seeds). */
 FT_EXPORT const char *ft_sweep_base_scene(const ft_sweep *sw);
+/* Where the sweep file sets scene (out = 0) or out (out = 1): its line and
+ * the column of its value; 0 and 0 when it does not. */
+FT_EXPORT void ft_sweep_path_place(const ft_sweep *sw, int out, size_t *line, size_t *col);
 FT_EXPORT const char *ft_sweep_out_dir(const ft_sweep *sw);
 FT_EXPORT int ft_sweep_maps(const ft_sweep *sw);
 FT_EXPORT size_t ft_sweep_runs(const ft_sweep *sw);
@@ -251,6 +254,10 @@ FT_EXPORT const char *ft_sweep_column(const ft_sweep *sw, size_t k);
  * truncated to size; "" for a run or a column that does not exist; size 0
  * writes nothing). */
 FT_EXPORT void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t size);
+/* Where the sweep file sets run i's value of column k (k < the listed
+ * keys): the line of the key and the column of that value (of "@KEY" for
+ * a tie); 0 and 0 outside the sweep. */
+FT_EXPORT void ft_sweep_place(const ft_sweep *sw, size_t i, size_t k, size_t *line, size_t *col);
 /* Run i's name: its "key=value" pairs joined by '_', every byte other than
  * letters, digits and . + - = _ replaced by '_' (a file name); truncated to
  * size as ft_sweep_value. */
@@ -323,16 +330,23 @@ FT_EXPORT void ft_manifest_free(ft_manifest *m);
  * lines ended by LF; the index's size and checksum. */
 FT_EXPORT const char *ft_manifest_sweep(const ft_manifest *m);
 FT_EXPORT const char *ft_manifest_scene(const ft_manifest *m);
+/* The maps the runs start from, one "PATH SIZE SUM" line each (PATH
+ * quoted when it holds a space or needs quotes: FORMATS.md section 0). */
+FT_EXPORT const char *ft_manifest_maps(const ft_manifest *m);
 FT_EXPORT ft_manifest_file ft_manifest_index(const ft_manifest *m);
 /* The number of runs listed (each name once), and the entry of a name
  * (NULL if none). */
 FT_EXPORT size_t ft_manifest_runs(const ft_manifest *m);
 FT_EXPORT const ft_manifest_run *ft_manifest_find(const ft_manifest *m, const char *name);
-/* Writes the manifest's first lines: the version, the two canonical texts
+/* The entry of the k-th name (sorted by name), k < ft_manifest_runs; NULL
+ * beyond. */
+FT_EXPORT const ft_manifest_run *ft_manifest_run_at(const ft_manifest *m, size_t k);
+/* Writes the manifest's first lines: the version, the two canonical texts,
+ * the maps' lines (map_text as ft_manifest_maps gives it; NULL or "": none)
  * and the index's line; then one line per finished run.  FT_OK or
  * FT_ERR_IO. */
 FT_EXPORT ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
-                                          ft_manifest_file index, FILE *out);
+                                          const char *map_text, ft_manifest_file index, FILE *out);
 FT_EXPORT ft_error ft_manifest_write_run(const ft_manifest_run *run, FILE *out);
 
 /* ------------------------------------------------------------------ CSV */
