@@ -56,6 +56,13 @@ frictris_layer(model
   model/lattice.c model/rng.c model/params.c model/rules.c model/deposit.c model/loads.c
   model/precision.c model/sim.c model/engine_ref.c model/engine_fast.c model/fast_loads.c
   $<TARGET_OBJECTS:frictris_common>)
+if(FRICTRIS_FUZZ)
+  # The model's loops compare numbers, not input bytes: tracing every
+  # comparison (libFuzzer's trace-cmp) was half the time of fuzz_loads and
+  # fuzz_dynamics and guides nothing (their inputs are read by
+  # fuzz_data_producer, whose comparisons stay traced).  Edge coverage stays.
+  target_compile_options(frictris_model PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 
 # ------------------------------------- exact (R15's exact arithmetic: GMP)
 set(FRICTRIS_LIBRARIES model)

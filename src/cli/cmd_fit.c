@@ -62,6 +62,24 @@ static ft_error parse_index(const char *text, size_t len, const char *file, cons
 
 /* ------------------------------------------------------------ traces */
 
+/* A2's late means; an error bar only with replicates, and "not recorded"
+ * for a column the traces lack (never "nan"). */
+static void print_late(const ft_point_analysis *pa)
+{
+    printf("late (last tenth): rho %.6g", pa->rho_late);
+    if (isfinite(pa->rho_late_err))
+        printf(" +- %.2g", pa->rho_late_err);
+    const char *names[3] = {"mu", "R", "phi"};
+    const double values[3] = {pa->mu_late, pa->R_late, pa->phi_late};
+    for (int k = 0; k < 3; k++) {
+        if (isnan(values[k]))
+            printf(", %s not recorded", names[k]);
+        else
+            printf(", %s %.4g", names[k], values[k]);
+    }
+    putchar('\n');
+}
+
 static int fit_traces(int n, char **paths)
 {
     ft_trace *tr = calloc((size_t)n, sizeof *tr);
@@ -102,8 +120,7 @@ static int fit_traces(int n, char **paths)
         printf("%d trace%s, %zu taps, %zu log windows%s\n", n, n > 1 ? "s" : "", pa.taps,
                pa.windows, pa.weighted ? " (errors from the seeds' spread)" : "");
         ft_fit_print(&pa.f1, "F1 rho(t)", stdout);
-        printf("late (last tenth): rho %.6g +- %.2g, mu %.4g, R %.4g, phi %.4g\n", pa.rho_late,
-               pa.rho_late_err, pa.mu_late, pa.R_late, pa.phi_late);
+        print_late(&pa);
         ft_fit_print(&pa.f5, "F5 mu(rho)", stdout); /* a write error: cli_stdout_finish */
     }
     ft_point_analysis_clear(&pa);
@@ -341,7 +358,7 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
         if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
             cli_say("%s: error: not a sweep folder (a file, not a folder)", dir);
             st = EXIT_INPUT;
-        } else if (stat(dir, &sb) == 0) {
+        } else if (stat(dir, &sb) == 0 && (st = sweepdir_check_runs_folder(dir)) == 0) {
             st = sweepdir_lock_take(&lock[d], path, dir, false, false,
                                     "fit it when its sweep has ended");
         }

@@ -86,6 +86,8 @@ static int open_shard(shard *sh, const ft_sweep *sw, const char *const *texts)
         cli_say("%s: error: not a sweep folder (a file, not a folder)", sh->dir);
         return EXIT_INPUT;
     }
+    if ((st = sweepdir_check_runs_folder(sh->dir)) != 0)
+        return st;
     char path[PATH_MAX + 8];
     snprintf(path, sizeof path, "%s/lock", sh->dir);
     st = sweepdir_lock_take(&sh->lock, path, sh->dir, false, false,
@@ -101,6 +103,18 @@ static int open_shard(shard *sh, const ft_sweep *sw, const char *const *texts)
     if (st == 0)
         st = sweepdir_check_listed(sh->dir, sh->m, sw);
     return st;
+}
+
+/* One shard folder given twice (by another name, or a link): its runs
+ * would be in both. */
+static int same_folder(const char *dir, const char *earlier)
+{
+    struct stat a, b;
+    if (stat(dir, &a) != 0 || stat(earlier, &b) != 0 || a.st_dev != b.st_dev ||
+        a.st_ino != b.st_ino)
+        return 0;
+    cli_say("%s: error: the same sweep folder as %s: give each once", dir, earlier);
+    return EXIT_INPUT;
 }
 
 /* A problem of locate's: the first one kept as its message, the others
@@ -218,19 +232,24 @@ static int check_out(const ft_sweep *sw, const char *out, const char *manifest_t
     return 0;
 }
 
-/* Builds OUT beside it and renames it into place. */
+/* Builds OUT beside it and renames it into place (in: the sweep file, its
+ * base scene and maps, which like the shards are never removed as a dead
+ * attempt's folder). */
 static int build_out(const ft_sweep *sw, const shard *sh, size_t n, const int *where,
-                     const ft_manifest_run *entry, const char *out, const char *const *texts)
+                     const ft_manifest_run *entry, const char *out, const char *const *texts,
+                     const sweepdir_inputs *in)
 {
     char tmp[PATH_MAX + 32], runs_dir[PATH_MAX + 40];
-    const char **inputs = malloc((n ? n : 1) * sizeof *inputs);
+    const char **inputs = malloc((n + in->n) * sizeof *inputs);
     if (inputs == NULL) {
         cli_say("error: out of memory");
         return EXIT_RUNTIME;
     }
     for (size_t d = 0; d < n; d++)
-        inputs[d] = sh[d].dir; /* never removed as a dead attempt's folder */
-    int st = sweepdir_temp_folder(out, inputs, n, tmp, sizeof tmp);
+        inputs[d] = sh[d].dir;
+    for (size_t k = 0; k < in->n; k++)
+        inputs[n + k] = in->path[k][0] != '\0' ? in->path[k] : NULL;
+    int st = sweepdir_temp_folder(out, inputs, n + in->n, tmp, sizeof tmp);
     free(inputs);
     if (st != 0)
         return st;
@@ -279,8 +298,11 @@ int cmd_merge(int argc, char **argv)
     char *texts[3] = {NULL, NULL, NULL}, *manifest = NULL;
     const char *const *ctexts = (const char *const *)texts;
     size_t manifest_len = 0;
+    sweepdir_inputs in = {NULL, 0};
     if (st == 0) /* the runs checked as sweep checks them, every map read */
-        st = sweepdir_check_runs(sw, argv[2], &base, &origin, &texts[2]);
+        st = sweepdir_check_runs(sw, argv[2], &base, &origin, out, &texts[2], &in);
+    if (st == 0)
+        st = sweepdir_check_runs_folder(out);
     if (st == 0)
         st = sweepdir_canon(sw, &base, &texts[0], &texts[1]);
     size_t n = (size_t)(argc - 4), total = ft_sweep_runs(sw);
@@ -296,6 +318,8 @@ int cmd_merge(int argc, char **argv)
         sh[d].dir = argv[4 + d];
         sh[d].lock.fd = -1;
         st = open_shard(&sh[d], sw, ctexts);
+        for (size_t e = 0; e < d && st == 0; e++)
+            st = same_folder(sh[d].dir, sh[e].dir);
     }
     if (st == 0)
         st = locate(sw, sh, n, where, entry);
@@ -327,7 +351,7 @@ int cmd_merge(int argc, char **argv)
     if (st == 0)
         st = check_out(sw, out, manifest, manifest_len, entry, &done);
     if (st == 0 && !done)
-        st = build_out(sw, sh, n, where, entry, out, ctexts);
+        st = build_out(sw, sh, n, where, entry, out, ctexts, &in);
     if (st == 0)
         printf("merged %zu runs from %zu folders into %s\n", total, n, argv[3]);
     sweepdir_lock_release(&out_lock);
@@ -342,6 +366,7 @@ int cmd_merge(int argc, char **argv)
     free(manifest);
     for (int k = 0; k < 3; k++)
         free(texts[k]);
+    sweepdir_inputs_free(&in);
     ft_scene_clear(&base);
     ft_sweep_free(sw);
     return st;

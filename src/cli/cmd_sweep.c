@@ -396,8 +396,19 @@ typedef struct sweep_state {
     ft_manifest_file index;
 } sweep_state;
 
-/* The sweep, its base scene, its runs checked; its folder locked, made
- * from the same sweep and scene if it was made before, and its index. */
+/* The folder dir made if it is absent (*made then). */
+static int make_folder(const char *dir, bool *made)
+{
+    struct stat st;
+    *made = lstat(dir, &st) != 0 && errno == ENOENT;
+    return *made ? cli_mkdirs(dir) : 0;
+}
+
+/* The sweep, its base scene, its runs checked and its inputs none of the
+ * files it writes; its folder locked, made from the same sweep and scene
+ * if it was made before, and its index.  Nothing is created before every
+ * check has passed but the folder (if absent) and its lock, which a
+ * refusal removes. */
 static int prepare(const sweep_args *sa, sweep_state *ss)
 {
     ft_scene_init(&ss->base);
@@ -411,13 +422,16 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
         st = sweepdir_out_folder(sa->out ? sa->out : ft_sweep_out_dir(ss->sw), ss->dir_buf,
                                  sizeof ss->dir_buf);
     if (st == 0)
-        st = sweepdir_check_runs(ss->sw, sa->file, &ss->base, &ss->origin, &ss->texts[2]);
+        st = sweepdir_check_runs(ss->sw, sa->file, &ss->base, &ss->origin, ss->dir, &ss->texts[2],
+                                 NULL);
+    if (st == 0)
+        st = sweepdir_check_runs_folder(ss->dir);
     if (st == 0)
         st = sweepdir_canon(ss->sw, &ss->base, &ss->texts[0], &ss->texts[1]);
-    char path[PATH_MAX + 8];
-    snprintf(path, sizeof path, "%s/runs", ss->dir);
+    bool made = false;
     if (st == 0 && !sa->status_only)
-        st = cli_mkdirs(path);
+        st = make_folder(ss->dir, &made);
+    char path[PATH_MAX + 8];
     snprintf(path, sizeof path, "%s/lock", ss->dir);
     if (st == 0 && !sa->status_only)
         st = sweepdir_lock_take(&ss->lock, path, ss->dir, true, sa->wait,
@@ -429,8 +443,15 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
                                    ": restore it, or give another --out");
     if (st == 0 && ss->m != NULL)
         st = sweepdir_check_listed(ss->dir, ss->m, ss->sw);
+    snprintf(path, sizeof path, "%s/runs", ss->dir);
+    if (st == 0 && !sa->status_only)
+        st = cli_mkdirs(path);
     if (st == 0 && !sa->status_only)
         st = sweepdir_write_index(ss->sw, ss->dir, &ss->index);
+    if (st != 0 && made) { /* a refusal leaves no folder it made */
+        sweepdir_lock_release(&ss->lock);
+        (void)rmdir(ss->dir);
+    }
     return st;
 }
 

@@ -10,6 +10,9 @@
 #include "cmd.h"
 #include "util.h"
 
+#include <dirent.h>
+#include <errno.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -21,21 +24,110 @@
 
 #define VERIFY_MAX_BYTES ((size_t)256 << 20)
 
+/* Moves the files of the tree src into the tree dst, making dst's folders
+ * as needed.  check: only verifies that every file can replace its
+ * namesake (absent, or a file; a folder for a folder), so that a conflict
+ * is refused before anything is moved. */
+static int install_tree(const char *src, const char *dst, bool check)
+{
+    DIR *d = opendir(src);
+    if (d == NULL) {
+        cli_say("%s: error: cannot read the folder: %s", src, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    int st = 0;
+    for (struct dirent *e; st == 0 && (e = readdir(d)) != NULL;) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char from[2 * PATH_MAX], to[2 * PATH_MAX];
+        snprintf(from, sizeof from, "%s/%s", src, e->d_name);
+        snprintf(to, sizeof to, "%s/%s", dst, e->d_name);
+        struct stat fs, ts;
+        bool exists = stat(to, &ts) == 0, dir = lstat(from, &fs) == 0 && S_ISDIR(fs.st_mode);
+        if (!exists && lstat(to, &ts) == 0) {
+            cli_say("%s: error: a symbolic link whose target does not exist", to);
+            st = EXIT_INPUT;
+        } else if (exists && dir != (bool)S_ISDIR(ts.st_mode)) {
+            cli_say("%s: error: %s: the vectors need a %s here", to,
+                    dir ? "not a folder" : "is a folder", dir ? "folder" : "file");
+            st = EXIT_INPUT;
+        } else if (dir) {
+            if (!check && !exists && mkdir(to, 0777) != 0) {
+                cli_say("%s: error: cannot create the folder: %s", to, strerror(errno));
+                st = cli_exit_status(ft_error_of_errno(errno));
+            }
+            if (st == 0)
+                st = install_tree(from, to, check);
+            if (st == 0 && !check)
+                (void)rmdir(from);
+        } else if (!check && rename(from, to) != 0) {
+            cli_say("%s: error: cannot move the vector into place: %s", to, strerror(errno));
+            st = cli_exit_status(ft_error_of_errno(errno));
+        }
+    }
+    closedir(d);
+    return st;
+}
+
+/* Removes what is left of the tree at path (files and folders; never
+ * follows a link). */
+static void remove_tree(const char *path)
+{
+    DIR *d = opendir(path);
+    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char sub[2 * PATH_MAX];
+        struct stat st;
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
+            remove_tree(sub);
+        else
+            (void)unlink(sub);
+    }
+    if (d != NULL)
+        closedir(d);
+    (void)rmdir(path);
+}
+
+/* frictris vectors DIR: the vectors are generated in a folder beside DIR
+ * and moved into it only when all are written and none conflicts with
+ * what DIR holds, so that a failure leaves DIR as it was. */
 int cmd_vectors(int argc, char **argv)
 {
     if (argc != 3 || (argv[2][0] == '-' && argv[2][1] != '\0'))
         return cli_usage_error("usage: frictris vectors DIR");
-    int status = cli_path_check(argv[2], "vectors' folder DIR");
+    const char *dir = argv[2];
+    int status = cli_path_check(dir, "vectors' folder DIR");
     struct stat st;
-    if (status == 0 && lstat(argv[2], &st) == 0 && S_ISLNK(st.st_mode) && stat(argv[2], &st) != 0)
-        status = cli_mkdirs(argv[2]); /* a dangling link: the link rule (FORMATS.md 6) */
+    if (status == 0 && lstat(dir, &st) == 0 && S_ISLNK(st.st_mode) && stat(dir, &st) != 0)
+        status = cli_mkdirs(dir); /* a dangling link: the link rule (FORMATS.md 6) */
     if (status != 0)
         return status;
+    char tmp[PATH_MAX + 64], host[16];
+    cli_host_tag(host, sizeof host);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld@%s.XXXXXX", dir, (long)getpid(), host);
+    for (size_t n = strlen(dir); n > 1 && dir[n - 1] == '/';) /* DIR/ : beside DIR */
+        snprintf(tmp, sizeof tmp, "%.*s.tmp.%ld@%s.XXXXXX", (int)--n, dir, (long)getpid(), host);
+    if (strlen(tmp) >= PATH_MAX || mkdtemp(tmp) == NULL) {
+        cli_say("%s: error: cannot create the directory: %s", dir,
+                strlen(tmp) >= PATH_MAX ? "path too long" : strerror(errno));
+        return strlen(tmp) >= PATH_MAX ? EXIT_INPUT : cli_exit_status(ft_error_of_errno(errno));
+    }
     ft_diag diag;
-    ft_error err = ft_vectors_generate(argv[2], &diag);
-    if (err != FT_OK)
-        return cli_report(&diag);
-    return 0;
+    ft_error err = ft_vectors_generate(tmp, &diag);
+    if (err != FT_OK) {
+        status = cli_report(&diag);
+    } else {
+        if (stat(dir, &st) != 0 && mkdir(dir, 0777) != 0) {
+            cli_say("%s: error: cannot create the directory: %s", dir, strerror(errno));
+            status = cli_exit_status(ft_error_of_errno(errno));
+        }
+        if (status == 0 && (status = install_tree(tmp, dir, true)) == 0)
+            status = install_tree(tmp, dir, false);
+    }
+    remove_tree(tmp);
+    return status;
 }
 
 /* The folder of the vectors: option, environment, or beside the program. */

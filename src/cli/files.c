@@ -68,10 +68,20 @@ static FILE *cli_open_input(const char *path, const ft_diag *ref, int *status)
         return NULL;
     }
     FILE *f = fopen(path, "rb");
-    if (f == NULL)
+    struct stat out;
+    if (f == NULL) {
         cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-    else
+    } else if (S_ISREG(st.st_mode) && fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode) &&
+               out.st_dev == st.st_dev && out.st_ino == st.st_ino) {
+        /* `frictris check m.map 1<>m.map`: the output would overwrite it */
+        cli_read_failed(ref, path,
+                        "is the file standard output writes to: the input would be "
+                        "overwritten");
+        fclose(f);
+        f = NULL;
+    } else {
         *status = 0;
+    }
     return f;
 }
 
@@ -581,11 +591,16 @@ int cli_outputs_distinct(const char *const *paths, const char *const *labels, si
             if (a->kind < 0 || b->kind < 0)
                 continue;
             if (((inputs >> i) | (inputs >> j)) & 1u) {
-                if (a->kind == 1 && b->kind == 1 && a->dev == b->dev && a->ino == b->ino &&
-                    (given >> j) & 1u)
+                /* an input against a named file, or against the file or
+                 * pipe that standard output is */
+                bool af = a->kind == 1 || (a->kind == 0 && a->name[0] == '-');
+                bool bf = b->kind == 1 || (b->kind == 0 && b->name[0] == '-');
+                if (af && bf && a->dev == b->dev && a->ino == b->ino && (given >> j) & 1u)
                     return cli_usage_error("%s %s and %s %s are the same file: the input would be "
                                            "overwritten",
-                                           labels[j], paths[j], labels[i], paths[i]);
+                                           labels[j], a->kind == 0 ? "(standard output)" : paths[j],
+                                           labels[i],
+                                           b->kind == 0 ? "(standard output)" : paths[i]);
                 continue;
             }
             bool inode = a->dev == b->dev && a->ino == b->ino;

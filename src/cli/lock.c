@@ -4,7 +4,8 @@
  * The holder of an exclusive lock writes its pid into the file, for the
  * message of a process refused; the last holder removes the file, and a
  * process that locked a file since removed (its inode no longer at the
- * path) locks the new one instead. */
+ * path) locks the new one instead.  A lock file that is a symbolic link,
+ * or has another name (a hard link), is refused: never written through. */
 #define _DEFAULT_SOURCE /* flock */
 #include "sweepdir.h"
 
@@ -65,6 +66,11 @@ int sweepdir_lock_take(sweepdir_lock *l, const char *path, const char *folder, b
         struct stat a, b;
         if (fstat(fd, &a) != 0 || !S_ISREG(a.st_mode)) {
             cli_say("%s: error: not a regular file: the lock file must be one", path);
+            close(fd);
+            return EXIT_INPUT;
+        }
+        if (a.st_nlink > 1) { /* a hard link: the pid would be written into another file */
+            cli_say("%s: error: the lock file has another name (a hard link): remove it", path);
             close(fd);
             return EXIT_INPUT;
         }

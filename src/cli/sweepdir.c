@@ -145,6 +145,8 @@ typedef struct seen_map {
     char *path;
     int32_t width, height;
     ft_manifest_file file;
+    dev_t dev; /* the file it is: one map spelt two ways is one value */
+    ino_t ino;
 } seen_map;
 
 typedef struct seen_maps {
@@ -168,14 +170,29 @@ static int see_map(seen_maps *maps, const char *path, const ft_diag *at, seen_ma
     int st = cli_load_map(path, at, &cfg);
     if (st != 0)
         return st;
-    seen_map m = {NULL, ft_config_width(cfg), ft_config_height(cfg), {0, 0}};
+    seen_map m = {NULL, ft_config_width(cfg), ft_config_height(cfg), {0, 0}, 0, 0};
     ft_config_free(cfg);
-    if (file_sum(path, true, &m.file) != 0) {
+    struct stat sb;
+    if (file_sum(path, true, &m.file) != 0 || stat(path, &sb) != 0) {
         ft_diag d = *at;
         d.code = FT_ERR_IO;
         snprintf(d.text, sizeof d.text, "the map %.300s: cannot read: %s", path, strerror(errno));
         return cli_report(&d);
     }
+    m.dev = sb.st_dev;
+    m.ino = sb.st_ino;
+    /* another spelling (./d/x.map, d//x.map, a link) of a map listed
+     * before: its runs would be the earlier value's under other names */
+    for (size_t k = 0; k < maps->n; k++)
+        if (maps->map[k].dev == m.dev && maps->map[k].ino == m.ino) {
+            ft_diag d = *at;
+            d.code = FT_ERR_SYNTAX;
+            snprintf(d.text, sizeof d.text,
+                     "init: the value map:%.200s is the map %.200s, listed twice: list each "
+                     "value once",
+                     path, maps->map[k].path);
+            return cli_report(&d);
+        }
     if (maps->n == maps->cap) {
         size_t cap = maps->cap ? 2 * maps->cap : 8;
         seen_map *bigger = realloc(maps->map, cap * sizeof *bigger);
@@ -255,23 +272,129 @@ static int maps_text(const seen_maps *maps, char **text)
     return 0;
 }
 
+void sweepdir_inputs_free(sweepdir_inputs *in)
+{
+    for (size_t k = 0; in->path != NULL && k < in->n; k++)
+        free(in->path[k]);
+    free(in->path);
+    in->path = NULL;
+    in->n = 0;
+}
+
+/* The inputs: the sweep file, the base scene, the maps (taken from maps). */
+static int list_inputs(const ft_sweep *sw, const char *file, seen_maps *maps, sweepdir_inputs *in)
+{
+    in->n = 0;
+    in->path = malloc((2 + maps->n) * sizeof *in->path);
+    if (in->path == NULL || (in->path[0] = strdup(file)) == NULL ||
+        (in->path[1] = strdup(ft_sweep_base_scene(sw))) == NULL) {
+        in->n = in->path != NULL && in->path[0] != NULL;
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    in->n = 2;
+    for (size_t k = 0; k < maps->n; k++) {
+        in->path[in->n++] = maps->map[k].path;
+        maps->map[k].path = NULL;
+    }
+    return 0;
+}
+
+/* The input in (what: its kind) against the file out of its kind owhat:
+ * refused if they are one file. */
+static int not_written(const char *what, const char *in, const struct stat *is, const char *owhat,
+                       const char *out)
+{
+    struct stat os;
+    if (stat(out, &os) != 0 || os.st_dev != is->st_dev || os.st_ino != is->st_ino)
+        return 0;
+    cli_say("error: %s %s and %s %s are the same file: the input would be overwritten", what, in,
+            owhat, out);
+    return EXIT_INPUT;
+}
+
+/* No input is a file written in the folder out, nor lies in OUT/runs. */
+static int check_inputs(const ft_sweep *sw, const char *out, const sweepdir_inputs *in)
+{
+    static const char *const what[3] = {"the sweep file", "the base scene", "the map"};
+    static const char *const names[3] = {"index.csv", "manifest", "lock"};
+    static const char *const onames[3] = {"the index", "the manifest", "the lock file"};
+    char runs[PATH_MAX + 8], real_runs[PATH_MAX], real[PATH_MAX], path[PATH_MAX + 1100];
+    snprintf(runs, sizeof runs, "%s/runs", out);
+    bool has_runs = realpath(runs, real_runs) != NULL;
+    size_t rlen = has_runs ? strlen(real_runs) : 0;
+    int st = 0;
+    for (size_t k = 0; k < in->n && st == 0; k++) {
+        const char *p = in->path[k], *w = what[k < 2 ? k : 2];
+        struct stat is;
+        if (p[0] == '\0' || stat(p, &is) != 0)
+            continue; /* none, or none any more: nothing to overwrite */
+        if (has_runs && realpath(p, real) != NULL && strncmp(real, real_runs, rlen) == 0 &&
+            real[rlen] == '/') {
+            cli_say("error: %s %s is in the runs folder %s: the input would be overwritten", w, p,
+                    runs);
+            return EXIT_INPUT;
+        }
+        for (int f = 0; f < 3 && st == 0; f++) {
+            snprintf(path, sizeof path, "%s/%s", out, names[f]);
+            st = not_written(w, p, &is, onames[f], path);
+        }
+        snprintf(path, sizeof path, "%s.lock", out);
+        if (st == 0)
+            st = not_written(w, p, &is, "the lock file", path);
+        for (size_t i = 0; st == 0 && i < ft_sweep_runs(sw); i++)
+            for (int e = 0; e < 2 && st == 0; e++) {
+                sweepdir_run_path(sw, out, i, e == 0 ? "csv" : "map", path, sizeof path);
+                st = not_written(w, p, &is, e == 0 ? "the run's trace" : "the run's map", path);
+            }
+    }
+    return st;
+}
+
 int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *base,
-                        const cli_scene_origin *base_origin, char **map_text)
+                        const cli_scene_origin *base_origin, const char *out, char **map_text,
+                        sweepdir_inputs *in)
 {
     *map_text = NULL;
     ft_scene sc;
     ft_scene_init(&sc);
     seen_maps maps = {NULL, 0, 0};
+    sweepdir_inputs mine = {NULL, 0};
     int st = 0;
     for (size_t i = 0; st == 0 && i < ft_sweep_runs(sw); i++)
         st = check_run(sw, file, i, base, base_origin, &maps, &sc);
     ft_scene_clear(&sc);
     if (st == 0)
         st = maps_text(&maps, map_text);
+    if (st == 0)
+        st = list_inputs(sw, file, &maps, &mine);
+    if (st == 0 && out != NULL)
+        st = check_inputs(sw, out, &mine);
+    if (st == 0 && in != NULL)
+        *in = mine;
+    else
+        sweepdir_inputs_free(&mine);
     for (size_t k = 0; k < maps.n; k++)
         free(maps.map[k].path);
     free(maps.map);
+    if (st != 0) {
+        free(*map_text);
+        *map_text = NULL;
+    }
     return st;
+}
+
+int sweepdir_check_runs_folder(const char *dir)
+{
+    char path[PATH_MAX + 8];
+    snprintf(path, sizeof path, "%s/runs", dir);
+    struct stat st;
+    if (lstat(path, &st) != 0 || S_ISDIR(st.st_mode))
+        return 0; /* absent (made when needed; its runs missing), or a real folder */
+    /* followed, a link would read, or write, another folder's runs */
+    cli_say("%s: error: %s: a sweep folder's runs must be a real folder", path,
+            S_ISLNK(st.st_mode) ? "a symbolic link" : "not a folder");
+    return EXIT_INPUT;
 }
 
 static ft_error parse_manifest(const char *text, size_t len, const char *file, const char *base_dir,
@@ -851,16 +974,35 @@ int sweepdir_install_folder(const char *tmp, const char *out)
     return 0;
 }
 
+/* The folder path p in place: its repeated slashes made one, its
+ * trailing slashes and "/." dropped ("/" and "." stay), so that OUT.lock
+ * and OUT.tmp.* lie beside the folder itself. */
+static void normalise_folder(char *p)
+{
+    size_t n = 0;
+    for (size_t i = 0; p[i] != '\0'; i++)
+        if (p[i] != '/' || n == 0 || p[n - 1] != '/')
+            p[n++] = p[i];
+    p[n] = '\0';
+    for (;;) {
+        if (n > 1 && p[n - 1] == '/')
+            p[--n] = '\0'; /* OUT/ is OUT */
+        else if (n >= 2 && p[n - 1] == '.' && p[n - 2] == '/')
+            p[n = n == 2 ? 1 : n - 2] = '\0'; /* OUT/. is OUT, /. is / */
+        else
+            break;
+    }
+}
+
 /* The path a symbolic link at cur points to, joined to cur's folder, into
- * next; its trailing slashes dropped. */
+ * next; normalised (normalise_folder). */
 static void link_next(const char *cur, const char *link, char *next, size_t size)
 {
     char dir[PATH_MAX];
     cli_dirname(cur, dir, sizeof dir);
     bool here = link[0] == '/' || strcmp(dir, ".") == 0;
     snprintf(next, size, "%s%s%s", here ? "" : dir, here ? "" : "/", link);
-    for (size_t n = strlen(next); n > 1 && next[n - 1] == '/';)
-        next[--n] = '\0';
+    normalise_folder(next);
 }
 
 int sweepdir_out_folder(const char *given, char *out, size_t size)
@@ -870,8 +1012,7 @@ int sweepdir_out_folder(const char *given, char *out, size_t size)
         cli_say("%s: error: path too long", given);
         return EXIT_INPUT;
     }
-    for (size_t n = strlen(cur); n > 1 && cur[n - 1] == '/';)
-        cur[--n] = '\0'; /* OUT/ is OUT ("/" stays) */
+    normalise_folder(cur); /* OUT/, OUT/. and OUT//, as OUT */
     for (int hops = 0; hops <= 40; hops++) {
         struct stat st;
         if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode)) {
@@ -899,7 +1040,7 @@ int sweepdir_out_folder(const char *given, char *out, size_t size)
                     PATH_MAX - 1);
             return EXIT_INPUT;
         }
-        snprintf(cur, sizeof cur, "%s", next);
+        memcpy(cur, next, strlen(next) + 1); /* the length was checked above */
     }
     cli_say("%s: error: too many levels of symbolic links", given);
     return EXIT_INPUT;

@@ -53,14 +53,36 @@ void sweepdir_lock_release(sweepdir_lock *l);
  * keys the sweep lists, else the base scene's (base). */
 void sweepdir_run_origin(const ft_sweep *sw, const char *file, size_t i,
                          const cli_scene_origin *base, cli_scene_origin *origin);
+/* The files a sweep reads: path[0] the sweep file, path[1] its base scene
+ * ("" if it names none), then every map its runs start from (malloc'ed;
+ * sweepdir_inputs_free). */
+typedef struct sweepdir_inputs {
+    char **path;
+    size_t n;
+} sweepdir_inputs;
+void sweepdir_inputs_free(sweepdir_inputs *in);
+
 /* Every run checked before anything runs: its scene, the map it starts
- * from (each distinct map read once, refused at the place of its init)
- * against the width and height set, and exact's memory (cli_exact_guard),
- * each refusal at the sweep's or the base scene's FILE:LINE:COLUMN; and
- * the manifest's map lines (malloc'ed, "" if none): "PATH SIZE SUM" per
- * map.  0 or an exit status after the message. */
+ * from (each distinct map read once, refused at the place of its init; a
+ * map that is one listed before under another spelling, by device and
+ * inode, refused as listed twice) against the width and height set, and
+ * exact's memory (cli_exact_guard), each refusal at the sweep's or the base
+ * scene's FILE:LINE:COLUMN; the manifest's map lines (malloc'ed, "" if
+ * none): "PATH SIZE SUM" per map; and the inputs (in, may be NULL).  Then,
+ * when out (the folder written) is not NULL, no input may be a file written
+ * there (OUT/index.csv, OUT/manifest, OUT/lock, OUT.lock, a run's trace or
+ * map, compared by device and inode) or lie in OUT/runs: "error: the map X
+ * and the index OUT/index.csv are the same file: the input would be
+ * overwritten", or "error: the map X is in the runs folder OUT/runs: the
+ * input would be overwritten", EXIT_INPUT.  0 or an exit status after the
+ * message. */
 int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *base,
-                        const cli_scene_origin *base_origin, char **map_text);
+                        const cli_scene_origin *base_origin, const char *out, char **map_text,
+                        sweepdir_inputs *in);
+/* OUT/runs is a real folder, or absent: a symbolic link (or a file) there
+ * is refused, "OUT/runs: error: a symbolic link: a sweep folder's runs
+ * must be a real folder", EXIT_INPUT; 0 if not. */
+int sweepdir_check_runs_folder(const char *dir);
 
 /* --------------------------------------------------------- manifests */
 
@@ -106,8 +128,8 @@ int sweepdir_append_run(const char *dir, const ft_manifest_run *entry);
 
 /* ------------------------------------------------ folders built aside */
 
-/* The output folder OUT as given (a usage path, checked): trailing slashes
- * dropped ("/" stays), and a symbolic link (or a chain) resolved to the
+/* The output folder OUT as given (a usage path, checked): repeated slashes
+ * made one, trailing slashes and "/." dropped ("/" and "." stay), and a symbolic link (or a chain) resolved to the
  * folder it points to, which is written there, the link kept (FORMATS.md
  * section 6, "Links"); a link whose target's folder does not exist is
  * refused ("GIVEN: error: a symbolic link to T, whose folder D does not

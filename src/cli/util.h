@@ -45,8 +45,9 @@ int cli_path_check(const char *path, const char *what);
 /* --------------------------------------------------------------- input */
 
 /* Reads a whole file of at most cap bytes (NUL-terminated, malloc'ed; free
- * it).  ref (may be NULL) is where the path came from, for messages.
- * Returns 0, or an exit status after a message. */
+ * it).  ref (may be NULL) is where the path came from, for messages.  A
+ * folder, and the file standard output writes to (`1<>FILE`), are
+ * refused.  Returns 0, or an exit status after a message. */
 int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len);
 /* Reads the file at path as a stream: feed(ctx, bytes, n) for each piece,
  * in order, until the end or until feed returns non-zero (an exit status,

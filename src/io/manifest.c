@@ -6,6 +6,7 @@
 #include "frictris/io.h"
 
 #include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -184,9 +185,12 @@ static ft_error check_spacing(const char *line, size_t len, const char *file, si
 }
 
 /* "map PATH SIZE SUM": a map the runs start from (PATH quoted when it
- * holds a space or needs quotes), kept as "PATH SIZE SUM". */
-static ft_error parse_map_line(char *line, size_t len, const char *file, size_t number,
-                               ft_diag *diag)
+ * holds a space or needs quotes), kept as "PATH SIZE SUM" in the form the
+ * writer gives (canon, canon_size bytes): its values, not their spelling
+ * (a size with leading zeros, a path quoted that needs no quotes), are
+ * what a folder's maps are compared by. */
+static ft_error parse_map_line(char *line, size_t len, const char *file, size_t number, char *canon,
+                               size_t canon_size, ft_diag *diag)
 {
     size_t end = ft_text_word_end(line, len, 4);
     char path[FT_PATH_MAX];
@@ -194,6 +198,13 @@ static ft_error parse_map_line(char *line, size_t len, const char *file, size_t 
     const char *why = "expected a map's path";
     bool ok = end > 4 && (line[4] != '"' ||
                           ft_text_unquote(line + 4, end - 4, path, sizeof path, &stop, &why) >= 0);
+    if (ok && line[4] != '"' && end - 4 >= sizeof path) {
+        why = "path longer than 4095 bytes";
+        ok = false;
+    } else if (ok && line[4] != '"') {
+        memcpy(path, line + 4, end - 4);
+        path[end - 4] = '\0';
+    }
     if (!ok) {
         ft_diag_set(diag, FT_ERR_SYNTAX, file, number, 5 + stop, "map: %s", why);
         return FT_ERR_SYNTAX;
@@ -223,6 +234,13 @@ static ft_error parse_map_line(char *line, size_t len, const char *file, size_t 
                     "after it");
         return FT_ERR_SYNTAX;
     }
+    char quoted[4 * FT_PATH_MAX + 8];
+    if (ft_text_needs_quotes(path) || strchr(path, ' ') != NULL)
+        ft_text_quote(path, quoted, sizeof quoted);
+    else
+        snprintf(quoted, sizeof quoted, "%s", path);
+    snprintf(canon, canon_size, "%s %llu %016llx", quoted, (unsigned long long)f.size,
+             (unsigned long long)f.sum);
     return FT_OK;
 }
 
@@ -260,9 +278,10 @@ static ft_error read_line(reader *r, char *line, size_t len, size_t number, ft_d
     } else if (strncmp(line, "map ", 4) == 0 && r->part <= 2) {
         r->part = 2;
         r->maps_seen = true;
-        err = append_text(&m->map_text, &r->map_len, line + 4, len - 4);
+        char canon[4 * FT_PATH_MAX + 64];
+        err = parse_map_line(line, len, r->file, number, canon, sizeof canon, diag);
         if (err == FT_OK)
-            err = parse_map_line(line, len, r->file, number, diag);
+            err = append_text(&m->map_text, &r->map_len, canon, strlen(canon));
     } else if (strncmp(line, "index ", 6) == 0 && r->part <= 2) {
         r->part = 3;
         char *p = line;

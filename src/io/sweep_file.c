@@ -111,6 +111,11 @@ static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, 
             ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col + stop, "%s: %s", own[k], why);
             return FT_ERR_SYNTAX;
         }
+        if (buf[0] == '\0') { /* "" is no path, not an absent one */
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col, "%s: the quoted path is empty",
+                        own[k]);
+            return FT_ERR_SYNTAX;
+        }
     }
     if (k <= 1) {
         sw->own_line[k] = line;

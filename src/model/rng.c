@@ -60,6 +60,15 @@ ft_error ft_rng_new(uint32_t seed, ft_rng **out)
 
 void ft_rng_free(ft_rng *rng) { free(rng); }
 
+void ft_rng_copy(ft_rng *dst, const ft_rng *src)
+{
+    ft_rng_observer fn = dst->observer;
+    void *ctx = dst->observer_ctx;
+    *dst = *src;
+    dst->observer = fn;
+    dst->observer_ctx = ctx;
+}
+
 void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx)
 {
     rng->observer = fn;

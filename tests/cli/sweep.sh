@@ -113,7 +113,8 @@ diff -r small.sweep.out merged >/dev/null && ok "the merged sweep equals the sin
 # one line: the first problem, and how many more
 [ $? -eq 2 ] && [ "$(cat merge.err)" = "frictris: merge: run width=6_height=6_w_c=2_taps=30_seed=7 is in none of the folders (and 3 more): nothing merged" ] && [ ! -e m2 ] && ok "merge refuses a missing shard (exit 2, one line)" || fail "merge with a gap: $(cat merge.err)"
 "$F" merge small.sweep m3 shard1 shard2 shard3 shard1 >/dev/null 2>merge.err
-[ $? -eq 2 ] && [ "$(cat merge.err)" = "frictris: merge: run width=6_height=6_w_c=2_taps=30_seed=5 is in both shard1 and shard1 (and 3 more): nothing merged" ] && ok "merge refuses a run present twice (exit 2, one line)" || fail "merge with a duplicate: $(cat merge.err)"
+# one folder given twice is said as such (as fit says it), not as its runs twice
+[ $? -eq 2 ] && [ "$(cat merge.err)" = "frictris: shard1: error: the same sweep folder as shard1: give each once" ] && [ ! -e m3 ] && ok "merge refuses a folder given twice (exit 2, one line)" || fail "merge with a duplicate: $(cat merge.err)"
 "$F" sweep small.sweep --shard 4/3 >/dev/null 2>&1
 [ $? -eq 2 ] && ok "--shard 4/3 refused" || fail "--shard 4/3"
 

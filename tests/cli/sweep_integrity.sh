@@ -8,8 +8,9 @@
 # do not fight (the second refuses at once, or waits with --wait), and
 # SIGKILL at random moments (a fixed RNG seed) during merge and fit --sweep
 # loses nothing finished and leaves nothing wrong looking done: a re-run
-# gives the bytes of an uninterrupted one.  Every refusal: its exit status,
-# its exact message, nothing on stdout, no file changed.
+# gives the bytes of an uninterrupted one; then what two hostile passes
+# found (issue 10).  Every refusal: its exit status, its exact message,
+# nothing on stdout, no file changed.
 set -u
 F=$1
 case $F in /*) ;; *) F=$(cd "$(dirname "$F")" && pwd)/$(basename "$F") ;; esac
@@ -490,6 +491,117 @@ refused "sweep --status --wait is refused" 2 \
 refused "sweep --status -j 3 is refused" 2 \
     "frictris: error: option '--status' takes no -j: it only reports (see frictris --help)" \
     "$F" sweep a.sweep --out aref --status -j 3
+
+# === the third hostile pass on sweep folders (issue 10) =======================
+# inputs that are files the command writes (1), OUT/runs as a link (2), a
+# hard-linked lock file (3), empty quoted paths (4: tests/bad-inputs), a
+# refusal that creates nothing (5), inputs in a dead attempt's folder (6),
+# OUT/. and OUT// (7), values, not spellings, compared (8)
+mkdir "$tmp/w/p3" && cd "$tmp/w/p3" || exit 1
+cp ../p2/a.sweep ../p2/m6.map . && cp -R ../p2/s1 ../p2/s2 ../p2/aref ../p2/fref .
+printf 'q = 0.5\n' >base.scene
+
+# --- 1. no input is a file the sweep writes ------------------------------------
+mkdir o3 && cp base.scene o3/index.csv && printf 'scene = index.csv\nw_c = 2 inf\ntaps = 2\nout = .\n' >o3/s.sweep
+refused "sweep refuses a base scene that is OUT/index.csv (it was overwritten, exit 0)" 2 \
+    "frictris: error: the base scene o3/index.csv and the index o3/index.csv are the same file: the input would be overwritten" \
+    "$F" sweep o3/s.sweep
+mkdir o4 && printf 'w_c = 2 inf\ntaps = 2\nout = .\n' >o4/index.csv
+refused "sweep refuses a sweep file that is OUT/index.csv" 2 \
+    "frictris: error: the sweep file o4/index.csv and the index o4/index.csv are the same file: the input would be overwritten" \
+    "$F" sweep o4/index.csv
+printf 'taps = 2\nmaps = yes\ninit = map:m6.map\n' >mo.sweep
+"$F" sweep mo.sweep --out mo 2>/dev/null || fail "p3: the sweep mo"
+RM=mo/runs/taps=2_init=map_m6.map_seed=1.map
+printf 'taps = 2\nmaps = yes\ninit = map:m6.map map:%s\n' "$RM" >mi.sweep
+refused "sweep refuses an init map that is a run's map of its folder" 2 \
+    "frictris: error: the map $RM is in the runs folder mo/runs: the input would be overwritten" \
+    "$F" sweep mi.sweep --out mo
+refused "merge refuses it too (its OUT)" 2 \
+    "frictris: error: the map $RM is in the runs folder mo/runs: the input would be overwritten" \
+    "$F" merge mi.sweep mo mo
+ln "$RM" hard.map
+printf 'taps = 2\nmaps = yes\ninit = map:m6.map map:hard.map\n' >mh.sweep
+refused "sweep refuses an init map hard-linked to a run's map" 2 \
+    "frictris: error: the map hard.map and the run's map $RM are the same file: the input would be overwritten" \
+    "$F" sweep mh.sweep --out mo
+
+# --- 2. OUT/runs is a real folder -----------------------------------------------
+mkdir o5 && ln -s ../aref/runs o5/runs
+refused "sweep refuses OUT/runs that is a link (another folder's runs were destroyed)" 2 \
+    "frictris: o5/runs: error: a symbolic link: a sweep folder's runs must be a real folder" \
+    "$F" sweep a.sweep --out o5
+cp -R aref o6 && rm -r o6/runs && ln -s ../aref/runs o6/runs
+refused "fit --sweep refuses a folder whose runs are a link" 2 \
+    "frictris: o6/runs: error: a symbolic link: a sweep folder's runs must be a real folder" \
+    "$F" fit --sweep o6 --out o6fit
+refused "merge refuses a shard whose runs are a link" 2 \
+    "frictris: o6/runs: error: a symbolic link: a sweep folder's runs must be a real folder" \
+    "$F" merge a.sweep o6m o6
+refused "merge refuses an OUT whose runs are a link" 2 \
+    "frictris: o6/runs: error: a symbolic link: a sweep folder's runs must be a real folder" \
+    "$F" merge a.sweep o6 s1 s2
+
+# --- 3. a lock file with another name -------------------------------------------
+echo precious >p.txt && ln p.txt mm4.lock
+refused "merge refuses an OUT.lock hard-linked to another file (the pid was written into it)" 2 \
+    "frictris: mm4.lock: error: the lock file has another name (a hard link): remove it" \
+    "$F" merge a.sweep mm4 s1 s2
+mkdir L3 && ln p.txt L3/lock
+refused "sweep refuses a hard-linked OUT/lock" 2 \
+    "frictris: L3/lock: error: the lock file has another name (a hard link): remove it" \
+    "$F" sweep a.sweep --out L3
+
+# --- 5. a refused sweep creates nothing ------------------------------------------
+mkdir g && echo junk >g/manifest
+refused "a sweep refused for its manifest creates nothing (OUT/runs was made)" 2 \
+    "frictris: g/manifest:1:1: error: not a sweep manifest (its first line must be 'frictris sweep manifest 1')" \
+    "$F" sweep a.sweep --out g
+
+# --- 6. the inputs in a dead attempt's folder are kept --------------------------
+T6=mb.tmp.$dead@$host
+for x in aaaaaa bbbbbb cccccc dddddd; do mkdir "$T6.$x" && touch "$T6.$x/.frictris-temporary"; done
+cp base.scene "$T6.bbbbbb/" && cp m6.map "$T6.cccccc/"
+printf 'scene = ../%s/base.scene\ntaps = 2\ninit = map:../%s/m6.map\n' "$T6.bbbbbb" "$T6.cccccc" >"$T6.aaaaaa/b.sweep"
+"$F" sweep "$T6.aaaaaa/b.sweep" --out bsh 2>/dev/null || fail "p3: the sweep bsh"
+"$F" merge "$T6.aaaaaa/b.sweep" mb bsh >/dev/null 2>"$H/e.txt" && diff -r bsh mb >/dev/null &&
+    [ -f "$T6.aaaaaa/b.sweep" ] && [ -f "$T6.bbbbbb/base.scene" ] && [ -f "$T6.cccccc/m6.map" ] && [ ! -e "$T6.dddddd" ] &&
+    ok "merge keeps the dead attempt's folders that hold its sweep file, base scene and map (it deleted them)" ||
+    fail "merge of inputs in dead temporaries: $(cat "$H/e.txt"): $(ls -d mb*)"
+cp -R aref "fo.tmp.$dead@$host.eeeeee" && touch "fo.tmp.$dead@$host.eeeeee/.frictris-temporary"
+"$F" fit --sweep "fo.tmp.$dead@$host.eeeeee" --out fo >/dev/null 2>&1 && diff -r fref fo >/dev/null &&
+    [ -f "fo.tmp.$dead@$host.eeeeee/manifest" ] && ok "fit keeps a dead attempt's folder that is its sweep folder" ||
+    fail "fit of a dead temporary: $(ls -d fo*)"
+
+# --- 7. OUT/. and OUT// ---------------------------------------------------------
+mkdir fz7
+"$F" fit --sweep aref --out fz7/. >/dev/null 2>&1 && diff -r fref fz7 >/dev/null && [ "$(ls -d fz7*)" = fz7 ] &&
+    ok "fit --out OUT/. of an empty folder (it was 'not empty')" || fail "fit fz7/.: $(ls -d fz7*)"
+out=$("$F" merge a.sweep mm5/. s1 s2 2>&1)
+[ $? -eq 0 ] && [ "$out" = "merged 8 runs from 2 folders into mm5/." ] && diff -r aref mm5 >/dev/null && [ "$(ls -d mm5*)" = mm5 ] &&
+    ok "merge into OUT/. (it said 'mm5/..lock: cannot create the lock file')" || fail "merge mm5/.: $out"
+mkdir sw7
+"$F" sweep a.sweep --out sw7//./ 2>/dev/null && diff -r aref sw7 >/dev/null && [ "$(ls -d sw7*)" = sw7 ] &&
+    ok "sweep --out OUT//./" || fail "sweep sw7//./: $(ls -d sw7*)"
+
+# --- 8. values, not spellings ------------------------------------------------------
+cp m6.map z.map && printf 'taps = 2\ninit = map:z.map\n' >z.sweep
+"$F" sweep z.sweep --out Z 2>/dev/null || fail "p3: the sweep Z"
+cp -R Z Z0 && sed 's/^map z\.map \([0-9]*\)/map "z.map" 0\1/' Z/manifest >Z0/manifest
+"$F" sweep z.sweep --out Z0 --status >/dev/null 2>"$H/e.txt" && "$F" merge z.sweep Zm Z0 >/dev/null 2>>"$H/e.txt" &&
+    diff -r Z Zm >/dev/null && ok "a manifest map line spelt otherwise (0101, quoted) is the same map" ||
+    fail "a respelt map line: $(cat "$H/e.txt")"
+mkdir d && cp m6.map d/x.map && ln -s d dl
+for v in ./d/x.map d//x.map dl/x.map; do
+    printf 'taps = 1\ninit = map:d/x.map map:%s\n' "$v" >dup.sweep
+    refused "a map listed twice, spelt $v" 2 \
+        "frictris: dup.sweep:2:20: error: init: the value map:$v is the map d/x.map, listed twice: list each value once" \
+        "$F" sweep dup.sweep --out DUP
+done
+ln -s s1 s1link
+refused "merge of one folder given twice, through a link: said as such" 2 \
+    "frictris: s1link: error: the same sweep folder as s1: give each once" \
+    "$F" merge a.sweep MS s1 s2 s1link
 cd "$tmp/w" || exit 1
 
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }

@@ -177,6 +177,30 @@ START_TEST(R6_observer_sees_every_raw)
 }
 END_TEST
 
+START_TEST(R6_copy_continues_the_stream)
+{
+    /* ft_rng_copy: the copy draws what the original draws next, with its
+     * count and purpose; the copy keeps its own observer.  Seed 5489 at
+     * position 1000 and across a twist (624 outputs). */
+    ft_rng *a = NULL, *b = NULL;
+    ck_assert_int_eq(ft_rng_new(5489, &a), FT_OK);
+    ck_assert_int_eq(ft_rng_new(7, &b), FT_OK);
+    for (int i = 0; i < 1000; i++)
+        (void)ft_rng_raw(a);
+    ft_rng_set_purpose(a, FT_PURPOSE_FALL, 3, 0, 17, 0);
+    seen s = {.n = 0};
+    ft_rng_set_observer(b, record_raw, &s);
+    ft_rng_copy(b, a);
+    ck_assert_uint_eq(ft_rng_count(b), 1000);
+    ck_assert_int_eq(ft_rng_purpose(b)->what, FT_PURPOSE_FALL);
+    for (int i = 0; i < 700; i++)
+        ck_assert_uint_eq(ft_rng_raw(a), ft_rng_raw(b));
+    ck_assert_int_eq(s.n, 700); /* b's observer saw b's draws */
+    ft_rng_free(a);
+    ft_rng_free(b);
+}
+END_TEST
+
 START_TEST(R6_names_of_purposes_and_primitives)
 {
     /* The names draw logs print (spec/FORMATS.md section 7). */
@@ -223,6 +247,7 @@ int main(void)
     tcase_add_test(tc, R6_index_rejection_consumes_extra_raws);
     tcase_add_test(tc, R6_coin_is_raw_below_2_31);
     tcase_add_test(tc, R6_observer_sees_every_raw);
+    tcase_add_test(tc, R6_copy_continues_the_stream);
     tcase_add_test(tc, R6_names_of_purposes_and_primitives);
     tcase_add_test(tc, R6_primitives_of_one_raw_output);
     suite_add_tcase(s, tc);

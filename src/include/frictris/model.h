@@ -169,6 +169,11 @@ FT_EXPORT int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k);
 FT_EXPORT int ft_rng_coin_of(uint32_t raw);
 /* Raw outputs consumed so far. */
 FT_EXPORT uint64_t ft_rng_count(const ft_rng *rng);
+/* Makes dst continue exactly as src would from here: the generator's
+ * state, its count and its purpose (dst keeps its own observer).  A copy
+ * of a few KiB, far cheaper than seeding: for streams set up once and
+ * replayed many times (fuzzing), or saved and restored. */
+FT_EXPORT void ft_rng_copy(ft_rng *dst, const ft_rng *src);
 
 /* What a draw is for (spec/MODEL.md names each draw; draw logs print the
  * names). */
