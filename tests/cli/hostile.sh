@@ -187,6 +187,21 @@ if ! (ulimit -v 400000 && "$F" version >/dev/null 2>&1); then
 else
     set -- x
 fi
+if [ $# = 1 ]; then
+    # issue 10, bug 8: an index of 50 MB of blank lines under a memory limit
+    # was exit 1 with no message; now one line, whatever the cause named
+    printf 'width = 4\nheight = 4\ntaps = 1\nw_c = 2 4\n' >blank.sweep
+    "$F" sweep blank.sweep >/dev/null 2>&1
+    head -c 50000000 /dev/zero | tr '\0' '\n' >>blank.sweep.out/index.csv
+    out=$(ulimit -v 300000 && timeout 20 "$F" fit --sweep blank.sweep.out 2>&1 >/dev/null)
+    st=$?
+    if { [ $st = 1 ] || [ $st = 2 ]; } && [ "$(printf '%s\n' "$out" | wc -l)" = 1 ] &&
+        [ -n "$out" ] && [ ! -e blank.sweep.out/analysis ]; then
+        ok "fit --sweep of an index with 50 MB of blank lines: one message ($out)"
+    else
+        fail "blank index: status $st, '$out'"
+    fi
+fi
 [ $# = 1 ] && for cmd in "fit /dev/zero" "run /dev/zero" "check /dev/zero" "fit --sweep /dev/zero"; do
     # shellcheck disable=SC2086
     out=$(ulimit -v 400000 && timeout 20 "$F" $cmd 2>&1 >/dev/null)

@@ -20,7 +20,6 @@ static void never(size_t in_use, size_t request)
     ck_abort_msg("the handler was called");
 }
 
-
 /* The peak of GMP's bytes while the exact loads of cfg are computed. */
 static size_t exact_peak(const ft_config *cfg, double w_c, double q)
 {

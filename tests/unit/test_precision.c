@@ -12,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 static ft_exact_error compare(const ft_config *cfg, double w_c, double q, ft_precision p)
 {
     ft_exact_error e;
