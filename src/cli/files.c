@@ -567,6 +567,7 @@ int cli_outputs_distinct(const char *const *paths, const char *const *labels, si
                          unsigned given, unsigned inputs)
 {
     output_id ids[16];
+    memset(ids, 0, sizeof ids);
     if (n > sizeof ids / sizeof ids[0])
         n = sizeof ids / sizeof ids[0];
     for (size_t i = 0; i < n; i++) {
@@ -585,8 +586,8 @@ int cli_outputs_distinct(const char *const *paths, const char *const *labels, si
                 return status;
         }
         for (size_t j = 0; j < i; j++) {
-            if ((inputs >> i) & (inputs >> j) & 1u)
-                continue; /* two inputs may be one file */
+            if (!((given >> j) & 1u) || ((inputs >> i) & (inputs >> j) & 1u))
+                continue; /* not given; or two inputs, which may be one file */
             const output_id *a = &ids[j], *b = &ids[i];
             if (a->kind < 0 || b->kind < 0)
                 continue;
