@@ -104,15 +104,15 @@ int cmd_vectors(int argc, char **argv)
         status = cli_mkdirs(dir); /* a dangling link: the link rule (FORMATS.md 6) */
     if (status != 0)
         return status;
-    char tmp[PATH_MAX + 64], host[16];
-    cli_host_tag(host, sizeof host);
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld@%s.XXXXXX", dir, (long)getpid(), host);
-    for (size_t n = strlen(dir); n > 1 && dir[n - 1] == '/';) /* DIR/ : beside DIR */
-        snprintf(tmp, sizeof tmp, "%.*s.tmp.%ld@%s.XXXXXX", (int)--n, dir, (long)getpid(), host);
-    if (strlen(tmp) >= PATH_MAX || mkdtemp(tmp) == NULL) {
+    char tmp[PATH_MAX];
+    size_t n = strlen(dir);
+    while (n > 1 && dir[n - 1] == '/') /* DIR/ : beside DIR */
+        n--;
+    bool too_long = cli_temp_name(dir, n, tmp, sizeof tmp) != 0;
+    if (too_long || mkdtemp(tmp) == NULL) {
         cli_say("%s: error: cannot create the directory: %s", dir,
-                strlen(tmp) >= PATH_MAX ? "path too long" : strerror(errno));
-        return strlen(tmp) >= PATH_MAX ? EXIT_INPUT : cli_exit_status(ft_error_of_errno(errno));
+                too_long ? "path too long" : strerror(errno));
+        return too_long ? EXIT_INPUT : cli_exit_status(ft_error_of_errno(errno));
     }
     ft_diag diag;
     ft_error err = ft_vectors_generate(tmp, &diag);

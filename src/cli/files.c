@@ -353,6 +353,18 @@ static void cli_host(char *host, size_t size)
 
 void cli_host_tag(char *out, size_t size) { cli_host(out, size); }
 
+int cli_temp_name(const char *base, size_t len, char *out, size_t size)
+{
+    char host[64];
+    cli_host(host, sizeof host);
+    int k = snprintf(out, size, "%.*s.tmp.%ld@%s.XXXXXX", (int)len, base, (long)getpid(), host);
+    if (k < 0 || (size_t)k >= size) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    return 0;
+}
+
 /* The longest suffix of a temporary: ".tmp." PID (at most 7 digits) "@"
  * the host's 8 digits "." and mkstemp's 6: 28 bytes; and the name of a
  * temporary for an output whose name is too long to carry it. */
@@ -411,20 +423,19 @@ static void cli_remove_dead_temporaries(const char *path)
 static FILE *cli_output_temporary(cli_output *o, const char *path, const struct stat *st,
                                   bool exists)
 {
-    char host[64], dir[PATH_MAX];
-    cli_host(host, sizeof host);
+    char dir[PATH_MAX + 16];
     const char *slash = strrchr(path, '/');
     const char *name = slash ? slash + 1 : path;
     int k;
     if (strlen(name) + TMP_SUFFIX_MAX <= NAME_MAX) {
-        k = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld@%s.XXXXXX", path, (long)getpid(), host);
+        k = cli_temp_name(path, strlen(path), o->tmp, sizeof o->tmp);
     } else { /* a name too long to carry the suffix: the folder's own temporary */
-        cli_dirname(path, dir, sizeof dir);
-        k = snprintf(o->tmp, sizeof o->tmp, "%s/" LONG_TMP_NAME ".tmp.%ld@%s.XXXXXX", dir,
-                     (long)getpid(), host);
+        cli_dirname(path, dir, PATH_MAX);
+        size_t n = strlen(dir);
+        snprintf(dir + n, sizeof dir - n, "/%s", LONG_TMP_NAME);
+        k = cli_temp_name(dir, strlen(dir), o->tmp, sizeof o->tmp);
     }
-    if (k < 0 || (size_t)k >= sizeof o->tmp) {
-        errno = ENAMETOOLONG;
+    if (k != 0) {
         o->tmp[0] = '\0';
         return NULL;
     }

@@ -888,13 +888,8 @@ static int put_marker(const char *path)
  * by mkdtemp: 0 or -1 (errno). */
 static int make_temp_dir(const char *out, char *tmp, size_t size)
 {
-    char host[64];
-    cli_host_tag(host, sizeof host);
-    int k = snprintf(tmp, size, "%s.tmp.%ld@%s.XXXXXX", out, (long)getpid(), host);
-    if (k < 0 || (size_t)k >= size) {
-        errno = ENAMETOOLONG;
+    if (cli_temp_name(out, strlen(out), tmp, size) != 0)
         return -1;
-    }
     return mkdtemp(tmp) != NULL ? 0 : -1;
 }
 

@@ -114,6 +114,11 @@ void cli_remove_temporaries(void);
 /* This host as temporaries' names carry it (NAME.tmp.PID@HOST.XXXXXX):
  * 8 hexadecimal digits of the 32-bit FNV-1a hash of gethostname(). */
 void cli_host_tag(char *out, size_t size);
+/* The name of a temporary beside base[0 .. len): BASE.tmp.PID@HOST.XXXXXX
+ * (FORMATS.md section 6), for mkstemp or mkdtemp; the one spelling every
+ * temporary file and folder of the program has.  0, or -1 with errno
+ * ENAMETOOLONG when it does not fit in size bytes. */
+int cli_temp_name(const char *base, size_t len, char *out, size_t size);
 
 /* The folder of path ("." if none), and mkdir -p (a message and
  * EXIT_INPUT for the folder that cannot be made). */
