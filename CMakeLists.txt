@@ -5,8 +5,8 @@ project(frictris VERSION 1.2.0 LANGUAGES C
 # The normative documents the code implements (FT_SPEC_VERSION and
 # FT_FORMATS_VERSION of the generated frictris/version.h, from
 # src/include/frictris/version.h.in).
-set(FRICTRIS_SPEC_VERSION 1.1.0)    # spec/MODEL.md
-set(FRICTRIS_FORMATS_VERSION 1.4.0) # spec/FORMATS.md
+set(FRICTRIS_SPEC_VERSION 1.2.0)    # spec/MODEL.md
+set(FRICTRIS_FORMATS_VERSION 1.5.0) # spec/FORMATS.md
 # The shared libraries' ABI version: bumped when an installed interface
 # changes incompatibly.
 set(FRICTRIS_SOVERSION 1)

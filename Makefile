@@ -90,12 +90,15 @@ accuracy: build
 	tests/accuracy.sh $(CURDIR)/build/frictris $(CURDIR)/build/accuracy | tee build/accuracy.md
 
 # Rewrites spec/vectors/ and its SHA256SUMS from the reference path: only for
-# a deliberate change of behaviour (say why in the commit message).
+# a deliberate change of behaviour (say why in the commit message); then the
+# tables of spec/vectors/README.md made from the vectors.
 vectors: build
 	cmake -DFRICTRIS=$(CURDIR)/build/frictris -DVECTORS=$(CURDIR)/spec/vectors -DMODE=update -P tests/vectors.cmake
+	cmake -DVECTORS=$(CURDIR)/spec/vectors -DMODE=update -P tests/vectors_readme.cmake
 
-# Does each of 31 single-rule changes (8 of them in the fast engine alone)
-# make the vectors or the fast engine's tests fail?  (~4 minutes)
+# Does each of 37 changes (15 single-rule changes, 14 misreadings, each
+# caught by at least 5 trajectories, and 8 in the fast engine alone) make the
+# vectors or the fast engine's tests fail?  (~2 minutes on 2 cores)
 mutations: deps
 	tests/mutations.sh
 

@@ -97,7 +97,7 @@ if(FRICTRIS_RENDER)
 endif()
 
 # --------------------------------- conformance (test vectors, verify)
-frictris_layer(conformance conformance/vectors.c conformance/verify.c)
+frictris_layer(conformance conformance/vectors.c conformance/verify.c conformance/conform.c)
 target_link_libraries(frictris_conformance PUBLIC frictris_io)
 list(APPEND FRICTRIS_LIBRARIES conformance)
 

@@ -43,6 +43,7 @@ frictris_check_test(unit/test_analysis unit)
 frictris_check_test(unit/test_precision unit)
 frictris_check_test(unit/test_exact_memory unit)
 frictris_check_test(unit/test_verify vectors)
+frictris_check_test(unit/test_conform conform)
 frictris_check_test(property/test_properties property)
 frictris_check_test(property/test_extremes property)
 frictris_check_test(engines/test_fast "fast;property")
@@ -143,6 +144,16 @@ frictris_script_test(cli/exact-memory cli 300 ${T}/cli/exact_memory.sh)
 frictris_script_test(cli/help cli 60 ${T}/cli/help.sh)
 frictris_script_test(paper/tiny paper 600 ${T}/cli/paper.sh)
 frictris_script_test(property/determinism property 300 ${T}/property/determinism.sh)
+frictris_script_test(conform/program "conform;cli" 300 ${T}/cli/conform.sh
+                     ${PROJECT_SOURCE_DIR}/spec/vectors)
+# The worked example of tests/conform/python/ through frictris conform
+# (label python: the default preset only; its time is Python's, and the
+# sanitizer builds check conform itself through conform/program).
+# (python3 is Debian's; without it the tests fail and say so.)
+frictris_script_test(conform/python "conform;python" 900 ${T}/conform/conform_python.sh
+                     ${PROJECT_SOURCE_DIR}/spec/vectors full)
+frictris_script_test(conform/misreadings "conform;python" 900 ${T}/conform/conform_python.sh
+                     ${PROJECT_SOURCE_DIR}/spec/vectors misreadings)
 frictris_script_test(vectors/verify vectors 300 ${T}/verify.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
 frictris_script_test(vectors/verify-fast "vectors;fast" 300 ${T}/verify.sh
                      ${PROJECT_SOURCE_DIR}/spec/vectors fast)
@@ -153,6 +164,12 @@ add_test(NAME vectors/regenerate
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/vectors-out -DMODE=check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/vectors.cmake)
 set_tests_properties(vectors/regenerate PROPERTIES LABELS "vectors" TIMEOUT 300)
+# spec/vectors/README.md's tables of trajectories and loads cases are those of
+# trajectories.json and loads.json (make vectors rewrites them).
+add_test(NAME vectors/readme
+  COMMAND ${CMAKE_COMMAND} -DVECTORS=${PROJECT_SOURCE_DIR}/spec/vectors -DMODE=check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/vectors_readme.cmake)
+set_tests_properties(vectors/readme PROPERTIES LABELS "vectors" TIMEOUT 60)
 
 # Installed, static and shared: the headers alone compile the API suite, and
 # three consumers (find_package, pkg-config, plain cc) run the default scene

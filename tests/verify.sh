@@ -44,16 +44,16 @@ for m in "$V"/rain/*.map; do
 done
 ok "verify PASS on every rain vector"
 
-# loads: recompute every non-tie case with frictris loads
+# loads: recompute every case with frictris loads (its name carries w_c and q)
 for d in "$V"/loads/*.loads; do
     case=$(basename "$d" .loads)
     map=${case%%.*}; tag=${case#*.}
-    case $tag in tie-*) continue ;; esac
+    tag=${tag#tie-} # a tie's name carries its w_c too
     wc=$(echo "$tag" | sed 's/^wc\(.*\)-q.*/\1/'); q=$(echo "$tag" | sed 's/.*-q//')
     "$F" loads "$V/maps/$map.map" --set w_c="$wc" --set q="$q" --set engine="$ENGINE" >"$tmp/l.loads" || fail "loads $case"
     "$F" verify "loads/$case" --vectors "$V" --loads "$tmp/l.loads" >/dev/null || fail "verify loads/$case"
 done
-ok "verify PASS on every non-tie loads vector"
+ok "verify PASS on every loads vector"
 
 if [ "$ENGINE" != ref ]; then
     [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }

@@ -53,6 +53,14 @@ static const command commands[] = {
      "        divergence and the rule that governs it (exit 1).  The vectors\n"
      "        are found in --vectors DIR, $FRICTRIS_VECTORS, or beside the\n"
      "        program (share/frictris/vectors).\n"},
+    {"conform", cmd_conform,
+     "conform --run 'CMD {scene} {trace} {map} [{draws}]' [--loads 'CMD {map} {w_c} {q}\n"
+     "      {loads}'] [--random N] [--seed S] [--timeout SECONDS] [--junit FILE]\n"
+     "      [--keep DIR] [--vectors DIR] [--no-vectors]\n",
+     "        Run another implementation through every trajectory (and loads\n"
+     "        case) of the vectors and N random scenes; compare with frictris,\n"
+     "        shrink the first divergence to a small scene and name its first\n"
+     "        differing draw and rules.  Exit 0 if all conform, 1 if not.\n"},
     {"sweep", cmd_sweep, "sweep SWEEP [-j N] [--shard I/N] [--out DIR] [--status]\n",
      "        Run every unfinished run of a sweep (a grid of scenes), N at a\n"
      "        time; resumable; --shard runs every N-th run from the I-th.\n"},

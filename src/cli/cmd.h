@@ -12,6 +12,7 @@ int cmd_loads(int argc, char **argv);   /* cmd_map.c */
 int cmd_render(int argc, char **argv);  /* cmd_render.c */
 int cmd_verify(int argc, char **argv);  /* cmd_verify.c */
 int cmd_vectors(int argc, char **argv); /* cmd_verify.c */
+int cmd_conform(int argc, char **argv); /* cmd_conform.c */
 int cmd_sweep(int argc, char **argv);   /* cmd_sweep.c */
 int cmd_merge(int argc, char **argv);   /* cmd_merge.c */
 int cmd_fit(int argc, char **argv);     /* cmd_fit.c */

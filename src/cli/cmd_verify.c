@@ -69,27 +69,6 @@ static int install_tree(const char *src, const char *dst, bool check)
     return st;
 }
 
-/* Removes what is left of the tree at path (files and folders; never
- * follows a link). */
-static void remove_tree(const char *path)
-{
-    DIR *d = opendir(path);
-    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        char sub[2 * PATH_MAX];
-        struct stat st;
-        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
-            remove_tree(sub);
-        else
-            (void)unlink(sub);
-    }
-    if (d != NULL)
-        closedir(d);
-    (void)rmdir(path);
-}
-
 /* frictris vectors DIR: the vectors are generated in a folder beside DIR
  * and moved into it only when all are written and none conflicts with
  * what DIR holds, so that a failure leaves DIR as it was. */
@@ -126,12 +105,11 @@ int cmd_vectors(int argc, char **argv)
         if (status == 0 && (status = install_tree(tmp, dir, true)) == 0)
             status = install_tree(tmp, dir, false);
     }
-    remove_tree(tmp);
+    cli_remove_tree(tmp);
     return status;
 }
 
-/* The folder of the vectors: option, environment, or beside the program. */
-static void vectors_dir(const char *option, char *dir, size_t size)
+void cli_vectors_dir(const char *option, char *dir, size_t size)
 {
     const char *env = getenv("FRICTRIS_VECTORS");
     if (option != NULL || (env != NULL && env[0] != '\0')) {
@@ -189,11 +167,8 @@ static int compare(int k, kind kd, const char *expected, const char *actual, boo
         switch (k) {
         case 0: err = ft_verify_trace(&e, &a, &v); break;
         case 1:
-            err = ft_verify_map(&e, &a,
-                                kd == RAIN ? "the rain (R8, with R6's draws and R7's falls)"
-                                           : "the final configuration after the last tap (R11: "
-                                             "excitation (c), relaxation (d) with R7's falls)",
-                                &v, &diag);
+            err = ft_verify_map(
+                &e, &a, kd == RAIN ? FT_VERIFY_RULE_RAIN_MAP : FT_VERIFY_RULE_FINAL_MAP, &v, &diag);
             break;
         case 2: err = ft_verify_loads(&e, &a, &v); break;
         default: err = ft_verify_draws(&e, &a, &v); break;
@@ -239,7 +214,7 @@ int cmd_verify(int argc, char **argv)
     if ((status = check_usage(&op, kd)) != 0)
         return status;
     char dir[PATH_MAX], path[2 * PATH_MAX];
-    vectors_dir(op.vectors, dir, sizeof dir);
+    cli_vectors_dir(op.vectors, dir, sizeof dir);
     const char *sub = kd == TRAJ ? "trajectories" : kd == LOADS ? "loads" : "rain";
     /* The vector must exist, whatever is compared. */
     snprintf(path, sizeof path, "%s/%s/%s.%s", dir, sub, name,

@@ -764,3 +764,24 @@ int cli_output_open_in(cli_output *o, const char *dir, const char *name, const c
     }
     return cli_output_open(o, path, what);
 }
+
+/* Removes what is left of the tree at path (files and folders; never
+ * follows a link). */
+void cli_remove_tree(const char *path)
+{
+    DIR *d = opendir(path);
+    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char sub[2 * PATH_MAX];
+        struct stat st;
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
+            cli_remove_tree(sub);
+        else
+            (void)unlink(sub);
+    }
+    if (d != NULL)
+        closedir(d);
+    (void)rmdir(path);
+}

@@ -124,6 +124,9 @@ int cli_temp_name(const char *base, size_t len, char *out, size_t size);
  * EXIT_INPUT for the folder that cannot be made). */
 void cli_dirname(const char *path, char *dir, size_t size);
 int cli_mkdirs(const char *path);
+/* Removes the tree at path: its files and folders, never following a
+ * link (what a command made in a scratch folder). */
+void cli_remove_tree(const char *path);
 
 /* ------------------------------------------------------------- scenes */
 
@@ -209,6 +212,10 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
  * configuration whose loads are computed as it stands (map: its path), or
  * NULL for a run, whose configurations are relaxed.  0 otherwise. */
 int cli_exact_guard(const ft_params *p, const ft_config *cfg, const char *map, const ft_diag *at);
+
+/* The folder of the vectors (verify, conform): option if not NULL, else
+ * $FRICTRIS_VECTORS, else share/frictris/vectors beside the program. */
+void cli_vectors_dir(const char *option, char *dir, size_t size);
 
 /* Seconds on a monotonic clock. */
 double cli_now(void);

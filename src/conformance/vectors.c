@@ -228,8 +228,7 @@ static void rng_edges(FILE *f)
                     "%s\n      {\"p_up\": %g, \"raw\": %lu, \"u1\": \"%s\", \"u2\": \"%s\", "
                     "\"u3\": \"%s\"}",
                     first ? "" : ",", pups[k], (unsigned long)uraw[r], dy > 0 ? "up" : "down",
-                    dx < 0 ? "left" : "right",
-                    ft_excitation_turns(4, u) ? "turn if allowed" : "no turn");
+                    dx < 0 ? "left" : "right", ft_drawlog_turn_outcome(ft_excitation_turns(4, u)));
             first = 0;
         }
     fputs("\n    ]\n  }\n}\n", f);
@@ -501,6 +500,23 @@ static ft_error loads_maps(loads_map *maps, size_t *n)
     return err;
 }
 
+/* v as the shortest decimal ("%.Ng") that reads back to v, or "inf": the
+ * loads cases' names carry their w_c and q so (FORMATS.md section 0 reads
+ * them back exactly). */
+static const char *shortest(double v, char *buf, size_t size)
+{
+    if (isinf(v)) {
+        snprintf(buf, size, "inf");
+        return buf;
+    }
+    for (int digits = 1; digits <= 17; digits++) {
+        snprintf(buf, size, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    return buf;
+}
+
 /* A value of a grain's load at w_c = inf, q: the tie case's w_c. */
 static ft_error tie_value(const ft_config *cfg, double q, double *out)
 {
@@ -524,6 +540,61 @@ static ft_error tie_value(const ft_config *cfg, double q, double *out)
     return FT_OK;
 }
 
+/* The (w_c, q) of the loads cases, each for every map, and what it tests.
+ * w_c < 0: a tie (tie_value).  A case is named MAP.[tie-]wcW-qQ. */
+static const struct {
+    double w_c, q;
+    const char *tests;
+} loads_pars[] = {
+    {INFINITY, 0.5, "w_c = inf: nothing frozen, no wall effective (R13)"},
+    {3.0, 0.5,
+     "w_c = 3, the worked example's: frozen or not by load, walls effective for the frozen"},
+    {1.0, 0.5, "w_c = 1: every grain frozen (every load is at least 1), so every wall effective"},
+    {0.0, 0.3, "w_c = 0: every grain frozen; q = 0.3, not dyadic: rounded shares"},
+    {2.5, 0.75, "q = 0.75: unequal shares, the larger along the axis"},
+    {4.0, 0.0, "q = 0: the whole load to the obstacle opposite the axis"},
+    {4.0, 1.0, "q = 1: the whole load to the obstacle in the axis direction"},
+    {6.0, 0.1, "q = 0.1: every share rounded, in R10's order of additions"},
+    {-1.0, 0.5, "a tie: w_c equal to one of the loads, whose grain is frozen (load >= w_c)"},
+    {-1.0, 0.7, "a tie with q = 0.7: w_c equal to a rounded load"},
+};
+
+/* One case of loads.json: the map m's loads ld for (w_c, q). */
+static void json_loads_case(FILE *f, const loads_map *m, const char *tag, const char *tests,
+                            double w_c, double q, const ft_loads *ld, bool first)
+{
+    fprintf(f,
+            "%s\n    {\n      \"name\": \"%s.%s\", \"map\": \"%s\", \"what\": ", first ? "" : ",",
+            m->name, tag, m->name);
+    json_str(f, m->what);
+    fputs(", \"tests\": ", f);
+    json_str(f, tests);
+    fputs(",\n      \"w_c\": ", f);
+    json_hex(f, w_c);
+    fputs(", \"q\": ", f);
+    json_hex(f, q);
+    fprintf(f,
+            ", \"relaxed\": %d,\n      \"N\": %zu, \"F\": ", ft_config_unstable_count(m->cfg) == 0,
+            ft_config_grain_count(m->cfg));
+    json_hex(f, ld->totals.F);
+    fputs(", \"WL\": ", f);
+    json_hex(f, ld->totals.WL);
+    fputs(", \"WR\": ", f);
+    json_hex(f, ld->totals.WR);
+    fputs(", \"U\": ", f);
+    json_hex(f, ld->totals.U);
+    fprintf(f, ", \"frozen\": %zu,\n      \"grains\": [", ld->totals.n_frozen);
+    for (size_t i = 0; i < ft_config_grain_count(m->cfg); i++) {
+        ft_grain g = ft_config_grain(m->cfg, i);
+        size_t s = ft_config_site_index(m->cfg, g.x, g.y);
+        fprintf(f, "%s\n        [%ld, %ld, \"%c\", ", i ? "," : "", (long)g.x, (long)g.y,
+                g.o == FT_A ? 'A' : 'B');
+        json_hex(f, ld->load[s]);
+        fprintf(f, ", %d]", ld->frozen[s]);
+    }
+    fputs("\n      ]\n    }", f);
+}
+
 static ft_error write_loads(const char *dir, ft_diag *diag)
 {
     loads_map maps[16];
@@ -532,15 +603,6 @@ static ft_error write_loads(const char *dir, ft_diag *diag)
     ft_error err = loads_maps(maps, &n_maps);
     if (err != FT_OK)
         n_maps = sizeof maps / sizeof maps[0];
-    static const struct {
-        double w_c, q;
-        const char *tag;
-    } pars[] = {
-        {INFINITY, 0.5, "wcinf-q0.5"}, {3.0, 0.5, "wc3-q0.5"},     {1.0, 0.5, "wc1-q0.5"},
-        {0.0, 0.3, "wc0-q0.3"},        {2.5, 0.75, "wc2.5-q0.75"}, {4.0, 0.0, "wc4-q0"},
-        {4.0, 1.0, "wc4-q1"},          {6.0, 0.1, "wc6-q0.1"},     {-1.0, 0.5, "tie-q0.5"},
-        {-1.0, 0.7, "tie-q0.7"},
-    };
     out_file o;
     if (err == FT_OK)
         err = open_out(dir, "loads.json", &o, diag);
@@ -552,10 +614,12 @@ static ft_error write_loads(const char *dir, ft_diag *diag)
     FILE *f = o.f;
     fputs("{\n  \"_comment\": \"Loads (spec/MODEL.md R10) of maps as they stand (not relaxed), for "
           "several (w_c, q): every grain's load as an exact %a string and its frozen flag (load >= "
-          "w_c), and the totals F, WL, WR, U. Cases named 'tie' take for w_c one of the map's "
-          "loads at w_c = inf, so that a load equals w_c exactly. Each case is also in "
-          "loads/MAP.TAG.loads in the loads-dump format (spec/FORMATS.md section 4), the form "
-          "frictris verify compares; the maps are in maps/.\",\n",
+          "w_c), and the totals F, WL, WR, U. A case is named MAP.wcW-qQ, W and Q its w_c and q "
+          "as the shortest decimals that read back to them; cases named MAP.tie-wcW-qQ take for "
+          "w_c one of the map's loads at w_c = inf, so that a load equals w_c exactly. tests: "
+          "what the (w_c, q) tests; what: the map. Each case is also in loads/NAME.loads in the "
+          "loads-dump format (spec/FORMATS.md section 4), the form frictris verify compares; the "
+          "maps are in maps/.\",\n",
           f);
     fprintf(
         f,
@@ -572,38 +636,18 @@ static ft_error write_loads(const char *dir, ft_diag *diag)
         ft_loads ld = {0, NULL, NULL, {0.0, 0.0, 0.0, 0.0, 0}};
         if (err == FT_OK)
             err = ft_loads_init(&ld, maps[k].cfg);
-        for (size_t p = 0; p < sizeof pars / sizeof pars[0] && err == FT_OK; p++) {
-            double w_c = pars[p].w_c;
-            if (w_c < 0 && (err = tie_value(maps[k].cfg, pars[p].q, &w_c)) != FT_OK)
+        for (size_t p = 0; p < sizeof loads_pars / sizeof loads_pars[0] && err == FT_OK; p++) {
+            double w_c = loads_pars[p].w_c;
+            if (w_c < 0 && (err = tie_value(maps[k].cfg, loads_pars[p].q, &w_c)) != FT_OK)
                 break;
-            (void)ft_loads_compute(maps[k].cfg, w_c, pars[p].q, &ld);
-            fprintf(f, "%s\n    {\n      \"name\": \"%s.%s\", \"map\": \"%s\", \"what\": ",
-                    cases++ ? "," : "", maps[k].name, pars[p].tag, maps[k].name);
-            json_str(f, maps[k].what);
-            fputs(",\n      \"w_c\": ", f);
-            json_hex(f, w_c);
-            fputs(", \"q\": ", f);
-            json_hex(f, pars[p].q);
-            fprintf(f, ", \"relaxed\": %d,\n      \"N\": %zu, \"F\": ",
-                    ft_config_unstable_count(maps[k].cfg) == 0, ft_config_grain_count(maps[k].cfg));
-            json_hex(f, ld.totals.F);
-            fputs(", \"WL\": ", f);
-            json_hex(f, ld.totals.WL);
-            fputs(", \"WR\": ", f);
-            json_hex(f, ld.totals.WR);
-            fputs(", \"U\": ", f);
-            json_hex(f, ld.totals.U);
-            fprintf(f, ", \"frozen\": %zu,\n      \"grains\": [", ld.totals.n_frozen);
-            for (size_t i = 0; i < ft_config_grain_count(maps[k].cfg); i++) {
-                ft_grain g = ft_config_grain(maps[k].cfg, i);
-                size_t s = ft_config_site_index(maps[k].cfg, g.x, g.y);
-                fprintf(f, "%s\n        [%ld, %ld, \"%c\", ", i ? "," : "", (long)g.x, (long)g.y,
-                        g.o == FT_A ? 'A' : 'B');
-                json_hex(f, ld.load[s]);
-                fprintf(f, ", %d]", ld.frozen[s]);
-            }
-            fputs("\n      ]\n    }", f);
-            snprintf(name, sizeof name, "loads/%s.%s.loads", maps[k].name, pars[p].tag);
+            (void)ft_loads_compute(maps[k].cfg, w_c, loads_pars[p].q, &ld);
+            char tag[96], wtext[32], qtext[32];
+            snprintf(tag, sizeof tag, "%swc%s-q%s", loads_pars[p].w_c < 0 ? "tie-" : "",
+                     shortest(w_c, wtext, sizeof wtext),
+                     shortest(loads_pars[p].q, qtext, sizeof qtext));
+            json_loads_case(f, &maps[k], tag, loads_pars[p].tests, w_c, loads_pars[p].q, &ld,
+                            cases++ == 0);
+            snprintf(name, sizeof name, "loads/%s.%s.loads", maps[k].name, tag);
             out_file d;
             err = open_out(dir, name, &d, diag);
             if (err == FT_OK) {
@@ -685,75 +729,177 @@ static ft_error write_rain(const char *dir, ft_diag *diag)
 
 typedef struct trajectory {
     const char *name, *what, *keys; /* keys: scene-file lines */
-    int draws;                      /* also write a draw log */
 } trajectory;
 
 static const trajectory trajectories[] = {
     {"tap-wc12", "schedule = tap, w_c = 12 (the default), a 10 x 10 box",
-     "width = 10\nheight = 10\nseed = 3\ntaps = 40\n", 0},
+     "width = 10\nheight = 10\nseed = 3\ntaps = 40\n"},
     {"tap-wc0", "w_c = 0: every grain frozen, nothing moves",
-     "width = 8\nheight = 8\nw_c = 0\nseed = 4\ntaps = 10\n", 0},
+     "width = 8\nheight = 8\nw_c = 0\nseed = 4\ntaps = 10\n"},
     {"tap-wc1", "w_c = 1: every grain frozen (loads are at least 1)",
-     "width = 8\nheight = 8\nw_c = 1\nseed = 4\ntaps = 10\n", 0},
+     "width = 8\nheight = 8\nw_c = 1\nseed = 4\ntaps = 10\n"},
     {"tap-wc2", "w_c = 2: only grains carrying less than one other move",
-     "width = 12\nheight = 12\nw_c = 2\nseed = 5\ntaps = 40\n", 0},
+     "width = 12\nheight = 12\nw_c = 2\nseed = 5\ntaps = 40\n"},
     {"tap-wcinf", "w_c = inf: the Tetris limit (R13), R = phi = 0",
-     "width = 12\nheight = 12\nw_c = inf\nseed = 5\ntaps = 40\n", 0},
+     "width = 12\nheight = 12\nw_c = inf\nseed = 5\ntaps = 40\n"},
     {"tap-wc1e18", "w_c = 1e18: identical to tap-wcinf draw for draw (R13)",
-     "width = 12\nheight = 12\nw_c = 1e18\nseed = 5\ntaps = 40\n", 0},
+     "width = 12\nheight = 12\nw_c = 1e18\nseed = 5\ntaps = 40\n"},
     {"move-wc5", "schedule = move: loads recomputed after every changing step",
-     "width = 8\nheight = 8\nw_c = 5\nseed = 11\ntaps = 25\nschedule = move\n", 0},
+     "width = 8\nheight = 8\nw_c = 5\nseed = 11\ntaps = 25\nschedule = move\n"},
     {"move-wc2", "schedule = move, w_c = 2",
-     "width = 8\nheight = 8\nw_c = 2\nseed = 12\ntaps = 25\nschedule = move\n", 0},
+     "width = 8\nheight = 8\nw_c = 2\nseed = 12\ntaps = 25\nschedule = move\n"},
     {"move-wc1", "schedule = move, w_c = 1: all frozen",
-     "width = 8\nheight = 8\nw_c = 1\nseed = 12\ntaps = 10\nschedule = move\n", 0},
+     "width = 8\nheight = 8\nw_c = 1\nseed = 12\ntaps = 10\nschedule = move\n"},
     {"move-wcinf", "schedule = move, w_c = inf: identical to schedule = tap",
-     "width = 12\nheight = 12\nw_c = inf\nseed = 5\ntaps = 40\nschedule = move\n", 0},
+     "width = 12\nheight = 12\nw_c = inf\nseed = 5\ntaps = 40\nschedule = move\n"},
     {"q0", "q = 0: the whole load to the obstacle opposite the axis",
-     "width = 10\nheight = 10\nw_c = 5\nq = 0\nseed = 6\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\nw_c = 5\nq = 0\nseed = 6\ntaps = 30\n"},
     {"q1", "q = 1: the whole load along the axis",
-     "width = 10\nheight = 10\nw_c = 5\nq = 1\nseed = 6\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\nw_c = 5\nq = 1\nseed = 6\ntaps = 30\n"},
     {"q0.7-move", "q = 0.7 (not dyadic) with schedule = move: rounding in the loads",
-     "width = 9\nheight = 9\nw_c = 3.5\nq = 0.7\nseed = 7\ntaps = 25\nschedule = move\n", 0},
+     "width = 9\nheight = 9\nw_c = 3.5\nq = 0.7\nseed = 7\ntaps = 25\nschedule = move\n"},
     {"pup0", "p_up = 0: every move is down",
-     "width = 10\nheight = 10\nw_c = 8\np_up = 0\nseed = 8\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\nw_c = 8\np_up = 0\nseed = 8\ntaps = 30\n"},
     {"pup1", "p_up = 1: every move is up",
-     "width = 10\nheight = 10\nw_c = 8\np_up = 1\nseed = 8\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\nw_c = 8\np_up = 1\nseed = 8\ntaps = 30\n"},
     {"pup0.3", "p_up = 0.3: moves up less often than down",
-     "width = 10\nheight = 10\np_up = 0.3\nseed = 9\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\np_up = 0.3\nseed = 9\ntaps = 30\n"},
     {"L2", "L = 2: walls on both sides of every even row",
-     "width = 2\nheight = 8\nw_c = 3\nseed = 10\ntaps = 30\n", 0},
+     "width = 2\nheight = 8\nw_c = 3\nseed = 10\ntaps = 30\n"},
     {"H1", "H = 1: one row, no falls, turns against the floor and walls",
-     "width = 6\nheight = 1\nw_c = 2\nseed = 10\ntaps = 30\n", 0},
-    {"L2-H1", "the smallest box", "width = 2\nheight = 1\nw_c = inf\nseed = 13\ntaps = 20\n", 0},
+     "width = 6\nheight = 1\nw_c = 2\nseed = 10\ntaps = 30\n"},
+    {"L2-H1", "the smallest box", "width = 2\nheight = 1\nw_c = inf\nseed = 13\ntaps = 20\n"},
     {"ground", "init = ground (R5): a full box, w_c = 4",
-     "width = 6\nheight = 6\nw_c = 4\ninit = ground\ntaps = 20\n", 0},
+     "width = 6\nheight = 6\nw_c = 4\ninit = ground\ntaps = 20\n"},
     {"capped", "max_grains = 25: a sparse pile",
-     "width = 10\nheight = 10\nw_c = 6\nmax_grains = 25\nseed = 14\ntaps = 30\n", 0},
+     "width = 10\nheight = 10\nw_c = 6\nmax_grains = 25\nseed = 14\ntaps = 30\n"},
     {"empty", "max_grains = 0: no grains, no draws, all observables 0",
-     "width = 5\nheight = 5\nmax_grains = 0\ntaps = 3\n", 0},
+     "width = 5\nheight = 5\nmax_grains = 0\ntaps = 3\n"},
     {"record-subset", "record = rho,N: only those columns",
-     "width = 8\nheight = 8\nseed = 15\ntaps = 10\nrecord = rho,N\n", 0},
+     "width = 8\nheight = 8\nseed = 15\ntaps = 10\nrecord = rho,N\n"},
     {"map-start", "init = map: an unrelaxed map, relaxed first (R11(d)), then tapped",
-     "init = map:map-start.init.map\nw_c = 4\nseed = 16\ntaps = 20\n", 0},
-    {"realistic", "L = H = 40, 200 taps, the defaults", "width = 40\nheight = 40\ntaps = 200\n", 0},
+     "init = map:map-start.init.map\nw_c = 4\nseed = 16\ntaps = 20\n"},
+    {"realistic", "L = H = 40, 200 taps, the defaults", "width = 40\nheight = 40\ntaps = 200\n"},
     {"tiny-tap", "a 3 x 3 box, 3 taps, with a draw log of every draw",
-     "width = 3\nheight = 3\nw_c = 2\nseed = 21\ntaps = 3\n", 1},
+     "width = 3\nheight = 3\nw_c = 2\nseed = 21\ntaps = 3\n"},
     {"tiny-move", "a 4 x 3 box, schedule = move, 3 taps, with a draw log of every draw",
-     "width = 4\nheight = 3\nw_c = 1.5\nseed = 22\ntaps = 3\nschedule = move\n", 1},
+     "width = 4\nheight = 3\nw_c = 1.5\nseed = 22\ntaps = 3\nschedule = move\n"},
     {"small-draws",
      "a 5 x 5 box, nothing frozen, 3 taps, with a draw log: moves, turns, falls with coins and "
      "relaxations of several sweeps",
-     "width = 5\nheight = 5\nw_c = inf\nseed = 31\ntaps = 3\n", 1},
+     "width = 5\nheight = 5\nw_c = inf\nseed = 31\ntaps = 3\n"},
     {"tiny-map",
      "init = map: a 4 x 4 map relaxed first (its grains numbered in site order as read), then 2 "
      "taps, with a draw log",
-     "init = map:tiny-map.init.map\nw_c = 3\nseed = 32\ntaps = 2\n", 1},
+     "init = map:tiny-map.init.map\nw_c = 3\nseed = 32\ntaps = 2\n"},
+    {"move-q0.25",
+     "schedule = move, q = 0.25, w_c = 3.5: the axis share and the loads recomputed mid-tap decide "
+     "which grains are frozen",
+     "width = 5\nheight = 5\nw_c = 3.5\nq = 0.25\nseed = 41\ntaps = 8\nschedule = move\n"},
+    {"move-q0.75", "schedule = move, q = 0.75, w_c = 2 in a 4 x 4 box: loads equal to w_c",
+     "width = 4\nheight = 4\nw_c = 2\nq = 0.75\nseed = 41\ntaps = 8\nschedule = move\n"},
+    {"move-wc3", "schedule = move, w_c = 3: grains freeze and thaw as others move",
+     "width = 6\nheight = 6\nw_c = 3\nseed = 42\ntaps = 8\nschedule = move\n"},
+    {"move-wc2.5-q0.25", "schedule = move, w_c = 2.5, q = 0.25",
+     "width = 6\nheight = 6\nw_c = 2.5\nq = 0.25\nseed = 42\ntaps = 8\nschedule = move\n"},
+    {"tap-q0.25", "schedule = tap, q = 0.25, w_c = 3: the axis share decides the frozen flags",
+     "width = 6\nheight = 6\nw_c = 3\nq = 0.25\nseed = 43\ntaps = 10\n"},
+    {"walls-frozen", "L = 3, w_c = 2: frozen grains against the walls (R = WL + WR over N)",
+     "width = 3\nheight = 6\nw_c = 2\nseed = 45\ntaps = 10\n"},
+    {"walls-frozen-q0.3", "L = 3, w_c = 2.5, q = 0.3 (not dyadic): frozen grains on the walls",
+     "width = 3\nheight = 7\nw_c = 2.5\nq = 0.3\nseed = 45\ntaps = 10\n"},
+    {"H3", "H = 3 < 4: the bottom region is row 0 alone (R12), turns at the top and the walls",
+     "width = 6\nheight = 3\nw_c = inf\nseed = 46\ntaps = 10\n"},
+    {"H7", "H = 7, not a multiple of 4: the bottom region is floor(7 / 4) = 1 row",
+     "width = 4\nheight = 7\nw_c = 6\nseed = 48\ntaps = 10\n"},
+    {"ground-ties", "init = ground, w_c = 2: loads equal to w_c (ties are frozen)",
+     "width = 3\nheight = 4\nw_c = 2\ninit = ground\ntaps = 10\n"},
+    {"relax-sweeps",
+     "H = 8, p_up = 0.8: relaxations of more than one moving sweep, and falls in the bottom region "
+     "(mu)",
+     "width = 4\nheight = 8\nw_c = inf\np_up = 0.8\nseed = 74\ntaps = 6\n"},
 };
+
 #define N_TRAJ (sizeof trajectories / sizeof trajectories[0])
 
+/* The starting maps of the trajectories with init = map: drawn at random
+ * (drawn_map), unrelaxed; NAME.init.map. */
+static const struct {
+    const char *name;
+    int32_t L, H;
+    uint64_t seed;
+} start_maps[] = {{"map-start", 7, 7, 303}, {"tiny-map", 4, 4, 404}};
+
+/* A trajectory has a draw log, NAME.draws, when the log has at most this many
+ * records (spec/vectors/README.md): small enough to read. */
+#define DRAW_LOG_MAX_RECORDS 2000
+
+/* The scene of a trajectory and, for init = map, its starting map, whose box
+ * is then the scene's (so that the draw log's scene line is the scene run).
+ * On error the scene is cleared and *initial NULL. */
+static ft_error trajectory_scene(const char *tdir, const trajectory *tr, ft_scene *sc,
+                                 ft_config **initial, ft_diag *diag)
+{
+    *initial = NULL;
+    ft_scene_init(sc);
+    ft_error err = ft_scene_parse(sc, tr->keys, strlen(tr->keys), tr->name, tdir, NULL, diag);
+    if (err == FT_OK && sc->params.init == FT_INIT_MAP) {
+        err = FT_ERR_ARG; /* a trajectory with init = map needs its start_maps entry */
+        for (size_t k = 0; k < sizeof start_maps / sizeof start_maps[0]; k++)
+            if (strcmp(start_maps[k].name, tr->name) == 0)
+                err = drawn_map(start_maps[k].L, start_maps[k].H, start_maps[k].seed, initial);
+        if (err == FT_OK) {
+            sc->params.width = ft_config_width(*initial);
+            sc->params.height = ft_config_height(*initial);
+        }
+    }
+    if (err != FT_OK) {
+        ft_config_free(*initial);
+        *initial = NULL;
+        ft_scene_clear(sc);
+    }
+    return err;
+}
+
+static void count_draw(void *ctx, const ft_draw *d)
+{
+    (void)d;
+    (*(uint64_t *)ctx)++;
+}
+
+static void count_step(void *ctx, const ft_config *cfg, ft_step what, int64_t grain)
+{
+    (void)cfg;
+    (void)what;
+    (void)grain;
+    (*(uint64_t *)ctx)++;
+}
+
+/* Whether the draw log of tr has at most DRAW_LOG_MAX_RECORDS records: its
+ * run with an observer and a step hook that count what the log would write
+ * (one record a raw output, one a change or sweep), stopped once past it. */
+static ft_error small_draw_log(const char *tdir, const trajectory *tr, int *small, ft_diag *diag)
+{
+    ft_scene sc;
+    ft_config *initial = NULL;
+    ft_error err = trajectory_scene(tdir, tr, &sc, &initial, diag);
+    if (err != FT_OK)
+        return err;
+    uint64_t records = 0;
+    ft_sim_options opt = {count_step, &records, count_draw, &records, NULL};
+    ft_sim *sim = NULL;
+    err = ft_sim_new(&sc.params, initial, &opt, &sim);
+    for (uint64_t t = 0; err == FT_OK && t < sc.params.taps && records <= DRAW_LOG_MAX_RECORDS; t++)
+        ft_sim_tap(sim);
+    *small = records <= DRAW_LOG_MAX_RECORDS;
+    ft_sim_free(sim);
+    ft_config_free(initial);
+    ft_scene_clear(&sc);
+    return err;
+}
+
 /* Writes NAME.scene: a comment that says what the vector is, then its keys. */
-static ft_error write_scene_file(const char *tdir, const trajectory *tr, ft_diag *diag)
+static ft_error write_scene_file(const char *tdir, const trajectory *tr, int draws, ft_diag *diag)
 {
     char name[160];
     snprintf(name, sizeof name, "%s.scene", tr->name);
@@ -764,8 +910,8 @@ static ft_error write_scene_file(const char *tdir, const trajectory *tr, ft_diag
     fprintf(o.f,
             "# frictris test vector %s (spec/MODEL.md %s, rules R1-R13)\n# %s\n"
             "# expected: %s.csv (trace), %s.map (final map)%s%s%s; generated by %s\n",
-            tr->name, FT_SPEC_VERSION, tr->what, tr->name, tr->name, tr->draws ? ", " : "",
-            tr->draws ? tr->name : "", tr->draws ? ".draws (draw log)" : "", GENERATOR);
+            tr->name, FT_SPEC_VERSION, tr->what, tr->name, tr->name, draws ? ", " : "",
+            draws ? tr->name : "", draws ? ".draws (draw log)" : "", GENERATOR);
     fputs(tr->keys, o.f);
     return close_out(&o, tdir, name, diag);
 }
@@ -795,8 +941,8 @@ static ft_error run_into(const ft_params *p, const ft_config *initial, out_file 
     return err;
 }
 
-/* Runs one trajectory: its trace, its draw log (tr->draws) and its final map. */
-static ft_error run_outputs(const char *tdir, const trajectory *tr, const ft_params *p,
+/* Runs one trajectory: its trace, its draw log (if draws) and its final map. */
+static ft_error run_outputs(const char *tdir, const trajectory *tr, int draws, const ft_params *p,
                             const ft_config *initial, ft_diag *diag)
 {
     char name[160];
@@ -805,7 +951,7 @@ static ft_error run_outputs(const char *tdir, const trajectory *tr, const ft_par
     ft_error err = open_out(tdir, name, &trace_f, diag);
     if (err != FT_OK)
         return err;
-    if (tr->draws) {
+    if (draws) {
         snprintf(name, sizeof name, "%s.draws", tr->name);
         err = open_out(tdir, name, &draws_f, diag);
     }
@@ -829,31 +975,51 @@ static ft_error run_outputs(const char *tdir, const trajectory *tr, const ft_par
 
 /* One trajectory: its scene file, its starting map (init = map), its trace,
  * final map (and draw log). */
-static ft_error run_trajectory(const char *dir, const trajectory *tr, ft_diag *diag)
+static ft_error run_trajectory(const char *dir, const trajectory *tr, int draws, ft_diag *diag)
 {
     char tdir[FT_PATH_MAX], name[160];
     ft_error err = path_in(tdir, dir, "trajectories", diag);
     if (err != FT_OK)
         return err;
     ft_scene sc;
-    ft_scene_init(&sc);
-    err = ft_scene_parse(&sc, tr->keys, strlen(tr->keys), tr->name, tdir, NULL, diag);
     ft_config *initial = NULL;
-    if (err == FT_OK && sc.params.init == FT_INIT_MAP) {
-        /* The starting map: drawn at random, unrelaxed; NAME.init.map. */
-        int tiny = strcmp(tr->name, "tiny-map") == 0;
-        err = drawn_map(tiny ? 4 : 7, tiny ? 4 : 7, tiny ? 404 : 303, &initial);
+    err = trajectory_scene(tdir, tr, &sc, &initial, diag);
+    if (err != FT_OK)
+        return err;
+    if (initial != NULL) {
         snprintf(name, sizeof name, "%s.init.map", tr->name);
-        if (err == FT_OK)
-            err = write_map_file(tdir, name, initial, diag);
+        err = write_map_file(tdir, name, initial, diag);
     }
     if (err == FT_OK)
-        err = write_scene_file(tdir, tr, diag);
+        err = write_scene_file(tdir, tr, draws, diag);
     if (err == FT_OK)
-        err = run_outputs(tdir, tr, &sc.params, initial, diag);
+        err = run_outputs(tdir, tr, draws, &sc.params, initial, diag);
     ft_config_free(initial);
     ft_scene_clear(&sc);
     return err;
+}
+
+/* trajectories.json's comment: what the files are, and which trajectories
+ * have a draw log (draws[k]). */
+static void trajectories_comment(FILE *f, const int *draws)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < N_TRAJ; k++)
+        n += draws[k] != 0;
+    fprintf(f,
+            "{\n  \"_comment\": \"Trajectories (spec/MODEL.md R1-R13): for each NAME, "
+            "trajectories/NAME.scene (the scene file, spec/FORMATS.md section 1), NAME.csv (its "
+            "full trace, section 3) and NAME.map (its final map, section 2); NAME.init.map is the "
+            "starting map of a scene with init = map. The %zu trajectories whose draw log (section "
+            "7, every random draw and what it decided) has at most %d records also have "
+            "NAME.draws (draw_log = 1):",
+            n, DRAW_LOG_MAX_RECORDS);
+    for (size_t k = 0, i = 0; k < N_TRAJ; k++)
+        if (draws[k])
+            fprintf(f, "%s %s", i++ ? "," : "", trajectories[k].name);
+    fputs(". For the others, frictris writes the log: frictris run NAME.scene --draws "
+          "NAME.draws (build frictris with make build, README.md).\",\n",
+          f);
 }
 
 static ft_error write_trajectories(const char *dir, ft_diag *diag)
@@ -862,18 +1028,16 @@ static ft_error write_trajectories(const char *dir, ft_diag *diag)
     ft_error err = path_in(tdir, dir, "trajectories", diag);
     if (err == FT_OK)
         err = make_dir(tdir, diag);
+    int draws[N_TRAJ];
+    for (size_t k = 0; k < N_TRAJ && err == FT_OK; k++)
+        err = small_draw_log(tdir, &trajectories[k], &draws[k], diag);
     out_file o;
     if (err == FT_OK)
         err = open_out(dir, "trajectories.json", &o, diag);
     if (err != FT_OK)
         return err;
     FILE *f = o.f;
-    fputs("{\n  \"_comment\": \"Trajectories (spec/MODEL.md R1-R13): for each NAME, "
-          "trajectories/NAME.scene (the scene file, spec/FORMATS.md section 1), NAME.csv (its full "
-          "trace, section 3) and NAME.map (its final map, section 2); two tiny scenes also have "
-          "NAME.draws, a draw log (section 7) naming every random draw and what it decided. "
-          "NAME.init.map is the starting map of a scene with init = map.\",\n",
-          f);
+    trajectories_comment(f, draws);
     fprintf(f,
             "  \"spec_version\": \"%s\",\n  \"rules\": [\"R1\", \"R2\", \"R3\", \"R4\", \"R5\", "
             "\"R6\", \"R7\", \"R8\", \"R9\", \"R10\", \"R11\", \"R12\", \"R13\"],\n"
@@ -884,8 +1048,8 @@ static ft_error write_trajectories(const char *dir, ft_diag *diag)
         json_str(f, trajectories[k].name);
         fputs(", \"what\": ", f);
         json_str(f, trajectories[k].what);
-        fprintf(f, ", \"draw_log\": %d}", trajectories[k].draws);
-        err = run_trajectory(dir, &trajectories[k], diag);
+        fprintf(f, ", \"draw_log\": %d}", draws[k]);
+        err = run_trajectory(dir, &trajectories[k], draws[k], diag);
     }
     fputs("\n  ]\n}\n", f);
     ft_error cerr = close_out(&o, dir, "trajectories.json", diag);
@@ -922,7 +1086,8 @@ static ft_error write_index(const char *dir, ft_diag *diag)
         "    \"trajectories/*.scene\": \"a trajectory's scene file (spec/FORMATS.md section 1)\",\n"
         "    \"trajectories/*.csv\": \"its trace (section 3)\",\n"
         "    \"trajectories/*.map\": \"its final map (section 2); *.init.map: a starting map\",\n"
-        "    \"trajectories/*.draws\": \"draw logs of four small scenes (section 7)\"\n  }\n}\n",
+        "    \"trajectories/*.draws\": \"draw logs (section 7) of the trajectories small enough to "
+        "read (trajectories.json says which)\"\n  }\n}\n",
         FT_SPEC_VERSION, FT_SPEC_VERSION, GENERATOR);
     return close_out(&o, dir, "index.json", diag);
 }

@@ -62,6 +62,11 @@ static void index_outcome(const ft_drawlog *log, const ft_draw *d, char *buf, si
         snprintf(buf, size, "k=%lu", (unsigned long)k);
 }
 
+const char *ft_drawlog_turn_outcome(int allows)
+{
+    return allows ? "turn if 3 free and admissible" : "no turn";
+}
+
 /* What the draw decided, from its raw value and purpose (MODEL.md R6-R11). */
 static void outcome(const ft_drawlog *log, const ft_draw *d, char *buf, size_t size)
 {
@@ -81,7 +86,7 @@ static void outcome(const ft_drawlog *log, const ft_draw *d, char *buf, size_t s
     else if (w == FT_PURPOSE_U2)
         snprintf(buf, size, "%s", u < 0.5 ? "left" : "right");
     else if (w == FT_PURPOSE_U3)
-        snprintf(buf, size, "%s", u < 0.5 ? "turn if 3 free and admissible" : "no turn");
+        snprintf(buf, size, "%s", ft_drawlog_turn_outcome(u < 0.5));
     else
         snprintf(buf, size, "U=%a", u);
 }

@@ -720,9 +720,50 @@ START_TEST(formats1_scene_owns_its_map_path)
 }
 END_TEST
 
+/* FORMATS 7 and MODEL R11(c)/(d): u3's one spelling, and a tap of an empty
+ * box (N = 0) in a draw log: no draw, one E sweep a tap. */
+START_TEST(formats7_draw_log_empty_box_and_u3_spelling)
+{
+    ck_assert_str_eq(ft_drawlog_turn_outcome(1), "turn if 3 free and admissible");
+    ck_assert_str_eq(ft_drawlog_turn_outcome(0), "no turn");
+    ft_params p;
+    ft_params_init(&p);
+    p.width = 3;
+    p.height = 2;
+    p.max_grains = 0;
+    p.taps = 3;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    ck_assert_ptr_nonnull(f);
+    ft_drawlog *log = NULL;
+    ck_assert_int_eq(ft_drawlog_new(f, &p, &log), FT_OK);
+    ft_sim_options opt;
+    memset(&opt, 0, sizeof opt);
+    ft_drawlog_attach(log, &opt);
+    ft_sim *sim = NULL;
+    ck_assert_int_eq(ft_sim_new(&p, NULL, &opt, &sim), FT_OK);
+    for (uint64_t t = 0; t < p.taps; t++)
+        ft_sim_tap(sim);
+    ft_sim_free(sim);
+    ft_drawlog_free(log);
+    ck_assert_int_eq(fclose(f), 0);
+    size_t records = 0, sweeps = 0;
+    for (char *line = strtok(text, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+        if (line[0] == '#')
+            continue;
+        records++;
+        sweeps += strcmp(line, "E sweep") == 0;
+    }
+    ck_assert_uint_eq(records, 3);
+    ck_assert_uint_eq(sweeps, 3);
+    free(text);
+}
+END_TEST
+
 int main(void)
 {
-    Suite *s = suite_create("io (FORMATS 0, 3, 4, 8)");
+    Suite *s = suite_create("io (FORMATS 0, 3, 4, 7, 8)");
     TCase *tc = tcase_create("io");
     tcase_add_test(tc, formats0_lines_end_with_lf);
     tcase_add_test(tc, formats0_printable_ascii_only);
@@ -740,6 +781,7 @@ int main(void)
     tcase_add_test(tc, formats8_paths_too_long_are_refused);
     tcase_add_test(tc, formats8_run_names_are_file_names);
     tcase_add_test(tc, formats1_scene_owns_its_map_path);
+    tcase_add_test(tc, formats7_draw_log_empty_box_and_u3_spelling);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

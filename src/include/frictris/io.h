@@ -208,6 +208,10 @@ FT_EXPORT void ft_drawlog_free(ft_drawlog *log);
 /* Routes a run's draws and steps to log: sets options' hook and observer
  * (and their contexts), leaving its other fields. */
 FT_EXPORT void ft_drawlog_attach(ft_drawlog *log, ft_sim_options *options);
+/* The outcome of a u3 draw (FORMATS.md section 7): "turn if 3 free and
+ * admissible" when u3 allows a turn (R11(c): u3 < 0.5), else "no turn".
+ * The one spelling, for draw logs and for the vectors' rng.json. */
+FT_EXPORT const char *ft_drawlog_turn_outcome(int allows);
 
 /* ------------------------------------- sweeps and indexes (FORMATS.md 8) */
 

@@ -1,0 +1,131 @@
+#!/bin/sh
+# conform.sh FRICTRIS VECTORS - frictris conform (FORMATS.md section 10)
+# against implementations whose faults are known: frictris itself (every
+# case passes), and commands that fail, crash, hang, write garbage or
+# depart from one rule.  Checks the exit status, what the report says, the
+# JUnit file, --keep's folders, that the time limit ends the command's
+# whole process group and that the scratch folder is removed.
+#
+# Prints "ok: ..." or "FAIL: ..." for every check and exits 1 if any failed.
+set -u
+
+if [ $# -ne 2 ] || [ ! -x "$1" ] || [ ! -d "$2" ]; then
+    echo "usage: $0 FRICTRIS VECTORS" >&2
+    exit 2
+fi
+F=$1
+case $F in /*) ;; */*) F=$(cd "$(dirname "$F")" && pwd)/$(basename "$F") ;; esac
+V=$(cd "$2" && pwd)
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/frictris-conform-test.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM
+cd "$tmp" || exit 1
+mkdir scratch
+TMPDIR=$tmp/scratch
+export TMPDIR
+
+fails=0
+ok() { echo "ok: $*"; }
+fail() {
+    echo "FAIL: $*"
+    fails=$((fails + 1))
+}
+# check WHAT STATUS WANTED-STATUS PATTERN FILE: the status, and PATTERN
+# (a fixed string) in FILE
+check() {
+    if [ "$2" -ne "$3" ]; then
+        fail "$1: exit status $2, expected $3"
+        sed 's/^/    /' "$5" | head -40
+    elif ! grep -qF -- "$4" "$5"; then
+        fail "$1: the report does not say '$4'"
+        sed 's/^/    /' "$5" | head -40
+    else
+        ok "$1"
+    fi
+}
+RUN="$F run {scene} --trace {trace} --final-map {map} --draws {draws}"
+LOADS="$F loads {map} --set w_c={w_c} --set q={q} > {loads}"
+
+# --- frictris against itself: everything passes -------------------------
+"$F" conform --run "$RUN" --loads "$LOADS" --random 40 --seed 3 --vectors "$V" \
+    --junit self.xml >self.out 2>self.err
+check "frictris conforms to itself (vectors, loads, 40 random scenes)" $? 0 "conform: PASS" self.out
+n_traj=$(find "$V/trajectories" -name '*.scene' | wc -l)
+n_loads=$(ls "$V/loads" | wc -l)
+if grep -q "^vectors: $((n_traj + n_loads)) of $((n_traj + n_loads)) passed" self.out &&
+    grep -q "^random (seed 3): 40 of 40 passed" self.out && [ ! -s self.err ]; then
+    ok "every trajectory ($n_traj), loads case ($n_loads) and random scene is a case"
+else
+    fail "the stages' counts"
+    tail -12 self.out
+fi
+if python3 - self.xml "$((n_traj + n_loads))" <<'PY'
+import sys, xml.dom.minidom as m
+d = m.parse(sys.argv[1])
+s = {x.getAttribute("name"): x for x in d.getElementsByTagName("testsuite")}
+v, r = s["conform.vectors"], s["conform.random"]
+assert v.getAttribute("tests") == sys.argv[2] and v.getAttribute("failures") == "0"
+assert r.getAttribute("tests") == "40" and len(r.getElementsByTagName("testcase")) == 40
+PY
+then ok "the JUnit file parses, one test case per vector and per scene"; else fail "the JUnit file"; fi
+if [ -z "$(ls scratch)" ]; then ok "the scratch folder is removed"; else fail "scratch left: $(ls scratch)"; fi
+
+# --- a command that departs from one rule: schedule = move read as tap ----
+"$F" conform --no-vectors --random 40 --run "$F run {scene} --set schedule=tap --trace {trace} --final-map {map} --draws {draws}" \
+    --keep kept --junit move.xml >move.out 2>&1
+check "a misreading of R11(b) is found" $? 1 "first differing draw: record" move.out
+check "... shrunk" 1 1 "shrunk in" move.out
+check "... the rule named" 1 1 "governed by: R11(c)" move.out
+check "... the table names the area" 1 1 "R11-R13" move.out
+check "... the rest of the scenes skipped" 1 1 "the rest not run after the first divergence" move.out
+k=$(ls -d kept/random-* 2>/dev/null | head -1)
+if [ -n "$k" ] && [ -f "$k/scene" ] && [ -f "$k/frictris.draws" ] && [ -f "$k/impl.draws" ] &&
+    [ -f "$k/report.txt" ] && grep -q "schedule = move" "$k/scene"; then
+    ok "--keep holds the shrunk scene, both outputs and the report ($k)"
+else
+    fail "--keep: $(ls -R kept 2>&1 | head)"
+fi
+if grep -q '<skipped' move.xml && grep -q '<failure message="the model departs' move.xml; then
+    ok "the JUnit file has the failure and the skipped scenes"
+else
+    fail "the JUnit file of a divergence"
+fi
+# the shrunk scene fails again on its own: the report is reproducible
+"$F" run "$k/scene" --trace a.csv --draws a.draws 2>/dev/null
+"$F" run "$k/scene" --set schedule=tap --trace b.csv --draws b.draws 2>/dev/null
+if ! cmp -s a.draws b.draws; then ok "the kept scene reproduces the divergence"; else fail "the kept scene passes"; fi
+
+# --- commands that fail, crash, hang or write garbage --------------------
+"$F" conform --no-vectors --random 2 --run 'echo "no such model" >&2; exit 4; {scene} {trace} {map}' >fail.out 2>&1
+check "a failing command" $? 1 "FAIL the command: exit status 4" fail.out
+check "... its standard error quoted" 1 1 "no such model" fail.out
+check "... shrunk to the smallest box" 1 1 "# L=2 H=1" fail.out
+"$F" conform --no-vectors --random 1 --run 'kill -SEGV $$; {scene} {trace} {map}' >segv.out 2>&1
+check "a crashing command" $? 1 "killed by signal 11" segv.out
+start=$(date +%s)
+nap=1$$ # a sleep of its own, unlike any other test's running beside this one
+"$F" conform --no-vectors --random 1 --timeout 1 --run "sleep $nap & sleep $nap; : {scene} {trace} {map}" >hang.out 2>&1
+st=$?
+check "a hanging command" $st 1 "no result within 1 s (killed)" hang.out
+if [ $(($(date +%s) - start)) -lt 60 ]; then ok "... shrinking a hang is bounded (10 tries)"; else fail "a hang took $(($(date +%s) - start)) s"; fi
+sleep 0.2
+if ! pgrep -f "^sleep $nap\$" >/dev/null; then ok "... its whole process group is killed"; else fail "sleep $nap still runs"; pkill -f "^sleep $nap\$"; fi
+"$F" conform --no-vectors --random 1 --run 'printf "\001\377garbage\n" > {trace}; : > {map}; : {scene}' >junk.out 2>&1
+check "garbage output" $? 1 "FAIL trace impl.csv:1: first divergence at the header" junk.out
+check "... the map that does not read" 1 1 "FAIL map impl.map" junk.out
+"$F" conform --no-vectors --random 1 --run ': {scene} {trace} {map}' >none.out 2>&1
+check "no output written" $? 1 "FAIL trace impl.csv: not written" none.out
+"$F" conform --no-vectors --random 1 --run "$F run {scene} --trace {trace} --final-map {map}; sed -i 's/^0,/0.0,/' {trace}" >fmt.out 2>&1
+check "a spelling difference is format only" $? 1 "format only" fmt.out
+# the loads stage, against a command that forgets q
+"$F" conform --random 0 --vectors "$V" --run "$RUN" --loads "$F loads {map} --set w_c={w_c} > {loads}; : {q}" >q.out 2>&1
+check "a loads command that ignores q" $? 1 "FAIL loads/" q.out
+check "... in R9-R10" 1 1 "governed by: R9" q.out
+# braces of the shell and of awk pass through the template
+"$F" conform --no-vectors --random 2 --run "{ $F run {scene} --trace {trace} --final-map {map}; } && awk '{print \$0}' {trace} >/dev/null" >brace.out 2>&1
+check "the shell's and awk's braces pass" $? 0 "conform: PASS" brace.out
+if [ -z "$(ls scratch)" ]; then ok "no scratch folder left by the failing runs"; else fail "scratch left: $(ls scratch)"; fi
+
+[ $fails -eq 0 ] || { echo "$fails checks failed"; exit 1; }
+echo "all checks passed"
