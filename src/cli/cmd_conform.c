@@ -94,6 +94,54 @@ static int vectors_readable(const conform *cf)
     return 0;
 }
 
+/* 1 if path (which need not exist) is the folder dir or inside it. */
+static bool inside(const char *path, const char *dir)
+{
+    char rd[PATH_MAX], rp[PATH_MAX], folder[PATH_MAX];
+    if (realpath(dir, rd) == NULL)
+        return false;
+    cli_dirname(path, folder, sizeof folder);
+    struct stat st;
+    const char *probe = stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? path : folder;
+    if (realpath(probe, rp) == NULL)
+        return false;
+    size_t n = strlen(rd);
+    return strncmp(rp, rd, n) == 0 && (rp[n] == '\0' || rp[n] == '/');
+}
+
+/* --keep and --junit checked before anything runs: a file where the folder
+ * must be, a folder where the file must be, a missing folder, or a place
+ * inside the vectors (which conform reads: FORMATS.md 6, outputs never
+ * overwrite inputs). */
+static int outputs_usable(const conform *cf)
+{
+    struct stat st;
+    if (cf->keep != NULL && stat(cf->keep, &st) == 0 && !S_ISDIR(st.st_mode)) {
+        cli_say("%s: error: --keep needs a folder, and this is not one", cf->keep);
+        return EXIT_INPUT;
+    }
+    if (cf->junit != NULL) {
+        char folder[PATH_MAX];
+        cli_dirname(cf->junit, folder, sizeof folder);
+        if (stat(cf->junit, &st) == 0 && S_ISDIR(st.st_mode)) {
+            cli_say("%s: error: --junit needs a file, and this is a folder", cf->junit);
+            return EXIT_INPUT;
+        }
+        if (stat(folder, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            cli_say("%s: error: --junit: the folder %s does not exist", cf->junit, folder);
+            return EXIT_INPUT;
+        }
+    }
+    const char *outs[2] = {cf->keep, cf->junit}, *labels[2] = {"--keep", "--junit"};
+    for (int k = 0; k < 2; k++)
+        if (!cf->no_vectors && outs[k] != NULL && inside(outs[k], cf->vectors)) {
+            cli_say("%s: error: %s is inside the vectors' folder %s, which conform reads", outs[k],
+                    labels[k], cf->vectors);
+            return EXIT_INPUT;
+        }
+    return 0;
+}
+
 static int parse_args(int argc, char **argv, conform *cf)
 {
     static const char *const names[8] = {"run",     "loads",  "junit", "keep",
@@ -101,6 +149,8 @@ static int parse_args(int argc, char **argv, conform *cf)
     const char *v[8] = {NULL};
     for (int i = 2; i < argc; i++) {
         if (strcmp(argv[i], "--no-vectors") == 0) {
+            if (cf->no_vectors)
+                return cli_usage_error("option '--no-vectors' given twice");
             cf->no_vectors = true;
             continue;
         }
@@ -140,10 +190,12 @@ static int parse_args(int argc, char **argv, conform *cf)
         st = parse_numbers(cf, v[5], v[6], v[7]);
     if (st == 0 && cf->no_vectors && cf->random == 0)
         st = cli_usage_error("--no-vectors with --random 0: nothing to check");
-    cf->draws = strstr(cf->run, "{draws}") != NULL;
+    cf->draws = conform_template_has(cf->run, "draws");
     cli_vectors_dir(v[4], cf->vectors, sizeof cf->vectors);
     if (st == 0 && !cf->no_vectors)
         st = vectors_readable(cf);
+    if (st == 0)
+        st = outputs_usable(cf);
     return st;
 }
 
@@ -187,7 +239,12 @@ static int keep_case(const conform *cf, const char *dir, const conform_case *c)
     for (char *p = name; *p; p++)
         *p = *p == '/' ? '-' : *p;
     snprintf(to, sizeof to, "%s/%s", cf->keep, name);
+    char ref[PATH_MAX + 8];
+    snprintf(ref, sizeof ref, "%s.ref", dir);
     int st = conform_copy_folder(dir, to);
+    struct stat s;
+    if (st == 0 && stat(ref, &s) == 0)
+        st = conform_copy_folder(ref, to); /* frictris's outputs, the scene as it was run */
     snprintf(path, sizeof path, "%s/report.txt", to);
     if (st == 0 && c->report != NULL)
         st = conform_write(path, c->report, strlen(c->report));
@@ -196,9 +253,14 @@ static int keep_case(const conform *cf, const char *dir, const conform_case *c)
     return st;
 }
 
-/* Prints a case's line (and its report when it failed), and records it. */
+/* Prints a case's line (and its report when it failed), and records it.
+ * The name is shown printable: a vector's file name may hold any byte. */
 static int finish_case(conform *cf, const char *dir, conform_case *c, const char *about)
 {
+    for (char *p = c->name; *p; p++)
+        *p = *p >= 0x20 && *p < 0x7f ? *p : '?';
+    if (cli_spawn_stopped())
+        return 0; /* the case did not end: its command was killed */
     printf("%s %s%s%s\n", c->cls == CONFORM_PASS ? "PASS" : "FAIL", c->name, about ? ": " : "",
            about ? about : "");
     int st = 0;
@@ -239,7 +301,7 @@ static int run_case(const conform *cf, const char *dir, const char *prefix, bool
     const char *expected[3] = {e[0], e[1], e[2]};
     static const char *const actual[3] = {"impl.draws", "impl.csv", "impl.map"};
     int skip = draws ? 0 : 1; /* draws first: they name the first draw that departs */
-    conform_evaluate(cf, command, dir, actual + skip, expected + skip, "dtm" + skip,
+    conform_evaluate(cf, command, dir, actual + skip, expected + skip, &"dtm"[skip],
                      (size_t)(3 - skip), c);
     free(command);
     return 0;
@@ -408,7 +470,8 @@ static int loads_stage(conform *cf)
     }
     const char *p = strstr(text, "\"cases\""), *end = text + len;
     int st = p == NULL ? EXIT_INPUT : 0, cases = 0;
-    while (st == 0 && p != NULL && (p = strstr(p, "\"name\": \"")) != NULL) {
+    while (st == 0 && p != NULL && !cli_spawn_stopped() &&
+           (p = strstr(p, "\"name\": \"")) != NULL) {
         const char *next = strstr(p + 1, "\"name\": \"");
         const char *to = next != NULL ? next : end;
         char name[128], map[128], w_c[64], q[64];
@@ -441,7 +504,7 @@ static int vector_stage(conform *cf)
         cli_say("%s: error: no trajectory (NAME.scene) in the vectors' folder", folder);
         st = EXIT_INPUT;
     }
-    for (size_t i = 0; st == 0 && i < n; i++)
+    for (size_t i = 0; st == 0 && i < n && !cli_spawn_stopped(); i++)
         st = trajectory_case(cf, names[i]);
     free_names(names, n);
     if (st == 0 && cf->loads != NULL)
@@ -451,14 +514,19 @@ static int vector_stage(conform *cf)
 
 /* ------------------------------------------------------ random stage */
 
-/* One evaluation of scene s in the folder group/name: the scene file (and
- * its map), frictris's outputs, the command's, compared. */
+/* One evaluation of scene s: frictris runs it in the folder
+ * group/NAME.ref (the scene file, its map, frictris.*), the command in
+ * group/NAME on a copy of the scene, so that nothing the command writes
+ * reaches frictris's outputs or the scene that --keep keeps. */
 static int evaluate_scene(conform *cf, const ft_conform_scene *s, const char *group,
                           const char *name, char *dir, size_t size, conform_case *c)
 {
-    int st = case_dir(cf, group, name, dir, size);
-    char path[2 * PATH_MAX], prefix[2 * PATH_MAX];
-    snprintf(path, sizeof path, "%s/scene", dir);
+    char ref[64], path[2 * PATH_MAX], refdir[PATH_MAX], prefix[2 * PATH_MAX];
+    snprintf(ref, sizeof ref, "%s.ref", name);
+    int st = case_dir(cf, group, ref, refdir, sizeof refdir);
+    if (st == 0)
+        st = case_dir(cf, group, name, dir, size);
+    snprintf(path, sizeof path, "%s/scene", refdir);
     FILE *f = st == 0 ? fopen(path, "w") : NULL;
     if (st == 0 && f == NULL) {
         cli_say("%s: error: cannot write: %s", path, strerror(errno));
@@ -473,12 +541,18 @@ static int evaluate_scene(conform *cf, const ft_conform_scene *s, const char *gr
             st = EXIT_RUNTIME;
         }
     }
-    snprintf(path, sizeof path, "%s/init.map", dir);
+    snprintf(path, sizeof path, "%s/init.map", refdir);
     if (st == 0 && s->map != NULL)
         st = conform_write(path, s->map, strlen(s->map));
     if (st == 0)
-        st = conform_expected(cf, dir, cf->draws);
-    snprintf(prefix, sizeof prefix, "%s/frictris", dir);
+        st = conform_expected(cf, refdir, cf->draws);
+    snprintf(path, sizeof path, "%s/scene", refdir);
+    if (st == 0)
+        st = copy_file(path, dir, "scene");
+    snprintf(path, sizeof path, "%s/init.map", refdir);
+    if (st == 0 && s->map != NULL)
+        st = copy_file(path, dir, "init.map");
+    snprintf(prefix, sizeof prefix, "%s/frictris", refdir);
     if (st == 0)
         st = run_case(cf, dir, prefix, cf->draws, c);
     return st;
@@ -493,7 +567,7 @@ static int shrink(conform *cf, const char *name, ft_conform_scene *best, conform
     int st = 0;
     *runs = 0;
     size_t cap = bc->cls == CONFORM_TIMEOUT ? CONFORM_SHRINK_HANGS : CONFORM_SHRINK_RUNS;
-    for (size_t k = 0; st == 0 && *runs < cap; k++) {
+    for (size_t k = 0; st == 0 && *runs < cap && !cli_spawn_stopped(); k++) {
         ft_conform_scene cand;
         int r = ft_conform_shrink(best, bc->tap, k, &cand);
         if (r == 0)
@@ -539,7 +613,7 @@ static char *divergence_report(const ft_conform_scene *first, const conform_case
         return NULL;
     ft_conform_scene_describe(first, about, sizeof about);
     fprintf(f, "  the scene first seen: %s\n", about);
-    snprintf(path, sizeof path, "%s/scene", dir);
+    snprintf(path, sizeof path, "%s.ref/scene", dir); /* as written, not as the command left it */
     (void)conform_read(path, 1 << 20, &scene, &slen);
     fprintf(f, "  shrunk in %zu runs to this scene:\n", runs);
     for (char *line = scene; line != NULL && *line;) {
@@ -557,7 +631,7 @@ static int random_stage(conform *cf)
 {
     int st = 0;
     bool stopped = false;
-    for (uint64_t i = 0; st == 0 && i < cf->random; i++) {
+    for (uint64_t i = 0; st == 0 && i < cf->random && !cli_spawn_stopped(); i++) {
         conform_case c;
         memset(&c, 0, sizeof c);
         snprintf(c.suite, sizeof c.suite, "random");
@@ -693,20 +767,34 @@ int cmd_conform(int argc, char **argv)
     memset(&cf, 0, sizeof cf);
     int st = parse_args(argc, argv, &cf);
     if (st == 0)
+        cli_spawn_stop_install(); /* Ctrl-C: the command's group killed, the scratch removed */
+    if (st == 0)
         st = setup(&cf);
     if (st == 0 && !cf.no_vectors)
         st = vector_stage(&cf);
     if (st == 0)
         st = random_stage(&cf);
     bool ok = false;
-    if (st == 0) {
+    if (st == 0 && !cli_spawn_stopped()) {
         area_table(&cf);
         ok = summary(&cf);
     }
-    if (st == 0 && cf.junit != NULL)
+    if (st == 0 && cf.junit != NULL && !cli_spawn_stopped())
         st = conform_junit_write(&cf, cf.junit);
-    if (cf.work[0] != '\0')
+    if (cf.work[0] != '\0') {
         cli_remove_tree(cf.work);
+        if (access(cf.work, F_OK) == 0)
+            cli_say("%s: warning: the scratch folder could not be removed (the command left "
+                    "files that cannot be deleted)",
+                    cf.work);
+    }
+    if (cli_spawn_stopped()) {
+        fflush(stdout);
+        cli_say("error: interrupted by signal %d: the command was killed and the scratch folder "
+                "removed",
+                cli_spawn_stopped());
+        cli_spawn_stop_raise();
+    }
     for (size_t i = 0; i < cf.n_cases; i++)
         free(cf.cases[i].report);
     free(cf.cases);

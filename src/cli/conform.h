@@ -59,6 +59,8 @@ typedef struct conform_case {
  * the option for messages.  0 or EXIT_INPUT after the message. */
 int conform_template_check(const char *tpl, const char *option, const char *allowed,
                            const char *required);
+/* 1 if tpl has the placeholder {name} (not the shell's ${name}). */
+int conform_template_has(const char *tpl, const char *name);
 /* tpl with each {name} replaced by values[i] for names[i], paths shell-
  * quoted (numbers are written as they are).  NULL: out of memory. */
 char *conform_template_fill(const char *tpl, const char *const *names, const char *const *values,

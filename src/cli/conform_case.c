@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #define CONFORM_MAX_BYTES ((size_t)256 << 20) /* verify's cap for one file */
+#define CONFORM_KEEP_BYTES ((size_t)64 << 20) /* a larger file is not copied by --keep */
 
 /* The placeholder at tpl[i] ('{'): the length of its name, letters,
  * digits and '_' closed by '}', or 0 when the brace is not one (the
@@ -42,9 +43,21 @@ static int in_list(const char *list, const char *word, size_t len)
     return 0;
 }
 
+int conform_template_has(const char *tpl, const char *name)
+{
+    for (size_t i = 0; tpl[i]; i++) {
+        const char *p = NULL;
+        size_t len = tpl[i] == '{' ? placeholder(tpl, i, &p) : 0;
+        if (len > 0 && len == strlen(name) && strncmp(p, name, len) == 0)
+            return 1;
+    }
+    return 0;
+}
+
 int conform_template_check(const char *tpl, const char *option, const char *allowed,
                            const char *required)
 {
+    char word[32];
     for (size_t i = 0; tpl[i]; i++) {
         const char *name = NULL;
         size_t len = tpl[i] == '{' ? placeholder(tpl, i, &name) : 0;
@@ -65,7 +78,8 @@ int conform_template_check(const char *tpl, const char *option, const char *allo
         size_t n = strcspn(p, " ");
         char want[32];
         snprintf(want, sizeof want, "{%.*s}", (int)n, p);
-        if (strstr(tpl, want) == NULL)
+        snprintf(word, sizeof word, "%.*s", (int)n, p);
+        if (!conform_template_has(tpl, word))
             return cli_usage_error("%s: the template has no %s: the command must be told where "
                                    "%s",
                                    option, want,
@@ -117,7 +131,9 @@ int conform_read(const char *path, size_t cap, char **text, size_t *len)
 {
     *text = NULL;
     *len = 0;
-    int fd = open(path, O_RDONLY);
+    /* O_NONBLOCK: a FIFO in place of an output must not hang conform (it
+     * is refused below, as everything but a regular file is) */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
     struct stat st;
     if (fd < 0)
         return errno;
@@ -175,8 +191,11 @@ int conform_copy_folder(const char *from, const char *to)
             continue;
         char *text = NULL;
         size_t len = 0;
-        if (conform_read(a, CONFORM_MAX_BYTES, &text, &len) == 0)
+        int e2 = conform_read(a, CONFORM_KEEP_BYTES, &text, &len);
+        if (e2 == 0)
             st = conform_write(b, text, len);
+        else
+            printf("  not kept: %s (%s)\n", a, e2 == EFBIG ? "larger than 64 MiB" : strerror(e2));
         free(text);
     }
     if (d != NULL)
@@ -184,31 +203,43 @@ int conform_copy_folder(const char *from, const char *to)
     return st;
 }
 
-/* The last lines of the command's standard error (at most 8 lines, 800
- * bytes), bytes outside printable ASCII shown as '?'. */
+/* The last lines of the command's standard error (its last 800 bytes, at
+ * most 8 lines), bytes outside printable ASCII shown as '?'.  Only the
+ * tail is read: a command may write gigabytes there. */
 static void stderr_tail(const char *dir, FILE *out)
 {
-    char path[2 * PATH_MAX], *text = NULL;
-    size_t len = 0;
+    char path[2 * PATH_MAX], text[801];
     snprintf(path, sizeof path, "%s/impl.stderr", dir);
-    if (conform_read(path, CONFORM_MAX_BYTES, &text, &len) != 0 || len == 0) {
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    struct stat st;
+    ssize_t len = 0;
+    off_t from = 0;
+    if (fd >= 0 && fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+        from = st.st_size > 800 ? st.st_size - 800 : 0;
+        if (lseek(fd, from, SEEK_SET) == from)
+            len = read(fd, text, 800);
+    }
+    if (fd >= 0)
+        close(fd);
+    if (len <= 0) {
         fprintf(out, "  its standard error is empty\n");
-        free(text);
         return;
     }
-    size_t start = len, lines = 0;
-    while (start > 0 && len - start < 800 && lines <= 8)
-        lines += text[--start] == '\n' && start + 1 < len;
-    fprintf(out, "  its standard error%s:\n    ", start > 0 ? " ends" : "");
-    for (size_t i = start + (start > 0 && lines > 8); i < len; i++) {
+    size_t start = (size_t)len, lines = 0;
+    while (start > 0 && lines <= 8)
+        lines += text[--start] == '\n' && start + 1 < (size_t)len;
+    if (lines > 8 || (from > 0 && start == 0)) /* from a line's start */
+        while (start < (size_t)len && text[start++] != '\n') {
+        }
+    fprintf(out, "  its standard error%s:\n    ", from > 0 || start > 0 ? " ends" : "");
+    for (size_t i = start; i < (size_t)len; i++) {
         char ch = text[i];
-        if (ch == '\n' && i + 1 < len)
+        if (ch == '\n' && i + 1 < (size_t)len)
             fputs("\n    ", out);
         else if (ch != '\n')
             fputc(ch >= 0x20 && ch < 0x7f ? ch : '?', out);
     }
     fputc('\n', out);
-    free(text);
 }
 
 /* The check of one output: kind 't', 'm', 'l' or 'd'. */
@@ -230,21 +261,18 @@ static const char *kind_name(char kind)
 
 /* Compares output k; updates c (the worst class, the first divergence's
  * area and tap) and writes its verdict to out. */
-static void compare_one(const char *dir, const char *actual, const char *expected, char kind,
-                        conform_case *c, FILE *out)
+static void compare_one(const char *dir, const char *actual, const char *expected,
+                        const char *etext, size_t elen, char kind, conform_case *c, FILE *out)
 {
-    char path[2 * PATH_MAX], *etext = NULL, *atext = NULL;
-    size_t elen = 0, alen = 0;
+    char path[2 * PATH_MAX], *atext = NULL;
+    size_t alen = 0;
     snprintf(path, sizeof path, "%s/%s", dir, actual);
     int ea = conform_read(path, CONFORM_MAX_BYTES, &atext, &alen);
-    int ee = ea == 0 ? conform_read(expected, CONFORM_MAX_BYTES, &etext, &elen) : 0;
-    if (ea != 0 || ee != 0) {
-        fprintf(out, "FAIL %s %s: %s: %s\n", kind_name(kind), ea ? actual : expected,
-                ea == ENOENT ? "not written" : "cannot be read", strerror(ea ? ea : ee));
+    if (ea != 0) {
+        fprintf(out, "FAIL %s %s: %s: %s\n", kind_name(kind), actual,
+                ea == ENOENT ? "not written" : "cannot be read", strerror(ea));
         if (c->cls < CONFORM_MISSING)
             c->cls = CONFORM_MISSING;
-        free(atext);
-        free(etext);
         return;
     }
     ft_verify_file e = {expected, etext, elen}, a = {actual, atext, alen};
@@ -275,7 +303,6 @@ static void compare_one(const char *dir, const char *actual, const char *expecte
         }
     }
     free(atext);
-    free(etext);
 }
 
 void conform_evaluate(const conform *cf, const char *command, const char *dir,
@@ -294,13 +321,29 @@ void conform_evaluate(const conform *cf, const char *command, const char *dir,
         snprintf(path, sizeof path, "%s/%s", dir, actual[k]);
         (void)unlink(path); /* what the command writes, not a stale file */
     }
+    /* The expected outputs are read before the command runs: whatever it
+     * writes, it cannot change what it is compared with. */
+    char *etext[4] = {NULL};
+    size_t elen[4] = {0};
+    int ee = 0;
+    for (size_t k = 0; k < n && k < 4 && ee == 0; k++)
+        if ((ee = conform_read(expected[k], CONFORM_MAX_BYTES, &etext[k], &elen[k])) != 0)
+            cli_say("%s: error: cannot read the expected output: %s", expected[k], strerror(ee));
     cli_spawned r;
-    cli_spawn(command, dir, out, err, cf->timeout, &r);
+    memset(&r, 0, sizeof r);
+    if (ee == 0)
+        cli_spawn(command, dir, out, err, cf->timeout, &r);
     c->seconds = r.seconds;
     size_t len = 0;
     FILE *f = open_memstream(&c->report, &len);
-    if (f == NULL)
+    if (f == NULL || ee != 0) {
+        if (f != NULL)
+            fclose(f);
+        c->cls = CONFORM_MISSING;
+        for (size_t k = 0; k < 4; k++)
+            free(etext[k]);
         return;
+    }
     if (!r.started || r.timed_out || !r.exited || r.code != 0) {
         char why[160];
         cli_spawned_text(&r, cf->timeout, why, sizeof why);
@@ -308,9 +351,11 @@ void conform_evaluate(const conform *cf, const char *command, const char *dir,
         fprintf(f, "FAIL the command: %s\n", why);
         stderr_tail(dir, f);
     } else {
-        for (size_t k = 0; k < n; k++)
-            compare_one(dir, actual[k], expected[k], kinds[k], c, f);
+        for (size_t k = 0; k < n && k < 4; k++)
+            compare_one(dir, actual[k], expected[k], etext[k], elen[k], kinds[k], c, f);
     }
+    for (size_t k = 0; k < 4; k++)
+        free(etext[k]);
     if (c->cls != CONFORM_PASS)
         fprintf(f, "  the command: %s\n", command);
     fclose(f);

@@ -14,13 +14,17 @@
 static void xml_text(const char *text, FILE *out)
 {
     for (const unsigned char *p = (const unsigned char *)text; *p; p++) {
+        if (*p == '\n' || *p == '\t') { /* kept in text, and as themselves in attributes */
+            fprintf(out, "&#%d;", *p);
+            continue;
+        }
         switch (*p) {
         case '&': fputs("&amp;", out); break;
         case '<': fputs("&lt;", out); break;
         case '>': fputs("&gt;", out); break;
         case '"': fputs("&quot;", out); break;
         case '\'': fputs("&apos;", out); break;
-        default: fputc(*p == '\n' || *p == '\t' || (*p >= 0x20 && *p < 0x7f) ? *p : '?', out);
+        default: fputc(*p >= 0x20 && *p < 0x7f ? *p : '?', out);
         }
     }
 }

@@ -16,6 +16,36 @@
 #include <time.h>
 #include <unistd.h>
 
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop(int sig) { stop_signal = sig; }
+
+void cli_spawn_stop_install(void)
+{
+    static const int sigs[4] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+    for (int i = 0; i < 4; i++) {
+        struct sigaction sa;
+        /* an ignored SIGPIPE stays ignored: a closed pipe is then EPIPE */
+        if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
+            continue;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_stop;
+        sigemptyset(&sa.sa_mask);
+        (void)sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+int cli_spawn_stopped(void) { return (int)stop_signal; }
+
+void cli_spawn_stop_raise(void)
+{
+    int sig = (int)stop_signal;
+    if (sig == 0)
+        return;
+    cli_install_signal_cleanup();
+    (void)raise(sig); /* the cleanup handler ends the program by sig */
+}
+
 /* The child: its own group, into dir, its streams redirected, then sh. */
 static void child(const char *command, const char *dir, const char *out, const char *err)
 {
@@ -30,6 +60,9 @@ static void child(const char *command, const char *dir, const char *out, const c
     close(o);
     close(e);
     signal(SIGPIPE, SIG_DFL);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
     execl("/bin/sh", "sh", "-c", command, (char *)NULL);
     _exit(127);
 }
@@ -67,11 +100,12 @@ void cli_spawn(const char *command, const char *dir, const char *out, const char
             r->code = errno;
             break;
         }
-        if (cli_now() - start >= timeout) {
+        if (stop_signal != 0 || cli_now() - start >= timeout) {
             (void)kill(-pid, SIGKILL);
             while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
             }
-            r->timed_out = 1;
+            r->timed_out = stop_signal == 0;
+            r->stopped = stop_signal != 0;
             break;
         }
         sleep_ms(wait);
@@ -79,7 +113,7 @@ void cli_spawn(const char *command, const char *dir, const char *out, const char
     }
     (void)kill(-pid, SIGKILL); /* what the command left behind */
     r->seconds = cli_now() - start;
-    if (r->timed_out || !r->started)
+    if (r->timed_out || r->stopped || !r->started)
         return;
     if (WIFEXITED(ws)) {
         r->exited = 1;
@@ -96,6 +130,8 @@ void cli_spawned_text(const cli_spawned *r, double timeout, char *buf, size_t si
         snprintf(buf, size, "could not start /bin/sh: %s", strerror(r->code));
     else if (r->timed_out)
         snprintf(buf, size, "no result within %g s (killed)", timeout);
+    else if (r->stopped)
+        snprintf(buf, size, "killed: conform was interrupted");
     else if (r->signalled)
         snprintf(buf, size, "killed by signal %d (%s)", r->code, strsignal(r->code));
     else if (r->exited && r->code == 126)

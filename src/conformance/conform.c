@@ -337,8 +337,8 @@ int ft_conform_shrink(const ft_conform_scene *s, uint64_t first_tap, size_t k,
 
 ft_area ft_area_of_verdict(const ft_verdict *v)
 {
-    if (strcmp(v->note, "format only") == 0)
-        return FT_AREA_FORMATS;
+    if (strcmp(v->note, "format only") == 0 || strncmp(v->rule, "FORMATS", 7) == 0)
+        return FT_AREA_FORMATS; /* a file that does not read as its format says */
     for (const char *p = v->rule; (p = strchr(p, 'R')) != NULL; p++) {
         char *end;
         long r = strtol(p + 1, &end, 10);

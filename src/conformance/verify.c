@@ -384,8 +384,14 @@ static const char *draw_rule(const char *line)
     if (strstr(line, " pick ") != NULL || strstr(line, " u1 ") != NULL ||
         strstr(line, " u2 ") != NULL || strstr(line, " u3 ") != NULL)
         return "R11(c): I(N), u1, u2, u3 for every step, frozen or not";
-    if (line[0] == 'E')
-        return "the change this draw caused (R7 falls, R11(c) moves and turns)";
+    if (strncmp(line, "E move ", 7) == 0 || strncmp(line, "E turn ", 7) == 0)
+        return "R11(c): the move, then the turn, of the excitation step the draws above decided";
+    if (strncmp(line, "E fall ", 7) == 0)
+        return "R7 (one fall step, DL or DR, in R8's rain or in R11(d)'s sweep)";
+    if (strncmp(line, "E place ", 8) == 0)
+        return "R8 (the drop placed at the top row when admissible)";
+    if (strncmp(line, "E sweep", 7) == 0)
+        return "R11(d): sweeps in site order until one moves no grain (that one included)";
     return "R6 (the raw stream and its primitives)";
 }
 

@@ -125,6 +125,54 @@ check "... in R9-R10" 1 1 "governed by: R9" q.out
 # braces of the shell and of awk pass through the template
 "$F" conform --no-vectors --random 2 --run "{ $F run {scene} --trace {trace} --final-map {map}; } && awk '{print \$0}' {trace} >/dev/null" >brace.out 2>&1
 check "the shell's and awk's braces pass" $? 0 "conform: PASS" brace.out
+# outputs inside the vectors, which conform reads: refused, nothing written
+cp -R "$V" vec
+"$F" conform --vectors vec --run "$RUN" --junit vec/trajectories/H1.csv >in.out 2>in.err
+st=$?
+if [ $st -eq 2 ] && [ ! -s in.out ] && cmp -s vec/trajectories/H1.csv "$V/trajectories/H1.csv" &&
+    grep -q "error: --junit is inside the vectors' folder vec, which conform reads" in.err; then
+    ok "--junit inside the vectors is refused"
+else
+    fail "--junit inside the vectors: status $st, $(cat in.err)"
+fi
+"$F" conform --vectors vec --run "$RUN" --keep vec/failures >in.out 2>in.err
+if [ $? -eq 2 ] && [ ! -e vec/failures ]; then ok "--keep inside the vectors is refused"; else fail "--keep inside the vectors"; fi
+rm -rf vec
+# hostile commands (issue 11's hostile pass)
+mkfifo_cmd="$F run {scene} --trace {trace} --final-map {map}; rm {map}; mkfifo {map}"
+timeout 60 "$F" conform --no-vectors --random 1 --timeout 5 --run "$mkfifo_cmd" >fifo.out 2>&1
+check "a FIFO in place of an output is refused, not waited on" $? 1 "FAIL map impl.map: cannot be read" fifo.out
+"$F" conform --no-vectors --random 3 --keep kept2 --run "echo garbage > frictris.csv; $F run {scene} --trace {trace} --final-map {map}; echo edited >> {scene}" >own.out 2>&1
+check "what the command writes in its folder does not reach frictris's outputs" $? 0 "conform: PASS" own.out
+"$F" conform --no-vectors --random 1 --keep kept3 --run "echo 'MALICIOUS EDIT' > {scene}; exit 1; : {trace} {map}" >edit.out 2>&1
+if ! grep -q "^    MALICIOUS" edit.out && grep -q "^width = " kept3/random-0/scene && ! grep -q MALICIOUS kept3/random-0/scene; then
+    ok "the report and --keep show the scene as it was run, not as the command left it"
+else
+    fail "the edited scene is reported or kept"
+fi
+"$F" conform --no-vectors --random 1 --run "head -c 3000000 /dev/zero | tr '\\0' x >&2; echo LAST LINE >&2; exit 1; : {scene} {trace} {map}" >big.out 2>&1
+check "the end of a large standard error is quoted" $? 1 "LAST LINE" big.out
+"$F" conform --no-vectors --random 2 --run "$F run {scene} --trace {trace} --final-map {map}" <&- >closed.out 2>&1
+check "conform's standard input closed: the command still gets /dev/null" $? 0 "conform: PASS" closed.out
+"$F" conform --no-vectors --random 2 --run "$F run {scene} --trace {trace} --final-map {map}" 2>&- >closed2.out
+check "conform's standard error closed" $? 0 "conform: PASS" closed2.out
+for sig in INT TERM; do
+    nap=2$$
+    "$F" conform --no-vectors --random 5 --run "sleep $nap; : {scene} {trace} {map}" >sig.out 2>sig.err &
+    pid=$!
+    sleep 1
+    kill -$sig $pid
+    wait $pid
+    st=$?
+    sleep 0.2
+    if [ $st -gt 128 ] && grep -q "interrupted by signal" sig.err && [ -z "$(ls scratch)" ] &&
+        ! pgrep -f "^sleep $nap\$" >/dev/null; then
+        ok "SIG$sig: the command killed, the scratch folder removed, conform ended by the signal ($st)"
+    else
+        fail "SIG$sig: status $st, $(cat sig.err), scratch: $(ls scratch)"
+        pkill -f "^sleep $nap\$"
+    fi
+done
 if [ -z "$(ls scratch)" ]; then ok "no scratch folder left by the failing runs"; else fail "scratch left: $(ls scratch)"; fi
 
 [ $fails -eq 0 ] || { echo "$fails checks failed"; exit 1; }

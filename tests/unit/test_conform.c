@@ -187,6 +187,7 @@ START_TEST(areas_of_rules)
         {"R12: mu(0) = 0", FT_AREA_R11_R13},
         {"FORMATS section 3: t, then the recorded columns", FT_AREA_FORMATS},
         {"the scene's width and height (R1)", FT_AREA_R9_R10},
+        {"FORMATS section 2 (and R3 for the configuration)", FT_AREA_FORMATS},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         snprintf(v.rule, sizeof v.rule, "%s", cases[i].rule);
@@ -254,6 +255,34 @@ START_TEST(first_differing_draw)
 }
 END_TEST
 
+/* A draw log that departs at a change names the rule of that change, and
+ * so the area of conform's table. */
+START_TEST(areas_of_changes_in_draw_logs)
+{
+    static const struct {
+        const char *expected, *actual;
+        ft_area area;
+    } cases[] = {
+        {"E turn 1 -> 2 0 B\n", "D 11 1475200816 I(3) pick 1 1 -1 -> grain 1\n", FT_AREA_R11_R13},
+        {"E move 1 -> 2 2 A\n", "E sweep\n", FT_AREA_R11_R13},
+        {"E sweep\n", "E fall 0 -> 1 1 B\n", FT_AREA_R11_R13},
+        {"E fall 0 -> 1 1 B\n", "E fall 0 -> 3 1 B\n", FT_AREA_R7_R8},
+        {"E place 0 -> 0 2 B\n", "E place 0 -> 2 2 B\n", FT_AREA_R7_R8},
+        {"D 0 5 coin fall 0 0 0 -> DL\n", "D 0 5 coin fall 0 0 0 -> DR\n", FT_AREA_R7_R8},
+        {"D 0 5 U u3 1 0 2 -> no turn\n", "D 0 5 U u3 1 0 2 -> turn if 3 free and admissible\n",
+         FT_AREA_R11_R13},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ft_verify_file e = F(cases[i].expected), a = F(cases[i].actual);
+        ft_verdict v;
+        memset(&v, 0, sizeof v);
+        ck_assert_int_eq(ft_verify_draws(&e, &a, &v), FT_OK);
+        ck_assert_int_eq(v.pass, 0);
+        ck_assert_msg(ft_area_of_verdict(&v) == cases[i].area, "%s: %s", cases[i].expected, v.rule);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("conform");
@@ -264,6 +293,7 @@ int main(void)
     tcase_add_test(tc, shrink_crops_a_map);
     tcase_add_test(tc, areas_of_rules);
     tcase_add_test(tc, first_differing_draw);
+    tcase_add_test(tc, areas_of_changes_in_draw_logs);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

@@ -273,7 +273,7 @@ START_TEST(verify_draws_divergences)
     } cases[] = {
         {"D 0 6 I(3) rain-site 0 0 0 -> k=0 x=0\n", "R8"},
         {"D 2 9 coin fall 0 0 0 -> DR\n", "R7"},
-        {"E place 0 -> 2 2 A\n", "change"},
+        {"E place 0 -> 2 2 A\n", "R8 (the drop placed"},
         {"D 3 11 I(1) pick 1 0 -1 -> grain 1\n", "R11(c)"},
         {"D 5 16 raw - 0 0 -1 -> U=0x1p-1\n", "R6"},
     };
