@@ -238,7 +238,7 @@ void cli_remove_temporaries(void)
         (void)unlink(pending[n_pending - 1]);
 }
 
-void cli_install_signal_cleanup(void)
+void cli_install_stop_handler(void (*handler)(int))
 {
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
@@ -248,11 +248,13 @@ void cli_install_signal_cleanup(void)
         if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
             continue;
         memset(&sa, 0, sizeof sa);
-        sa.sa_handler = remove_temporaries_and_die;
+        sa.sa_handler = handler;
         sigemptyset(&sa.sa_mask);
         (void)sigaction(sigs[i], &sa, NULL);
     }
 }
+
+void cli_install_signal_cleanup(void) { cli_install_stop_handler(remove_temporaries_and_die); }
 
 /* The descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N,
  * /proc/self/fd/N), or -1: output to it goes to the descriptor as it is

@@ -20,20 +20,7 @@ static volatile sig_atomic_t stop_signal;
 
 static void on_stop(int sig) { stop_signal = sig; }
 
-void cli_spawn_stop_install(void)
-{
-    static const int sigs[4] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
-    for (int i = 0; i < 4; i++) {
-        struct sigaction sa;
-        /* an ignored SIGPIPE stays ignored: a closed pipe is then EPIPE */
-        if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
-            continue;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_stop;
-        sigemptyset(&sa.sa_mask);
-        (void)sigaction(sigs[i], &sa, NULL);
-    }
-}
+void cli_spawn_stop_install(void) { cli_install_stop_handler(on_stop); }
 
 int cli_spawn_stopped(void) { return (int)stop_signal; }
 

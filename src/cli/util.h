@@ -108,6 +108,9 @@ int cli_output_open_in(cli_output *o, const char *dir, const char *name, const c
 
 /* Removes the program's unfinished temporaries when a signal ends it. */
 void cli_install_signal_cleanup(void);
+/* handler for the stop signals, SIGINT, SIGTERM, SIGHUP and SIGPIPE (an
+ * ignored SIGPIPE stays ignored). */
+void cli_install_stop_handler(void (*handler)(int));
 /* Removes them now (for a handler that ends the program, e.g. exact's). */
 void cli_remove_temporaries(void);
 
