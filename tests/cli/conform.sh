@@ -125,6 +125,36 @@ check "... in R9-R10" 1 1 "governed by: R9" q.out
 # braces of the shell and of awk pass through the template
 "$F" conform --no-vectors --random 2 --run "{ $F run {scene} --trace {trace} --final-map {map}; } && awk '{print \$0}' {trace} >/dev/null" >brace.out 2>&1
 check "the shell's and awk's braces pass" $? 0 "conform: PASS" brace.out
+# the JUnit file of each kind of failure parses and names it
+"$F" conform --no-vectors --random 1 --junit fail.xml --run 'echo "<&\"x\">" >&2; exit 4; {scene} {trace} {map}' >/dev/null 2>&1
+"$F" conform --no-vectors --random 1 --timeout 1 --junit hang.xml --run 'sleep 5; : {scene} {trace} {map}' >/dev/null 2>&1
+"$F" conform --no-vectors --random 1 --junit none.xml --run ': {scene} {trace} {map}' >/dev/null 2>&1
+"$F" conform --no-vectors --random 1 --junit fmt.xml --run "$F run {scene} --trace {trace} --final-map {map}; sed -i 's/^0,/0.0,/' {trace}" >/dev/null 2>&1
+for k in "fail:the command failed" "hang:the command did not end in time" "none:an output was not written" "fmt:format only"; do
+    x=${k%%:*} m=${k#*:}
+    if python3 -c 'import sys, xml.dom.minidom as m; m.parse(sys.argv[1])' "$x.xml" 2>/dev/null && grep -q "failure message=\"$m" "$x.xml"; then
+        ok "JUnit: '$m' in a file that parses"
+    else
+        fail "JUnit of $x: $(head -c 600 "$x.xml")"
+    fi
+done
+"$F" conform --no-vectors --random 1 --run 'no-such-implementation-x {scene} {trace} {map}' >nf.out 2>&1
+check "a command that is not found" $? 1 "exit status 127 (command not found)" nf.out
+mkdir "it's a folder"
+TMPDIR="$tmp/it's a folder" "$F" conform --no-vectors --random 2 --run "$RUN" >quote.out 2>&1
+check "a scratch folder whose path holds a quote" $? 0 "conform: PASS" quote.out
+TMPDIR=/nonexistent-folder "$F" conform --no-vectors --random 1 --run "$RUN" >notmp.out 2>&1
+check "TMPDIR that does not exist: /tmp instead" $? 0 "conform: PASS" notmp.out
+# folders that are not the vectors conform needs
+mkdir -p novec/trajectories lvec/trajectories
+cp "$V/trajectories/H1.scene" lvec/trajectories/
+echo '{"cases": [{"name": "x"}]}' >lvec/loads.json
+"$F" conform --vectors novec --run "$RUN" >nv.out 2>nv.err
+check "a vectors' folder without trajectories" $? 2 "no trajectory (NAME.scene)" nv.err
+"$F" conform --vectors novec --run "$RUN" --loads "$LOADS" >nv.out 2>nv.err
+check "--loads without loads.json" $? 2 "--loads needs the loads vectors' index" nv.err
+"$F" conform --vectors lvec --run "$RUN" --loads "$LOADS" >lv.out 2>lv.err
+check "a loads.json that is not the vectors' index" $? 2 "not the loads vectors' index" lv.err
 # outputs inside the vectors, which conform reads: refused, nothing written
 cp -R "$V" vec
 "$F" conform --vectors vec --run "$RUN" --junit vec/trajectories/H1.csv >in.out 2>in.err
