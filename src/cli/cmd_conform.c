@@ -29,7 +29,8 @@ static const char *const loads_names[4] = {"map", "w_c", "q", "loads"};
 /* ------------------------------------------------------------ options */
 
 /* The value of option `name` at argv[*i] ("--name V" or "--name=V"), or
- * NULL when argv[*i] is not that option.  *dup: it was given before. */
+ * NULL when argv[*i] is not that option (*missing set when it is, without
+ * its value). */
 static const char *option_value(int argc, char **argv, int *i, const char *name, int *missing)
 {
     size_t n = strlen(name);
@@ -60,7 +61,6 @@ static int parse_numbers(conform *cf, const char *random, const char *seed, cons
 {
     cf->random = 0;
     cf->seed = 1;
-    cf->timeout = 60;
     if (random != NULL && !cli_parse_uint(random, strlen(random), 0, 1000000, &cf->random))
         return cli_usage_error("--random %s: must be an integer in [0, 1000000]", random);
     if (seed != NULL && !cli_parse_uint(seed, strlen(seed), 1, UINT32_MAX, &cf->seed))
@@ -217,11 +217,9 @@ static int copy_file(const char *src, const char *dir, const char *name)
 {
     char *text = NULL, path[2 * PATH_MAX];
     size_t len = 0;
-    int e = conform_read(src, (size_t)256 << 20, &text, &len);
-    if (e != 0) {
-        cli_say("%s: error: cannot read: %s", src, strerror(e));
-        return e == ENOENT || e == EISDIR ? EXIT_INPUT : EXIT_RUNTIME;
-    }
+    int e = cli_read_file(src, CLI_VERIFY_MAX_BYTES, NULL, &text, &len);
+    if (e != 0)
+        return e;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     int st = conform_write(path, text, len);
     free(text);
@@ -331,8 +329,7 @@ static int list_names(const char *folder, const char *ext, char ***names, size_t
     int st = 0;
     for (struct dirent *e; st == 0 && (e = readdir(d)) != NULL;) {
         size_t len = strlen(e->d_name);
-        if (len <= elen || strcmp(e->d_name + len - elen, ext) != 0 ||
-            (strcmp(ext, ".map") != 0 && strstr(e->d_name, ".init.map") != NULL))
+        if (len <= elen || strcmp(e->d_name + len - elen, ext) != 0)
             continue;
         if (*n == cap) {
             cap = cap ? 2 * cap : 64;
@@ -463,11 +460,9 @@ static int loads_stage(conform *cf)
     char path[PATH_MAX + 16], *text = NULL;
     size_t len = 0;
     snprintf(path, sizeof path, "%s/loads.json", cf->vectors);
-    int e = conform_read(path, (size_t)64 << 20, &text, &len);
-    if (e != 0) {
-        cli_say("%s: error: cannot read: %s", path, strerror(e));
-        return EXIT_INPUT;
-    }
+    int e = cli_read_file(path, (size_t)64 << 20, NULL, &text, &len);
+    if (e != 0)
+        return e;
     const char *p = strstr(text, "\"cases\""), *end = text + len;
     int st = p == NULL ? EXIT_INPUT : 0, cases = 0;
     while (st == 0 && p != NULL && !cli_spawn_stopped() &&

@@ -22,8 +22,6 @@
 #define FT_VECTORS_FROM_BINDIR "../share/frictris/vectors"
 #endif
 
-#define VERIFY_MAX_BYTES ((size_t)256 << 20)
-
 /* Moves the files of the tree src into the tree dst, making dst's folders
  * as needed.  check: only verifies that every file can replace its
  * namesake (absent, or a file; a folder for a folder), so that a conflict
@@ -153,9 +151,9 @@ static int compare(int k, kind kd, const char *expected, const char *actual, boo
 {
     ft_verify_file e = {expected, NULL, 0}, a = {actual, NULL, 0};
     char *etext = NULL, *atext = NULL;
-    int status = cli_read_file(expected, VERIFY_MAX_BYTES, NULL, &etext, &e.len);
+    int status = cli_read_file(expected, CLI_VERIFY_MAX_BYTES, NULL, &etext, &e.len);
     if (status == 0)
-        status = cli_read_file(actual, VERIFY_MAX_BYTES, NULL, &atext, &a.len);
+        status = cli_read_file(actual, CLI_VERIFY_MAX_BYTES, NULL, &atext, &a.len);
     e.text = etext;
     a.text = atext;
     ft_verdict v;

@@ -12,23 +12,25 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define CONFORM_MAX_BYTES ((size_t)256 << 20) /* verify's cap for one file */
 #define CONFORM_KEEP_BYTES ((size_t)64 << 20) /* a larger file is not copied by --keep */
 
 /* The placeholder at tpl[i] ('{'): the length of its name, letters,
  * digits and '_' closed by '}', or 0 when the brace is not one (the
  * shell's `${VAR}`, `{ cmd; }`, awk's `{print $1}` pass as they are). */
+static bool name_char(char c)
+{
+    return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
 static size_t placeholder(const char *tpl, size_t i, const char **name)
 {
     if (i > 0 && tpl[i - 1] == '$')
         return 0;
-    size_t n = 0;
-    while (tpl[i + 1 + n] == '_' || (tpl[i + 1 + n] >= 'a' && tpl[i + 1 + n] <= 'z') ||
-           (tpl[i + 1 + n] >= 'A' && tpl[i + 1 + n] <= 'Z') ||
-           (tpl[i + 1 + n] >= '0' && tpl[i + 1 + n] <= '9'))
-        n++;
     *name = tpl + i + 1;
-    return tpl[i + 1 + n] == '}' ? n : 0;
+    size_t n = 0;
+    while (name_char((*name)[n]))
+        n++;
+    return (*name)[n] == '}' ? n : 0;
 }
 
 /* 1 if the word of length len is in the space-separated list. */
@@ -57,7 +59,6 @@ int conform_template_has(const char *tpl, const char *name)
 int conform_template_check(const char *tpl, const char *option, const char *allowed,
                            const char *required)
 {
-    char word[32];
     for (size_t i = 0; tpl[i]; i++) {
         const char *name = NULL;
         size_t len = tpl[i] == '{' ? placeholder(tpl, i, &name) : 0;
@@ -76,17 +77,16 @@ int conform_template_check(const char *tpl, const char *option, const char *allo
     }
     for (const char *p = required; *p;) {
         size_t n = strcspn(p, " ");
-        char want[32];
-        snprintf(want, sizeof want, "{%.*s}", (int)n, p);
+        char word[32];
         snprintf(word, sizeof word, "%.*s", (int)n, p);
         if (!conform_template_has(tpl, word))
-            return cli_usage_error("%s: the template has no %s: the command must be told where "
+            return cli_usage_error("%s: the template has no {%s}: the command must be told where "
                                    "%s",
-                                   option, want,
-                                   strcmp(want, "{scene}") == 0   ? "the scene file is"
-                                   : strcmp(want, "{map}") == 0   ? "the map is"
-                                   : strcmp(want, "{trace}") == 0 ? "to write the trace"
-                                                                  : "its value or output is");
+                                   option, word,
+                                   strcmp(word, "scene") == 0   ? "the scene file is"
+                                   : strcmp(word, "map") == 0   ? "the map is"
+                                   : strcmp(word, "trace") == 0 ? "to write the trace"
+                                                                : "its value or output is");
         p += n + (p[n] == ' ');
     }
     return 0;
@@ -137,10 +137,14 @@ int conform_read(const char *path, size_t cap, char **text, size_t *len)
     struct stat st;
     if (fd < 0)
         return errno;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        int e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
         close(fd);
         return e;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
     }
     if ((uint64_t)st.st_size > cap) {
         close(fd);
@@ -167,7 +171,10 @@ int conform_read(const char *path, size_t cap, char **text, size_t *len)
 int conform_write(const char *path, const char *text, size_t len)
 {
     FILE *f = fopen(path, "wb");
-    if (f == NULL || fwrite(text, 1, len, f) != len || fclose(f) != 0) {
+    bool ok = f != NULL && fwrite(text, 1, len, f) == len;
+    if (f != NULL && fclose(f) != 0)
+        ok = false;
+    if (!ok) {
         cli_say("%s: error: cannot write: %s", path, strerror(errno));
         return EXIT_RUNTIME;
     }
@@ -267,7 +274,7 @@ static void compare_one(const char *dir, const char *actual, const char *expecte
     char path[2 * PATH_MAX], *atext = NULL;
     size_t alen = 0;
     snprintf(path, sizeof path, "%s/%s", dir, actual);
-    int ea = conform_read(path, CONFORM_MAX_BYTES, &atext, &alen);
+    int ea = conform_read(path, CLI_VERIFY_MAX_BYTES, &atext, &alen);
     if (ea != 0) {
         fprintf(out, "FAIL %s %s: %s: %s\n", kind_name(kind), actual,
                 ea == ENOENT ? "not written" : "cannot be read", strerror(ea));
@@ -327,7 +334,7 @@ void conform_evaluate(const conform *cf, const char *command, const char *dir,
     size_t elen[4] = {0};
     int ee = 0;
     for (size_t k = 0; k < n && k < 4 && ee == 0; k++)
-        if ((ee = conform_read(expected[k], CONFORM_MAX_BYTES, &etext[k], &elen[k])) != 0)
+        if ((ee = conform_read(expected[k], CLI_VERIFY_MAX_BYTES, &etext[k], &elen[k])) != 0)
             cli_say("%s: error: cannot read the expected output: %s", expected[k], strerror(ee));
     cli_spawned r;
     memset(&r, 0, sizeof r);

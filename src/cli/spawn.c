@@ -40,12 +40,16 @@ static void child(const char *command, const char *dir, const char *out, const c
     int in = open("/dev/null", O_RDONLY);
     int o = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     int e = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    /* With conform's own 0, 1 or 2 closed, open() returns those numbers:
+     * in < o < e, so the dup2 in this order never overwrites a source
+     * still needed, and only descriptors above 2 are closed afterwards. */
     if (in < 0 || o < 0 || e < 0 || dup2(in, STDIN_FILENO) < 0 || dup2(o, STDOUT_FILENO) < 0 ||
         dup2(e, STDERR_FILENO) < 0 || chdir(dir) != 0)
         _exit(126);
-    close(in);
-    close(o);
-    close(e);
+    const int fds[3] = {in, o, e};
+    for (int k = 0; k < 3; k++)
+        if (fds[k] > STDERR_FILENO)
+            close(fds[k]);
     signal(SIGPIPE, SIG_DFL);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);

@@ -216,6 +216,10 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
  * NULL for a run, whose configurations are relaxed.  0 otherwise. */
 int cli_exact_guard(const ft_params *p, const ft_config *cfg, const char *map, const ft_diag *at);
 
+/* The largest output of another implementation that verify and conform
+ * read (a trace, a map, a loads dump, a draw log). */
+#define CLI_VERIFY_MAX_BYTES ((size_t)256 << 20)
+
 /* The folder of the vectors (verify, conform): option if not NULL, else
  * $FRICTRIS_VECTORS, else share/frictris/vectors beside the program. */
 void cli_vectors_dir(const char *option, char *dir, size_t size);

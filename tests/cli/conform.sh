@@ -186,6 +186,10 @@ check "the end of a large standard error is quoted" $? 1 "LAST LINE" big.out
 check "conform's standard input closed: the command still gets /dev/null" $? 0 "conform: PASS" closed.out
 "$F" conform --no-vectors --random 2 --run "$F run {scene} --trace {trace} --final-map {map}" 2>&- >closed2.out
 check "conform's standard error closed" $? 0 "conform: PASS" closed2.out
+# ... and the command's own streams are the files and /dev/null all the same
+"$F" conform --no-vectors --random 1 --run 'readlink /proc/self/fd/0 >&2; echo to-stderr >&2; exit 3; : {scene} {trace} {map}' <&- 2>&- >closed3.out
+check "conform's stdin and stderr closed: the command's stdin is /dev/null" $? 1 "/dev/null" closed3.out
+check "... and its standard error reaches the report" 1 1 "to-stderr" closed3.out
 for sig in INT TERM; do
     nap=2$$
     "$F" conform --no-vectors --random 5 --run "sleep $nap; : {scene} {trace} {map}" >sig.out 2>sig.err &
