@@ -4,7 +4,7 @@
 # ctest (label fuzz) replays fuzz/corpus/TARGET and fuzz/regressions/TARGET
 # with it.  With -DFRICTRIS_FUZZ=ON (clang) it also makes the libFuzzer
 # binaries fuzz_TARGET, with ASan + UBSan; `make fuzz` runs a campaign.
-set(FRICTRIS_FUZZ_TARGETS scene map loads dynamics)
+set(FRICTRIS_FUZZ_TARGETS scene map loads dynamics checkpoint)
 
 add_library(frictris_fuzzsupport STATIC fuzz_data_producer.c)
 frictris_target(frictris_fuzzsupport)

@@ -76,7 +76,7 @@ endif()
 # ------------------------------------------- io (the formats of FORMATS.md)
 frictris_layer(io
   io/scene.c io/map.c io/trace.c io/loads_dump.c io/drawlog.c io/sweep_file.c
-  io/sweep_index.c io/csv.c io/path.c io/manifest.c)
+  io/sweep_index.c io/csv.c io/path.c io/manifest.c io/checkpoint.c)
 target_link_libraries(frictris_io PUBLIC frictris_model)
 list(APPEND FRICTRIS_LIBRARIES io)
 

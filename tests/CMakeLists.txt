@@ -142,6 +142,18 @@ frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
 frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
 frictris_script_test(cli/exact-memory cli 300 ${T}/cli/exact_memory.sh)
 frictris_script_test(cli/help cli 60 ${T}/cli/help.sh)
+frictris_script_test(cli/checkpoint cli 600 ${T}/cli/checkpoint.sh
+                     ${PROJECT_SOURCE_DIR}/spec/vectors)
+# A sweep sharded under GNU parallel, killed with SIGKILL midway, rerun,
+# merged and compared with a single sweep (label parallel: the default
+# preset only; Debian's parallel package, .ci/install-deps).
+frictris_script_test(cluster/parallel parallel 600 ${T}/cluster/parallel.sh ${T}/data/cluster)
+# The same sweep as a SLURM job array of 4 tasks on a single-node cluster
+# started for the test (tests/cluster/slurm_cluster.sh; root, Debian's
+# slurm-wlm and munge), a task requeued mid-run, the merge job's folder
+# compared with a single sweep (label slurm: the default preset only).
+frictris_script_test(cluster/slurm slurm 600 ${T}/cluster/slurm.sh ${T}/data/cluster)
+set_tests_properties(cluster/slurm PROPERTIES RUN_SERIAL TRUE)
 frictris_script_test(paper/tiny paper 600 ${T}/cli/paper.sh)
 frictris_script_test(property/determinism property 300 ${T}/property/determinism.sh)
 frictris_script_test(conform/program "conform;cli" 300 ${T}/cli/conform.sh

@@ -17,7 +17,9 @@
  * a scene does not ask for would cost (loads, mu, the map); 3. the
  * precision modes (spec/MODEL.md R15): time per load pass and errors
  * against exact arithmetic on deep piles; 4. the counts behind schedule =
- * move's cost; 5. the work and time per grain-tap by box size. */
+ * move's cost; 5. the work and time per grain-tap by box size; 6. a
+ * checkpoint's size and the time to write one (spec/FORMATS.md section 11),
+ * against the taps between two. */
 #define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
 #include "frictris/frictris.h"
 #include "model/engine_fast.h"
@@ -411,6 +413,62 @@ static size_work work_of_size(int32_t L, int quick)
 
 /* -------------------------------------------------------------- main */
 
+/* A checkpoint of the rain of seed 1 at L = H = L, written as the program
+ * writes one (text, fsync, rename), and 100 taps timed on the same pile. */
+typedef struct checkpoint_cost {
+    int32_t L;
+    size_t grains;
+    double bytes, write_s, taps_s;
+} checkpoint_cost;
+
+static checkpoint_cost checkpoint_of(int32_t L, int quick)
+{
+    ft_params p;
+    ft_params_init(&p);
+    p.width = p.height = L;
+    p.engine = FT_ENGINE_FAST;
+    p.taps = 200;
+    ft_sim *sim = NULL;
+    if (ft_sim_new(&p, NULL, NULL, &sim) != FT_OK)
+        die("out of memory");
+    checkpoint_cost c = {L, ft_sim_observe(sim)->N, 0, INFINITY, 0};
+    ft_checkpoint ck;
+    ft_checkpoint_init(&ck);
+    snprintf(ck.program, sizeof ck.program, "%s", FT_VERSION);
+    snprintf(ck.spec, sizeof ck.spec, "%s", FT_SPEC_VERSION);
+    static char scene[] = "width = 100\nheight = 100\nengine = fast\n";
+    ck.scene_text = scene;
+    char path[] = "/tmp/frictris-bench-ckpt.XXXXXX";
+    int fd = mkstemp(path);
+    if (fd < 0)
+        die("cannot create a temporary file");
+    close(fd);
+    char tmp[sizeof path + 4];
+    snprintf(tmp, sizeof tmp, "%s.new", path);
+    for (int k = 0; k < (quick ? 1 : 5); k++) {
+        double t0 = now();
+        ck.last = *ft_sim_observe(sim);
+        ft_rng_get_state(ft_sim_rng(sim), &ck.rng);
+        ck.cfg = (ft_config *)ft_sim_config(sim);
+        FILE *f = fopen(tmp, "wb");
+        if (f == NULL || ft_checkpoint_write(&ck, f) != FT_OK || fflush(f) != 0 ||
+            fsync(fileno(f)) != 0)
+            die("cannot write a checkpoint");
+        c.bytes = (double)ftell(f);
+        fclose(f);
+        if (rename(tmp, path) != 0)
+            die("cannot rename a checkpoint");
+        c.write_s = fmin(c.write_s, now() - t0);
+    }
+    unlink(path);
+    double t0 = now();
+    for (int t = 0; t < 100; t++)
+        ft_sim_tap(sim);
+    c.taps_s = now() - t0;
+    ft_sim_free(sim);
+    return c;
+}
+
 int main(int argc, char **argv)
 {
     int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
@@ -631,6 +689,24 @@ int main(int argc, char **argv)
         size_work w = work_of_size(sizes[k], quick);
         printf("| %d | %.0f | %.4f | %.4f | %.1f | %.1f |\n", (int)sizes[k], w.grains, w.changes,
                w.falls, w.ns, rows[k].mem[1] * w.grains / 1e6);
+    }
+    printf("\n");
+
+    /* 6 */
+    fprintf(stderr, "section 6\n");
+    printf("## 6. Checkpoints (spec/FORMATS.md section 11; engine = fast, w_c = 12)\n\n");
+    printf("A checkpoint as `run --checkpoint` writes it: the text (ft_checkpoint_write), "
+           "flushed and fsync()ed, in a temporary renamed into place; the best of %d. "
+           "Against the time of 100 taps of the same pile, the overhead of "
+           "`--checkpoint-every 100`.\n\n",
+           quick ? 1 : 5);
+    printf("| L = H | N | bytes | write (ms) | 100 taps (ms) | overhead at every 100 taps "
+           "|\n|---|---|---|---|---|---|\n");
+    static const int32_t ck_quick[] = {20, 40}, ck_full[] = {100, 1000};
+    for (int k = 0; k < 2; k++) {
+        checkpoint_cost c = checkpoint_of((quick ? ck_quick : ck_full)[k], quick);
+        printf("| %d | %zu | %.0f | %.2f | %.1f | %.2f%% |\n", (int)c.L, c.grains, c.bytes,
+               1e3 * c.write_s, 1e3 * c.taps_s, 100.0 * c.write_s / c.taps_s);
     }
     printf("\n");
 

@@ -18,9 +18,9 @@ add_custom_command(
 
 add_library(frictris_cli STATIC
   cli.c message.c files.c options.c scene_load.c exact_guard.c
-  cmd_run.c cmd_map.c cmd_render.c cmd_verify.c
+  cmd_run.c checkpoint.c cmd_map.c cmd_render.c cmd_verify.c
   cmd_conform.c conform_case.c conform_junit.c spawn.c
-  sweepdir.c lock.c cmd_sweep.c cmd_merge.c cmd_fit.c
+  sweepdir.c lock.c cmd_sweep.c sweep_slurm.c cmd_merge.c cmd_fit.c
   cmd_paper.c paper_figures.c paper_report.c gnuplot.c
   ${CMAKE_CURRENT_BINARY_DIR}/paper_templates.c)
 frictris_target(frictris_cli)

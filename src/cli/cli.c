@@ -28,11 +28,17 @@ static const command *command_of(const char *name);
 static const command commands[] = {
     {"run", cmd_run,
      "run [SCENE] [--set KEY=VALUE]... [--trace FILE] [--final-map FILE]\n"
-     "      [--final-loads FILE] [--draws FILE] [--progress]\n",
+     "      [--final-loads FILE] [--draws FILE] [--progress]\n"
+     "      [--checkpoint FILE [--checkpoint-every TAPS] [--checkpoint-seconds S]]\n"
+     "      [--resume FILE]\n",
      "        Run a scene (default: the embedded default scene) and write its\n"
      "        trace (CSV, stdout by default) and, if asked, the final map and\n"
      "        the final configuration's loads, and a log of every draw.\n"
-     "        --progress: progress lines on stderr for logs (every 10 s).\n"},
+     "        --progress: progress lines on stderr for logs (every 10 s).\n"
+     "        --checkpoint: the trace written in place and the run's state\n"
+     "        saved in FILE after tap 0, every TAPS taps or S seconds, on\n"
+     "        SIGUSR1, and on SIGTERM/SIGINT/SIGHUP (then exit 3); --resume\n"
+     "        FILE continues it, byte for byte (spec/FORMATS.md section 11).\n"},
     {"scene", cmd_scene, "scene [SCENE] [--set KEY=VALUE]...\n",
      "        Print the scene as it will run, every key spelled out.\n"},
     {"check", cmd_check,
@@ -61,9 +67,13 @@ static const command commands[] = {
      "        case) of the vectors and N random scenes; compare with frictris,\n"
      "        shrink the first divergence to a small scene and name its first\n"
      "        differing draw and rules.  Exit 0 if all conform, 1 if not.\n"},
-    {"sweep", cmd_sweep, "sweep SWEEP [-j N] [--shard I/N] [--out DIR] [--status]\n",
+    {"sweep", cmd_sweep,
+     "sweep SWEEP [-j N] [--shard I/N] [--out DIR] [--status] [--wait]\n"
+     "      | sweep SWEEP [--out DIR] --slurm TASKS [SBATCH-OPTION...]\n",
      "        Run every unfinished run of a sweep (a grid of scenes), N at a\n"
-     "        time; resumable; --shard runs every N-th run from the I-th.\n"},
+     "        time; resumable, runs continued from their checkpoints; --shard\n"
+     "        runs every N-th run from the I-th.  --slurm writes DIR.slurm/:\n"
+     "        a SLURM job array of TASKS shards and the merge (README).\n"},
     {"fit", cmd_fit,
      "fit TRACE... | fit --sweep DIR [--out DIR] [--seeds FIRST:COUNT] [--taps T]\n",
      "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
@@ -113,6 +123,11 @@ static void print_keys(FILE *out)
     fputc('\n', out);
 }
 
+/* spec/FORMATS.md section 6. */
+#define EXIT_STATUSES                                                                              \
+    "\nexit status: 0 success, 1 runtime failure, 2 bad usage or bad input, 3 a run\n"             \
+    "stopped by a signal after its checkpoint\n"
+
 static void print_usage(FILE *out)
 {
     fputs("usage: frictris COMMAND [ARGS]\n\nThe friction Tetris model of granular compaction "
@@ -122,7 +137,7 @@ static void print_usage(FILE *out)
         fprintf(out, "  %s%s", commands[k].usage, commands[k].text);
     fputc('\n', out);
     print_keys(out);
-    fputs("\nexit status: 0 success, 1 runtime failure, 2 bad usage or bad input\n", out);
+    fputs(EXIT_STATUSES, out);
 }
 
 /* One command's help: its usage, what it does, and the scene keys for the
@@ -141,7 +156,7 @@ static void print_command(FILE *out, const command *c)
         fputc('\n', out);
         print_keys(out);
     }
-    fputs("\nexit status: 0 success, 1 runtime failure, 2 bad usage or bad input\n", out);
+    fputs(EXIT_STATUSES, out);
 }
 
 /* frictris help [COMMAND] */

@@ -4,9 +4,14 @@
 #include "cmd.h"
 #include "util.h"
 
+#include <errno.h>
+#include <signal.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+
+static ft_error write_scene(const void *sc, FILE *f) { return ft_scene_write(sc, f); }
 
 double cli_now(void)
 {
@@ -18,25 +23,30 @@ double cli_now(void)
 enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
 
 /* Opens the outputs asked for (the trace always: stdout without a path),
- * none of them one of the run's inputs (the scene file, the initial map). */
-static int open_outputs(const cli_run_outputs *out, const char *map_in, cli_output *outs)
+ * none of them one of the run's inputs (the scene file, the initial map),
+ * nor the checkpoints (ckpt, may be NULL), beside which the trace is
+ * written in place (cli_trace_in_place): it is not opened here. */
+static int open_outputs(const cli_run_outputs *out, const char *map_in, const char *ckpt,
+                        cli_output *outs)
 {
-    const char *paths[N_OUT + 2] = {out->trace, out->map,   out->loads,
-                                    out->draws, out->scene, map_in};
-    const char *const labels[N_OUT + 2] = {out->trace ? "--trace" : "the trace",
+    const char *paths[N_OUT + 3] = {out->trace, out->map, out->loads, out->draws,
+                                    out->scene, map_in,   ckpt};
+    const char *const labels[N_OUT + 3] = {out->trace ? "--trace" : "the trace",
                                            "--final-map",
                                            "--final-loads",
                                            "--draws",
                                            "the scene",
-                                           "the initial map"};
+                                           "the initial map",
+                                           "--checkpoint"};
     memset(outs, 0, N_OUT * sizeof *outs);
     unsigned given = 1u; /* the trace always */
-    for (int k = 1; k < N_OUT + 2; k++)
+    for (int k = 1; k < N_OUT + 3; k++)
         given |= paths[k] != NULL ? 1u << k : 0u;
-    int status = cli_outputs_distinct(paths, labels, N_OUT + 2, given, 3u << N_OUT);
+    int status = cli_outputs_distinct(paths, labels, N_OUT + 3, given, 3u << N_OUT);
     if (status != 0)
         return status;
-    status = cli_output_open(&outs[OUT_TRACE], paths[OUT_TRACE], "--trace");
+    if (ckpt == NULL)
+        status = cli_output_open(&outs[OUT_TRACE], paths[OUT_TRACE], "--trace");
     for (int k = 1; k < N_OUT && status == 0; k++)
         if (paths[k] != NULL)
             status = cli_output_open(&outs[k], paths[k], labels[k]);
@@ -101,49 +111,219 @@ static void progress_start(const ft_params *p)
             grains * 0.5 * (double)p->height * ns * 1e-9 + 1e-3, (unsigned long long)p->taps);
 }
 
-/* The taps and the trace, then the final map and loads.  Returns whether
- * every write succeeded (a write error shows in ferror(), reported when the
- * output is finished). */
-static bool run_taps(ft_sim *sim, const ft_params *p, cli_output *outs, cli_progress progress)
+/* ------------------------------------------------------- checkpoints */
+
+/* The signals of a checkpointed run: SIGUSR1 asks for a checkpoint, the
+ * stop signals for a checkpoint and the end, each at the next tap
+ * boundary. */
+static volatile sig_atomic_t ck_save = 0, ck_stop = 0;
+static void on_ck_signal(int sig)
 {
-    FILE *trace = outs[OUT_TRACE].f;
-    bool ok = ft_trace_write_header(p->record, trace) == FT_OK &&
-              ft_trace_write_line(p->record, ft_sim_observe(sim), trace) == FT_OK;
-    if (p->taps == 0 && progress == CLI_PROGRESS_TERMINAL)
+    if (sig == SIGUSR1)
+        ck_save = 1;
+    else
+        ck_stop = sig;
+}
+
+static void install_ck_signals(void)
+{
+    ck_save = ck_stop = 0;
+    cli_install_stop_handler(on_ck_signal);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_ck_signal;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(SIGUSR1, &sa, NULL);
+}
+
+/* A run under way: its simulation, its outputs and, when checkpointed,
+ * the trace's length and checksum so far. */
+typedef struct run_state {
+    ft_sim *sim;
+    const ft_params *p;
+    cli_output *outs;
+    cli_progress progress;
+    const cli_checkpointing *ck; /* NULL: no checkpoints */
+    char *scene_text;            /* the scene as run, for the checkpoints */
+    uint64_t bytes, sum;         /* the trace written so far */
+    double last_saved;           /* when the last checkpoint was written */
+} run_state;
+
+/* The trace's bytes: written, counted and hashed (the checkpoints record
+ * them, FORMATS.md section 11). */
+static bool trace_put(run_state *rs, const char *bytes, size_t n)
+{
+    rs->bytes += n;
+    rs->sum = ft_checksum(rs->sum, bytes, n);
+    return fwrite(bytes, 1, n, rs->outs[OUT_TRACE].f) == n;
+}
+
+static bool trace_line(run_state *rs)
+{
+    char line[FT_TRACE_LINE_MAX];
+    size_t n = ft_trace_format_line(rs->p->record, ft_sim_observe(rs->sim), line);
+    return trace_put(rs, line, n);
+}
+
+/* The checkpoint of the run as it stands, after the trace is on disk.
+ * Returns 0 or an exit status after a message. */
+static int save_checkpoint(run_state *rs)
+{
+    FILE *trace = rs->outs[OUT_TRACE].f;
+    if (fflush(trace) != 0 || fsync(fileno(trace)) != 0) {
+        cli_say("%s: error: write failed: %s", rs->outs[OUT_TRACE].path, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    ft_checkpoint c;
+    ft_checkpoint_init(&c);
+    snprintf(c.program, sizeof c.program, "%s", FT_VERSION);
+    snprintf(c.spec, sizeof c.spec, "%s", FT_SPEC_VERSION);
+    c.last = *ft_sim_observe(rs->sim);
+    ft_rng_get_state(ft_sim_rng(rs->sim), &c.rng);
+    c.trace_bytes = rs->bytes;
+    c.trace_sum = rs->sum;
+    c.every = rs->ck->every;
+    c.seconds = rs->ck->seconds;
+    c.scene_text = rs->scene_text;               /* borrowed: */
+    c.cfg = (ft_config *)ft_sim_config(rs->sim); /* c is not cleared */
+    cli_output o;
+    int st = cli_output_open(&o, rs->ck->path, "--checkpoint");
+    if (st != 0)
+        return st;
+    o.sync = true; /* temporary, fsync, rename, fsync of the folder */
+    ft_error err = ft_checkpoint_write(&c, o.f);
+    if (err == FT_ERR_NOMEM) {
+        cli_output_close(&o, false);
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    rs->last_saved = cli_now();
+    return cli_output_close(&o, true);
+}
+
+/* After tap t: a checkpoint when one is due or asked for. */
+static int checkpoint_after(run_state *rs, uint64_t t)
+{
+    const cli_checkpointing *ck = rs->ck;
+    bool due = ck_save || ck_stop || (ck->every > 0 && t % ck->every == 0) ||
+               (ck->seconds > 0 && cli_now() - rs->last_saved >= (double)ck->seconds);
+    if (!due || (t == rs->p->taps && !ck_stop))
+        return 0; /* the end writes the outputs themselves */
+    ck_save = 0;
+    return save_checkpoint(rs);
+}
+
+/* ------------------------------------------------------------- taps */
+
+/* The taps and the trace, then the final map and loads.  Returns 0, an
+ * exit status after a message (a checkpoint that failed), or EXIT_STOPPED
+ * (a stop signal, after its checkpoint); a write error of the trace or the
+ * map shows in ferror(), reported when the output is finished. */
+static int run_taps(run_state *rs)
+{
+    const ft_params *p = rs->p;
+    cli_progress progress = rs->progress;
+    uint64_t first = ft_sim_observe(rs->sim)->t; /* 0, or the checkpoint's tap */
+    bool ok = true;
+    int st = 0;
+    if (rs->ck == NULL || rs->ck->from == NULL) { /* a new run: the header and tap 0 */
+        char head[FT_TRACE_LINE_MAX];
+        size_t n = ft_trace_format_header(p->record, head);
+        ok = trace_put(rs, head, n) && trace_line(rs);
+        if (ok && rs->ck != NULL) /* tap 0: the initial packing is not done twice */
+            st = save_checkpoint(rs);
+    }
+    if (p->taps == first && progress == CLI_PROGRESS_TERMINAL)
         progress = CLI_PROGRESS_NONE;
     double start = cli_now(), last = start;
-    for (uint64_t t = 1; ok && t <= p->taps; t++) {
-        ft_sim_tap(sim);
-        ok = ft_trace_write_line(p->record, ft_sim_observe(sim), trace) == FT_OK;
+    for (uint64_t t = first + 1; ok && st == 0 && !ck_stop && t <= p->taps; t++) {
+        ft_sim_tap(rs->sim);
+        ok = trace_line(rs);
+        if (ok && rs->ck != NULL)
+            st = checkpoint_after(rs, t);
         if (progress != CLI_PROGRESS_NONE)
-            progress_line(progress, t, p->taps, start, &last);
+            progress_line(progress, t - first, p->taps - first, start, &last);
     }
     if (progress == CLI_PROGRESS_TERMINAL && last > start)
         fputs("\r\033[K", stderr);
+    if (st == 0 && ok && ck_stop && rs->ck != NULL && ft_sim_observe(rs->sim)->t < p->taps) {
+        if (ft_sim_observe(rs->sim)->t == first && first > 0) /* stopped before a tap */
+            st = save_checkpoint(rs);
+        if (st == 0) {
+            cli_say("stopped by signal %d after tap %llu of %llu: checkpoint %s written; "
+                    "continue with frictris run --resume %s",
+                    (int)ck_stop, (unsigned long long)ft_sim_observe(rs->sim)->t,
+                    (unsigned long long)p->taps, rs->ck->path, rs->ck->path);
+            return EXIT_STOPPED;
+        }
+    }
+    if (st != 0)
+        return st;
     if (progress == CLI_PROGRESS_LOG)
-        fprintf(stderr, "frictris: %llu taps done in %.1f s\n", (unsigned long long)p->taps,
-                cli_now() - start);
-    if (ok && outs[OUT_MAP].f != NULL)
-        ok = ft_map_write(ft_sim_config(sim), outs[OUT_MAP].f) == FT_OK;
-    if (ok && outs[OUT_LOADS].f != NULL)
-        ok = ft_loads_dump_write(ft_sim_config(sim), ft_sim_loads(sim), outs[OUT_LOADS].f) == FT_OK;
-    return ok;
+        fprintf(stderr, "frictris: %llu taps done in %.1f s\n",
+                (unsigned long long)(p->taps - first), cli_now() - start);
+    if (ok && rs->outs[OUT_MAP].f != NULL)
+        ok = ft_map_write(ft_sim_config(rs->sim), rs->outs[OUT_MAP].f) == FT_OK;
+    if (ok && rs->outs[OUT_LOADS].f != NULL)
+        ok = ft_loads_dump_write(ft_sim_config(rs->sim), ft_sim_loads(rs->sim),
+                                 rs->outs[OUT_LOADS].f) == FT_OK;
+    return ok ? 0 : EXIT_RUNTIME;
+}
+
+/* The simulation: a new run, or the checkpoint's continued. */
+static ft_error start_sim(const ft_params *p, const ft_config *initial,
+                          const ft_sim_options *options, const cli_checkpointing *ck,
+                          cli_progress progress, ft_sim **sim)
+{
+    if (ck != NULL && ck->from != NULL)
+        return ft_sim_resume(p, ck->from->cfg, &ck->from->rng, &ck->from->last, options, sim);
+    double packing = cli_now();
+    if (progress == CLI_PROGRESS_LOG)
+        progress_start(p);
+    ft_error err = ft_sim_new(p, initial, options, sim);
+    if (err == FT_OK && progress == CLI_PROGRESS_LOG)
+        fprintf(stderr, "frictris: initial packing done in %.1f s: %zu grains\n",
+                cli_now() - packing, ft_sim_observe(*sim)->N);
+    return err;
+}
+
+/* What a checkpointed run may not be asked for, and its box (a resumed
+ * init = map run's is the checkpoint's map's). */
+static int check_checkpointing(ft_scene *scene, const cli_run_outputs *out,
+                               const cli_checkpointing *ck)
+{
+    if (out->draws != NULL)
+        return cli_usage_error("--draws cannot be combined with checkpoints: a draw log is "
+                               "written whole, from tap 0, by one process");
+    if (out->trace == NULL || strcmp(out->trace, "-") == 0)
+        return cli_usage_error("a checkpointed run needs --trace FILE: its trace is written in "
+                               "place, to be continued, and standard output cannot be");
+    if (ck->from != NULL && scene->params.init == FT_INIT_MAP) {
+        scene->params.width = ft_config_width(ck->from->cfg);
+        scene->params.height = ft_config_height(ck->from->cfg);
+    }
+    return 0;
 }
 
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
-            cli_progress progress)
+            cli_progress progress, const cli_checkpointing *ck)
 {
+    if (ck != NULL && ck->path == NULL)
+        ck = NULL;
     const ft_params *p = &scene->params;
     if (out->draws != NULL && p->engine == FT_ENGINE_FAST)
         return cli_usage_error("--draws needs engine = ref: the fast engine draws from its own "
                                "copy of the stream and logs no draws (spec/MODEL.md R14)");
+    int status = ck != NULL ? check_checkpointing(scene, out, ck) : 0;
     ft_config *initial = NULL;
-    int status = cli_load_initial(scene, origin, &initial);
+    if (status == 0 && (ck == NULL || ck->from == NULL))
+        status = cli_load_initial(scene, origin, &initial);
     if (status == 0) /* R15: exact's memory bounded before any output */
         status = cli_exact_guard(p, NULL, NULL, &origin->at[3]);
     cli_output outs[N_OUT];
     if (status == 0)
-        status = open_outputs(out, p->init == FT_INIT_MAP ? scene->init_map : NULL, outs);
+        status = open_outputs(out, p->init == FT_INIT_MAP ? scene->init_map : NULL,
+                              ck ? ck->path : NULL, outs);
     if (status != 0) {
         ft_config_free(initial);
         return status;
@@ -156,26 +336,88 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     if (outs[OUT_DRAWS].f != NULL && (err = ft_drawlog_new(outs[OUT_DRAWS].f, p, &log)) == FT_OK)
         ft_drawlog_attach(log, &options);
     ft_sim *sim = NULL;
-    double packing = cli_now();
-    if (err == FT_OK && progress == CLI_PROGRESS_LOG)
-        progress_start(p);
+    if (ck != NULL) /* a stop during the initial packing waits for tap 0's checkpoint */
+        install_ck_signals();
     if (err == FT_OK)
-        err = ft_sim_new(p, initial, &options, &sim);
-    if (err == FT_OK && progress == CLI_PROGRESS_LOG)
-        fprintf(stderr, "frictris: initial packing done in %.1f s: %zu grains\n",
-                cli_now() - packing, ft_sim_observe(sim)->N);
+        err = start_sim(p, initial, &options, ck, progress, &sim);
     ft_config_free(initial);
     if (err != FT_OK) {
-        cli_say("error: %s", ft_error_message(err));
+        if (ck != NULL && ck->from != NULL && err == FT_ERR_STATE)
+            cli_say("%s: error: the checkpoint cannot be continued: its map, stream and last "
+                    "observation disagree (a grain that is not stable, or rho, N, R or phi that "
+                    "are not its map's)",
+                    ck->from_path);
+        else if (ck != NULL && ck->from != NULL)
+            cli_say("%s: error: the checkpoint cannot be continued: %s", ck->from_path,
+                    ft_error_message(err));
+        else
+            cli_say("error: %s", ft_error_message(err));
         status = cli_exit_status(err);
     }
-    bool ok = err == FT_OK && run_taps(sim, p, outs, progress);
-    int closing = close_outputs(outs, ok && status == 0);
+    run_state rs = {sim, p, outs, progress, ck, NULL, 0, FT_CHECKSUM_INIT, cli_now()};
+    if (status == 0 && ck != NULL)
+        status = cli_text_of(write_scene, scene, &rs.scene_text, NULL);
+    if (status == 0 && ck != NULL)
+        status = cli_trace_in_place(&outs[OUT_TRACE], out->trace, ck->from, &rs.bytes, &rs.sum);
+    int ran = status == 0 ? run_taps(&rs) : status;
+    bool done = ran == 0;
+    int closing = close_outputs(outs, done);
+    if (done && closing == 0 && ck != NULL && !ck->keep)
+        (void)unlink(ck->path); /* its run is done */
+    free(rs.scene_text);
     ft_sim_free(sim);
     ft_drawlog_free(log);
-    if (status != 0)
-        return status;
-    return closing != 0 || !ok ? EXIT_RUNTIME : 0;
+    if (ran == EXIT_STOPPED)
+        return closing != 0 ? EXIT_RUNTIME : EXIT_STOPPED;
+    if (ran != 0)
+        return ran;
+    return closing != 0 ? EXIT_RUNTIME : 0;
+}
+
+/* --checkpoint-every T and --checkpoint-seconds S, or the checkpoint's
+ * own when a resume does not give them. */
+static int checkpoint_numbers(const cli_options *op, const ft_checkpoint *from,
+                              cli_checkpointing *ck)
+{
+    const char *text[2] = {op->ck_every, op->ck_seconds};
+    static const char *const name[2] = {"--checkpoint-every", "--checkpoint-seconds"};
+    static const uint64_t hi[2] = {FT_MAX_TAPS, UINT32_MAX};
+    uint64_t *slot[2] = {&ck->every, &ck->seconds};
+    for (int k = 0; k < 2; k++) {
+        *slot[k] = from == NULL ? 0 : k == 0 ? from->every : from->seconds;
+        if (text[k] != NULL && ck->path == NULL)
+            return cli_usage_error("%s needs --checkpoint FILE (or --resume FILE)", name[k]);
+        if (text[k] != NULL && !cli_parse_uint(text[k], strlen(text[k]), 1, hi[k], slot[k]))
+            return cli_usage_error("%s %s: expected a number of %s in [1, %llu]", name[k], text[k],
+                                   k == 0 ? "taps" : "seconds", (unsigned long long)hi[k]);
+    }
+    return 0;
+}
+
+/* --resume FILE: the checkpoint, and the scene it continues: the scene
+ * file given, or else the checkpoint's own, with the --set options over it
+ * either way; it must be the checkpoint's, engine apart. */
+static int resume_of(const cli_options *op, ft_scene *scene, cli_scene_origin *origin,
+                     ft_checkpoint *from)
+{
+    int st = cli_checkpoint_load(op->resume, NULL, from);
+    ft_scene run;
+    ft_scene_init(&run);
+    if (st == 0 && op->positional == NULL) {
+        memset(origin, 0, sizeof *origin); /* the checkpoint's keys have no places */
+        st = ft_scene_copy(&run, &from->scene) == FT_OK ? 0 : EXIT_RUNTIME;
+        if (st == 0)
+            st = cli_apply_sets(op, &run, 0, origin);
+        if (st == 0) {
+            ft_scene_clear(scene);
+            *scene = run; /* moved */
+            ft_scene_init(&run);
+        }
+    }
+    if (st == 0)
+        st = cli_checkpoint_scene(from, op->resume, scene);
+    ft_scene_clear(&run);
+    return st;
 }
 
 int cmd_run(int argc, char **argv)
@@ -183,14 +425,25 @@ int cmd_run(int argc, char **argv)
     cli_options op;
     ft_scene scene;
     cli_scene_origin origin;
-    int status = cli_scene_of_args(argc, argv, "set trace final-map final-loads draws progress",
+    int status = cli_scene_of_args(argc, argv,
+                                   "set trace final-map final-loads draws progress checkpoint "
+                                   "resume checkpoint-every checkpoint-seconds",
                                    &op, &scene, &origin);
     cli_run_outputs out = {op.trace, op.final_map, op.final_loads, op.draws, op.positional};
     cli_progress mode = op.progress             ? CLI_PROGRESS_LOG
                         : isatty(STDERR_FILENO) ? CLI_PROGRESS_TERMINAL
                                                 : CLI_PROGRESS_NONE;
+    ft_checkpoint from;
+    ft_checkpoint_init(&from);
+    cli_checkpointing ck = {
+        op.checkpoint ? op.checkpoint : op.resume, 0, 0, NULL, op.resume, false};
+    if (status == 0 && op.resume != NULL && (status = resume_of(&op, &scene, &origin, &from)) == 0)
+        ck.from = &from;
     if (status == 0)
-        status = cli_run(&scene, &origin, &out, mode);
+        status = checkpoint_numbers(&op, ck.from, &ck);
+    if (status == 0)
+        status = cli_run(&scene, &origin, &out, mode, &ck);
+    ft_checkpoint_clear(&from);
     ft_scene_clear(&scene);
     return status;
 }

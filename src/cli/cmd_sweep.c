@@ -25,6 +25,9 @@ typedef struct sweep_args {
     long jobs;
     bool status_only, wait;
     size_t shard_i, shard_n;
+    long slurm_tasks; /* --slurm N (0: none), then sbatch's options */
+    int n_sbatch;
+    char **sbatch;
 } sweep_args;
 
 /* The number of -j N, --jobs N (spaced: "-j N" in messages) or -jN. */
@@ -77,6 +80,15 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
                 return cli_usage_error("option '%s' given twice ('%s' and '%s')", a, *slot,
                                        argv[i + 1]);
             *slot = argv[++i];
+        } else if (strcmp(a, "--slurm") == 0) {
+            uint64_t n = 0;
+            if (i + 1 >= argc || !cli_parse_uint(argv[i + 1], strlen(argv[i + 1]), 1, 100000, &n))
+                return cli_usage_error("--slurm needs a number of array tasks in [1, 100000], "
+                                       "then sbatch's options");
+            sa->slurm_tasks = (long)n;
+            sa->sbatch = argv + i + 2; /* the rest of the line is sbatch's */
+            sa->n_sbatch = argc - i - 2;
+            break;
         } else if (strcmp(a, "--status") == 0 || strcmp(a, "--wait") == 0) {
             bool *flag = a[2] == 's' ? &sa->status_only : &sa->wait;
             if (*flag)
@@ -84,7 +96,7 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
             *flag = true;
         } else if (a[0] == '-') {
             return cli_usage_error("unknown option '%s' for sweep (it takes -j N, --shard I/N, "
-                                   "--out DIR, --status, --wait)",
+                                   "--out DIR, --status, --wait, --slurm N)",
                                    a);
         } else if (sa->file == NULL) {
             if ((st = cli_path_check(a, "the sweep file")) != 0)
@@ -98,6 +110,12 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
         return st;
     if (sa->file == NULL)
         return cli_usage_error("sweep needs a sweep file");
+    if (sa->slurm_tasks > 0 && (sa->status_only || sa->wait || sa->shard != NULL || jobs_seen))
+        return cli_usage_error("--slurm writes the job scripts only: it takes no %s",
+                               sa->status_only ? "--status"
+                               : sa->wait      ? "--wait"
+                               : jobs_seen     ? "-j (give sbatch --cpus-per-task=N)"
+                                               : "--shard (each task runs one)");
     if (sa->status_only && (jobs_seen || sa->wait)) /* it runs nothing, and waits for nothing */
         return cli_usage_error("option '--status' takes no %s: it only reports",
                                jobs_seen ? "-j" : "--wait");
@@ -143,8 +161,32 @@ static void remove_stale(const ft_sweep *sw, const char *dir, size_t i)
     closedir(d);
 }
 
-/* The child: one run.  cli_run renames the trace into place last, so that
- * the trace's presence means the run is complete. */
+/* Run i's checkpoint, runs/NAME.ckpt, if there is one it can continue
+ * from (else it runs from tap 0, saying why).  1 when *from holds it. */
+static int run_checkpoint(const char *name, const char *path, const ft_scene *scene,
+                          ft_checkpoint *from)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0)
+        return 0;
+    int bad = cli_checkpoint_load(path, NULL, from);
+    if (bad == 0)
+        bad = cli_checkpoint_scene(from, path, scene);
+    if (bad != 0) {
+        cli_say("sweep: run %s: its checkpoint cannot be used (above): running it from tap 0",
+                name);
+        ft_checkpoint_clear(from);
+    } else {
+        cli_say("sweep: run %s: continued from its checkpoint after tap %llu", name,
+                (unsigned long long)from->last.t);
+    }
+    return bad == 0;
+}
+
+/* The child: one run, its trace written in place and checkpointed (on a
+ * stop signal and SIGUSR1 always, and at the sweep's intervals), continued
+ * from its checkpoint if it has one.  The manifest, not the trace's
+ * presence, says when a run is finished. */
 static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, size_t i)
 {
     ft_scene scene;
@@ -152,19 +194,42 @@ static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, si
     ft_diag diag;
     if (ft_sweep_scene(sw, i, base->scene, &scene, &diag) != FT_OK)
         return cli_report(&diag);
-    char trace[PATH_MAX + 1100], map[PATH_MAX + 1100];
+    char trace[PATH_MAX + 1100], map[PATH_MAX + 1100], ckpt[PATH_MAX + 1100];
+    char name[FT_SWEEP_NAME_MAX + 1];
+    ft_sweep_name(sw, i, name, sizeof name);
     sweepdir_run_path(sw, dir, i, "csv", trace, sizeof trace);
     sweepdir_run_path(sw, dir, i, "map", map, sizeof map);
+    sweepdir_run_path(sw, dir, i, "ckpt", ckpt, sizeof ckpt);
     cli_scene_origin origin; /* the box and its map as checked before the runs */
     sweepdir_run_origin(sw, base->file, i, base->origin, &origin);
     cli_run_outputs out = {trace, ft_sweep_maps(sw) ? map : NULL, NULL, NULL, NULL};
-    int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE);
+    ft_checkpoint from;
+    ft_checkpoint_init(&from);
+    cli_checkpointing ck = {
+        ckpt, ft_sweep_checkpoint_every(sw), ft_sweep_checkpoint_seconds(sw), NULL, ckpt, false};
+    if (run_checkpoint(name, ckpt, &scene, &from))
+        ck.from = &from;
+    int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE, &ck);
+    if (st == EXIT_INPUT && ck.from != NULL) { /* its trace is not the checkpoint's */
+        cli_say("sweep: run %s: its checkpoint cannot be continued (above): running it from "
+                "tap 0",
+                name);
+        ck.from = NULL;
+        st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE, &ck);
+    }
+    ft_checkpoint_clear(&from);
     ft_scene_clear(&scene);
     return st;
 }
 
-static volatile sig_atomic_t stop_signal = 0;
-static void on_stop(int sig) { stop_signal = sig; }
+static volatile sig_atomic_t stop_signal = 0, save_signal = 0;
+static void on_stop(int sig)
+{
+    if (sig == SIGUSR1)
+        save_signal = 1; /* passed on to the runs: a checkpoint each */
+    else
+        stop_signal = sig;
+}
 
 /* The runs done, and this shard's. */
 typedef struct tally {
@@ -347,12 +412,13 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
 static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir, long jobs,
                        tally *t)
 {
-    struct sigaction sa, old_int, old_term;
+    struct sigaction sa, old_int, old_term, old_usr1;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_stop;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGUSR1, &sa, &old_usr1);
     pool pl = {calloc((size_t)jobs, sizeof(pid_t)), calloc((size_t)jobs, sizeof(size_t)), jobs, 0,
                0};
     size_t next = 0;
@@ -360,10 +426,11 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
     while ((next < t->n_todo || pl.running > 0) && pl.child != NULL && pl.child_run != NULL) {
         while (!stop_signal && next < t->n_todo && pl.running < (size_t)jobs)
             start_child(&pl, sw, base, dir, t->todo[next++], &old_int, &old_term);
-        if (stop_signal)
+        if (stop_signal || save_signal)
             for (long s = 0; s < jobs; s++)
                 if (pl.child[s] > 0)
-                    kill(pl.child[s], SIGTERM);
+                    kill(pl.child[s], stop_signal ? SIGTERM : SIGUSR1);
+        save_signal = 0;
         if (pl.running == 0)
             break;
         int ws = 0;
@@ -378,6 +445,7 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
     free(pl.child_run);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
+    sigaction(SIGUSR1, &old_usr1, NULL);
     progress(t, true);
     return pl.failed;
 }
@@ -462,12 +530,39 @@ static int write_manifest(const sweep_state *ss, const tally *t)
                                    t->entry, t->ok);
 }
 
+/* --slurm: the sweep and its runs checked as a sweep checks them, then the
+ * scripts written; nothing else is created. */
+static int slurm_scripts(const sweep_args *sa)
+{
+    ft_sweep *sw = NULL;
+    ft_scene base;
+    ft_scene_init(&base);
+    cli_scene_origin origin;
+    char out[PATH_MAX], *maps = NULL;
+    int st = sweepdir_load(sa->file, &sw);
+    if (st == 0)
+        st = sweepdir_load_base(sw, sa->file, &base, &origin);
+    if (st == 0)
+        st = sweepdir_out_folder(sa->out ? sa->out : ft_sweep_out_dir(sw), out, sizeof out);
+    if (st == 0)
+        st = sweepdir_check_runs(sw, sa->file, &base, &origin, out, &maps, NULL);
+    if (st == 0)
+        st = sweep_slurm_write(sa->file, out, ft_sweep_runs(sw), sa->slurm_tasks, sa->n_sbatch,
+                               sa->sbatch);
+    free(maps);
+    ft_scene_clear(&base);
+    ft_sweep_free(sw);
+    return st;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     sweep_args sa;
     int st = parse_args(argc, argv, &sa);
     if (st != 0)
         return st;
+    if (sa.slurm_tasks > 0)
+        return slurm_scripts(&sa);
     sweep_state ss;
     memset(&ss, 0, sizeof ss);
     tally t;

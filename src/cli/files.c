@@ -7,6 +7,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -664,6 +665,8 @@ int cli_output_finish(cli_output *o)
     int saved = ferror(o->f) ? errno : 0;
     errno = 0;
     int bad = fflush(o->f) != 0 || ferror(o->f);
+    if (!bad && o->sync && o->path != NULL && fsync(fileno(o->f)) != 0 && errno != EINVAL)
+        bad = 1; /* EINVAL: a device that cannot be synchronised */
     saved = saved ? saved : errno;
     if (o->path != NULL && fclose(o->f) != 0) {
         bad = 1;
@@ -691,6 +694,14 @@ int cli_output_commit(cli_output *o, bool keep)
                 strerror(errno));
         unlink(o->tmp);
         status = EXIT_RUNTIME;
+    } else if (o->sync) { /* the rename itself on disk */
+        char dir[PATH_MAX];
+        cli_dirname(o->target[0] ? o->target : o->path, dir, sizeof dir);
+        int fd = open(dir, O_RDONLY | O_DIRECTORY);
+        if (fd >= 0) {
+            (void)fsync(fd);
+            close(fd);
+        }
     }
     cli_forget_temporary(o->tmp);
     return status;

@@ -6,14 +6,28 @@
 #include <string.h>
 
 /* The options that take a value, and where cli_parse_options stores it. */
-static const char *const option_names[] = {"set",   "trace", "final-map", "final-loads",
-                                           "draws", "map",   "loads",     "vectors"};
+static const char *const option_names[] = {"set",
+                                           "trace",
+                                           "final-map",
+                                           "final-loads",
+                                           "draws",
+                                           "map",
+                                           "loads",
+                                           "vectors",
+                                           "checkpoint",
+                                           "resume",
+                                           "checkpoint-every",
+                                           "checkpoint-seconds"};
+/* The options from "checkpoint-every" on take numbers, not paths. */
+#define FIRST_NUMBER_OPTION 10
 #define N_OPTIONS (sizeof option_names / sizeof option_names[0])
 
 static const char **cli_option_slot(cli_options *op, size_t k)
 {
-    const char **slots[N_OPTIONS] = {NULL,       &op->trace, &op->final_map, &op->final_loads,
-                                     &op->draws, &op->map,   &op->loads,     &op->vectors};
+    const char **slots[N_OPTIONS] = {
+        NULL,          &op->trace,     &op->final_map, &op->final_loads, &op->draws,
+        &op->map,      &op->loads,     &op->vectors,   &op->checkpoint,  &op->resume,
+        &op->ck_every, &op->ck_seconds};
     return slots[k];
 }
 
@@ -21,7 +35,7 @@ static const char **cli_option_slot(cli_options *op, size_t k)
  * messages. */
 static const char *cli_allowed_list(const char *allowed)
 {
-    static char buf[160];
+    static char buf[256];
     size_t n = 0;
     for (const char *p = allowed; *p && n + 4 < sizeof buf; p++) {
         if (*p == ' ') {
@@ -88,7 +102,7 @@ int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli
             }
             char word[32];
             snprintf(word, sizeof word, " %s ", matched);
-            char padded[128];
+            char padded[192];
             snprintf(padded, sizeof padded, " %s ", allowed);
             if (strstr(padded, word) == NULL)
                 return cli_usage_error("unknown option '%s' for this command: %s takes --%s", a,
@@ -103,7 +117,8 @@ int cli_parse_options(int argc, char **argv, int first, const char *allowed, cli
                 if (op->n_sets == sizeof op->sets / sizeof op->sets[0])
                     return cli_usage_error("too many --set options");
                 op->sets[op->n_sets++] = value;
-            } else if (cli_path_check(value, option_label(matched)) != 0) {
+            } else if (slot < FIRST_NUMBER_OPTION &&
+                       cli_path_check(value, option_label(matched)) != 0) {
                 return EXIT_INPUT;
             } else if (*cli_option_slot(op, slot) != NULL) {
                 /* Last-wins would silently drop the first: refuse. */

@@ -64,10 +64,7 @@ bool sweepdir_exists(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* The text a writer gives, in memory (malloc'ed). */
-typedef ft_error (*text_writer)(const void *obj, FILE *f);
-
-static int text_of(text_writer write, const void *obj, char **text, size_t *len)
+int cli_text_of(cli_text_writer write, const void *obj, char **text, size_t *len)
 {
     *text = NULL;
     size_t n = 0;
@@ -96,7 +93,7 @@ int sweepdir_write_index(const ft_sweep *sw, const char *dir, ft_manifest_file *
 {
     char *text;
     size_t len;
-    int status = text_of(write_index, sw, &text, &len);
+    int status = cli_text_of(write_index, sw, &text, &len);
     if (status != 0)
         return status;
     if (index != NULL) {
@@ -116,8 +113,8 @@ int sweepdir_write_index(const ft_sweep *sw, const char *dir, ft_manifest_file *
 int sweepdir_canon(const ft_sweep *sw, const ft_scene *base, char **sweep_text, char **scene_text)
 {
     *scene_text = NULL;
-    int st = text_of(write_sweep, sw, sweep_text, NULL);
-    if (st == 0 && (st = text_of(write_scene, base, scene_text, NULL)) != 0) {
+    int st = cli_text_of(write_sweep, sw, sweep_text, NULL);
+    if (st == 0 && (st = cli_text_of(write_scene, base, scene_text, NULL)) != 0) {
         free(*sweep_text);
         *sweep_text = NULL;
     }
@@ -437,7 +434,7 @@ static const char *line_of(const char *text, const char *key, size_t klen, size_
 
 /* The first key whose line differs between texts a and b, said as "(LINE
  * there, LINE now)" into buf; false if they have the same lines. */
-static bool first_difference(const char *a, const char *b, char *buf, size_t size)
+bool cli_text_difference(const char *a, const char *b, char *buf, size_t size)
 {
     for (int pass = 0; pass < 2; pass++) {
         const char *x = pass == 0 ? a : b, *y = pass == 0 ? b : a;
@@ -498,11 +495,11 @@ int sweepdir_check_origin(const char *where, const ft_manifest *m, const char *s
                           const char *scene_text, const char *map_text, const char *hint)
 {
     char diff[700];
-    if (first_difference(ft_manifest_sweep(m), sweep_text, diff, sizeof diff)) {
+    if (cli_text_difference(ft_manifest_sweep(m), sweep_text, diff, sizeof diff)) {
         cli_say("%s: error: made from another sweep (%s)%s", where, diff, hint);
         return EXIT_INPUT;
     }
-    if (first_difference(ft_manifest_scene(m), scene_text, diff, sizeof diff)) {
+    if (cli_text_difference(ft_manifest_scene(m), scene_text, diff, sizeof diff)) {
         cli_say("%s: error: made from another base scene (%s)%s", where, diff, hint);
         return EXIT_INPUT;
     }

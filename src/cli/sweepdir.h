@@ -155,4 +155,16 @@ void sweepdir_remove_folder(const char *path);
  * exist. */
 int sweepdir_is_empty(const char *path);
 
+/* ------------------------------------------------------------ SLURM */
+
+/* sweep --slurm (sweep_slurm.c): writes OUT.slurm/array.sbatch (a job
+ * array of tasks tasks, task k running shard k+1 of the sweep file `file`
+ * into OUT.shards/k+1, checkpointed, requeueable), OUT.slurm/merge.sbatch
+ * (the shards merged into OUT, its manifest checked) and OUT.slurm/submit.sh
+ * (which submits both, the merge with afterok), each opts[k] an #SBATCH
+ * line of both jobs.  tasks in [1, runs]; an option must start with '-'
+ * and be printable ASCII.  Prints what it wrote.  0 or an exit status. */
+int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks, int n_opts,
+                      char *const *opts);
+
 #endif /* FT_CLI_SWEEPDIR_H */

@@ -14,6 +14,7 @@
 
 #define EXIT_RUNTIME 1 /* a runtime failure: an output device, memory */
 #define EXIT_INPUT 2   /* bad usage or bad input */
+#define EXIT_STOPPED 3 /* a checkpointed run stopped by a signal after its checkpoint */
 
 /* ------------------------------------------------------------ messages */
 
@@ -77,6 +78,7 @@ typedef struct cli_output {
     FILE *f;
     bool quiet; /* finish reports no write error (another output of the
                    command has reported one: one message per failure) */
+    bool sync;  /* finish fsyncs the file, commit its folder after the rename */
 } cli_output;
 
 /* Opens o for path (NULL or "-": stdout; option names the option that gave
@@ -156,6 +158,8 @@ typedef struct cli_options {
     const char *positional;
     const char *trace, *final_map, *final_loads, *draws; /* run's outputs */
     const char *map, *loads, *vectors;                   /* verify's inputs */
+    const char *checkpoint, *resume;                     /* run's checkpoints */
+    const char *ck_every, *ck_seconds;                   /* their numbers, as given */
     const char *sets[256];
     size_t n_sets;
     bool progress; /* --progress (run): periodic progress lines */
@@ -202,11 +206,58 @@ typedef enum cli_progress {
     CLI_PROGRESS_LOG
 } cli_progress;
 
+/* A run's checkpoints (spec/FORMATS.md section 11; checkpoint.c). */
+typedef struct cli_checkpointing {
+    const char *path;          /* where they are written (NULL: none) */
+    uint64_t every;            /* after every tap t with t mod every = 0 (0: not by taps) */
+    uint64_t seconds;          /* and after every `seconds` of wall time (0: not by time) */
+    const ft_checkpoint *from; /* the checkpoint resumed (NULL: from tap 0) */
+    const char *from_path;     /* its file, for messages */
+    bool keep;                 /* keep the last checkpoint when the run is done */
+} cli_checkpointing;
+
 /* Runs scene (with its initial map when init = map) and writes its
  * outputs, every one replaced only if all succeed, the trace renamed into
- * place last.  Returns the exit status. */
+ * place last.  With ck (may be NULL) whose path is set, the trace is
+ * written in place instead (it must be a regular file) and a checkpoint
+ * is written as ck asks, on SIGUSR1, and on SIGINT, SIGTERM or SIGHUP,
+ * which then end the run (EXIT_STOPPED); the checkpoint is removed when
+ * the run is done (unless ck->keep).  With ck->from, the run continues
+ * from that checkpoint: the trace is checked against it and cut to its
+ * length.  Returns the exit status. */
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
-            cli_progress progress);
+            cli_progress progress, const cli_checkpointing *ck);
+
+/* Reads the checkpoint at path (ref: where the path came from, may be
+ * NULL) into c (initialised here: clear it), refusing one that another
+ * version of the spec's results wrote (another major version of
+ * spec/MODEL.md).  0 or an exit status after the message. */
+int cli_checkpoint_load(const char *path, const ft_diag *ref, ft_checkpoint *c);
+/* The scene given for a resume is the checkpoint's but for its engine
+ * (R14: the engine is not part of the result): else "PATH: error: the
+ * scene is not the checkpoint's (KEY = A there, KEY = B now)", EXIT_INPUT.
+ * 0 or an exit status. */
+int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scene *given);
+
+/* The trace of a checkpointed run, in place at path (a regular file): new
+ * (created or emptied), or with from the trace that checkpoint continues,
+ * its first from->trace_bytes bytes checked against its checksum and the
+ * rest cut; *bytes and *sum are then the trace's so far.  o is then an
+ * output with nothing to rename.  0, or an exit status after "PATH: error:
+ * the trace has N bytes, fewer than the M its checkpoint continues" or
+ * "not the trace this checkpoint continues" (EXIT_INPUT). */
+int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *from, uint64_t *bytes,
+                       uint64_t *sum);
+
+/* The writers of io, as cli_text_of takes them. */
+typedef ft_error (*cli_text_writer)(const void *obj, FILE *f);
+/* The text write gives for obj, in memory (malloc'ed, NUL-terminated;
+ * *len its length, len may be NULL): 0 or EXIT_RUNTIME after a message. */
+int cli_text_of(cli_text_writer write, const void *obj, char **text, size_t *len);
+/* The first key whose line differs between the `KEY = VALUE` texts a and
+ * b, said as "LINE there, LINE now" (or "no KEY") into buf; false if they
+ * have the same lines. */
+bool cli_text_difference(const char *a, const char *b, char *buf, size_t size);
 
 /* R15: for precision = exact, refuses (EXIT_INPUT, with a message at the
  * place at, which may be NULL) parameters p whose exact loads could need

@@ -20,4 +20,13 @@ size_t ft_io_join_path(char *dst, size_t size, const char *base_dir, const char 
 ft_error ft_io_join_checked(char *dst, const char *base_dir, const char *path, const char *what,
                             const char *file, size_t line, size_t column, ft_diag *diag);
 
+/* Where a writer puts its bytes: returns non-zero when they could not be
+ * written (the writer goes on, and reports FT_ERR_IO at the end). */
+typedef int (*ft_io_sink)(void *ctx, const char *bytes, size_t n);
+
+/* The map format's bytes of cfg (FORMATS.md section 2) into sink: the one
+ * map writer, for ft_map_write and the checkpoints' maps.  FT_OK,
+ * FT_ERR_IO or FT_ERR_NOMEM. */
+ft_error ft_io_map_emit(const ft_config *cfg, ft_io_sink sink, void *ctx);
+
 #endif /* FT_IO_INTERNAL_H */

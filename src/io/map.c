@@ -1,7 +1,7 @@
 /* map.c - the map format (spec/FORMATS.md section 2), its reader and its
  * writer.  The reader checks every character, the sizes and R3, and reports
  * the first problem as file:line:column. */
-#include "frictris/io.h"
+#include "io_internal.h"
 
 #include <inttypes.h>
 #include <stdbool.h>
@@ -221,18 +221,31 @@ size_t ft_map_row(const ft_config *cfg, int32_t y, char *buf)
     return n;
 }
 
-ft_error ft_map_write(const ft_config *cfg, FILE *out)
+ft_error ft_io_map_emit(const ft_config *cfg, ft_io_sink sink, void *ctx)
 {
     int32_t L = ft_config_width(cfg), H = ft_config_height(cfg);
-    int bad = fprintf(out, "frictris-map 1\nwidth %ld\nheight %ld\n", (long)L, (long)H) < 0;
+    char head[64];
+    int n = snprintf(head, sizeof head, "frictris-map 1\nwidth %ld\nheight %ld\n", (long)L,
+                     (long)H);
+    int bad = sink(ctx, head, (size_t)n);
     char *row = malloc((size_t)(2 * L) + 1);
     if (row == NULL)
         return FT_ERR_NOMEM;
     for (int32_t y = H - 1; y >= 0; y--) {
-        size_t n = ft_map_row(cfg, y, row);
-        row[n++] = '\n';
-        bad |= fwrite(row, 1, n, out) != n;
+        size_t len = ft_map_row(cfg, y, row);
+        row[len++] = '\n';
+        bad |= sink(ctx, row, len);
     }
     free(row);
     return bad ? FT_ERR_IO : FT_OK;
+}
+
+static int file_sink(void *ctx, const char *bytes, size_t n)
+{
+    return fwrite(bytes, 1, n, ctx) != n;
+}
+
+ft_error ft_map_write(const ft_config *cfg, FILE *out)
+{
+    return ft_io_map_emit(cfg, file_sink, out);
 }

@@ -33,6 +33,7 @@ struct ft_sweep {
     uint32_t seed;
     uint32_t seeds;
     int maps;
+    uint64_t checkpoint_every, checkpoint_seconds; /* 0: none (FORMATS.md 11) */
     column col[MAX_COLUMNS];
     size_t n_cols;
     size_t runs;
@@ -89,17 +90,41 @@ static ft_error parse_uint_value(const char *v, size_t len, uint64_t lo, uint64_
     return FT_OK;
 }
 
-/* One of the sweep's own keys (k: scene, out, seed, seeds, maps), its
- * value val[0 .. vlen) at column col. */
+/* The sweep's own keys, in the order of set_own's cases. */
+static const char *const own_keys[] = {
+    "scene", "out", "seed", "seeds", "maps", "checkpoint_every", "checkpoint_seconds"};
+#define N_OWN (sizeof own_keys / sizeof own_keys[0])
+
+/* A checkpoint interval (k 5: taps, 6: seconds), which changes no result:
+ * it is not part of the sweep's canonical text. */
+static ft_error set_interval(ft_sweep *sw, unsigned k, const char *val, size_t vlen, size_t line,
+                             size_t col, ft_diag *diag)
+{
+    uint64_t n = 0, hi = k == 5 ? FT_MAX_TAPS : UINT32_MAX;
+    if (parse_uint_value(val, vlen, 1, hi, &n) != FT_OK) {
+        ft_diag_set(diag, FT_ERR_RANGE, sw->file, line, col,
+                    "%s = %.*s: expected a number of %s in [1, %llu]", own_keys[k],
+                    (int)(vlen > 40 ? 40 : vlen), val, k == 5 ? "taps" : "seconds",
+                    (unsigned long long)hi);
+        return FT_ERR_RANGE;
+    }
+    *(k == 5 ? &sw->checkpoint_every : &sw->checkpoint_seconds) = n;
+    return FT_OK;
+}
+
+/* One of the sweep's own keys (k: scene, out, seed, seeds, maps,
+ * checkpoint_every, checkpoint_seconds), its value val[0 .. vlen) at
+ * column col. */
 static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, size_t line,
                         size_t col, const char *base_dir, ft_diag *diag)
 {
-    static const char *const own[] = {"scene", "out", "seed", "seeds", "maps"};
+    if (k >= 5)
+        return set_interval(sw, k, val, vlen, line, col, diag);
     const char *file = sw->file;
     uint64_t n = 0;
     char buf[FT_PATH_MAX];
     if (vlen >= sizeof buf) {
-        ft_diag_set(diag, FT_ERR_RANGE, file, line, col, "%s: value too long", own[k]);
+        ft_diag_set(diag, FT_ERR_RANGE, file, line, col, "%s: value too long", own_keys[k]);
         return FT_ERR_RANGE;
     }
     memcpy(buf, val, vlen);
@@ -108,12 +133,12 @@ static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, 
         size_t stop = 0;
         const char *why = NULL;
         if (ft_text_unquote(val, vlen, buf, sizeof buf, &stop, &why) < 0) {
-            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col + stop, "%s: %s", own[k], why);
+            ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col + stop, "%s: %s", own_keys[k], why);
             return FT_ERR_SYNTAX;
         }
         if (buf[0] == '\0') { /* "" is no path, not an absent one */
             ft_diag_set(diag, FT_ERR_SYNTAX, file, line, col, "%s: the quoted path is empty",
-                        own[k]);
+                        own_keys[k]);
             return FT_ERR_SYNTAX;
         }
     }
@@ -155,9 +180,8 @@ static ft_error set_own(ft_sweep *sw, unsigned k, const char *val, size_t vlen, 
 /* The index of the sweep's own key key[0 .. klen), or -1. */
 static int own_key(const char *key, size_t klen)
 {
-    static const char *const own[] = {"scene", "out", "seed", "seeds", "maps"};
-    for (int k = 0; k < 5; k++)
-        if (strlen(own[k]) == klen && strncmp(own[k], key, klen) == 0)
+    for (int k = 0; k < (int)N_OWN; k++)
+        if (strlen(own_keys[k]) == klen && strncmp(own_keys[k], key, klen) == 0)
             return k;
     return -1;
 }
@@ -179,7 +203,8 @@ static ft_error check_scene_key(const char *key, size_t klen, const char *file, 
     }
     ft_diag_set(
         diag, FT_ERR_KEY, file, line, col,
-        "unknown key '%.*s' (a sweep takes scene, out, seed, seeds, maps and the scene keys %s)",
+        "unknown key '%.*s' (a sweep takes scene, out, seed, seeds, maps, checkpoint_every, "
+        "checkpoint_seconds and the scene keys %s)",
         (int)(klen > 40 ? 40 : klen), key, keys);
     return FT_ERR_KEY;
 }
@@ -546,6 +571,8 @@ void ft_sweep_path_place(const ft_sweep *sw, int out, size_t *line, size_t *col)
 }
 const char *ft_sweep_out_dir(const ft_sweep *sw) { return sw->out; }
 int ft_sweep_maps(const ft_sweep *sw) { return sw->maps; }
+uint64_t ft_sweep_checkpoint_every(const ft_sweep *sw) { return sw->checkpoint_every; }
+uint64_t ft_sweep_checkpoint_seconds(const ft_sweep *sw) { return sw->checkpoint_seconds; }
 size_t ft_sweep_runs(const ft_sweep *sw) { return sw->runs; }
 size_t ft_sweep_columns(const ft_sweep *sw) { return sw->n_cols + 1; }
 

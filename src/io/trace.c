@@ -10,28 +10,46 @@
 #include <stdlib.h>
 #include <string.h>
 
-ft_error ft_trace_write_header(unsigned record, FILE *out)
+size_t ft_trace_format_header(unsigned record, char *buf)
 {
-    int bad = fputc('t', out) == EOF;
+    size_t n = 0;
+    buf[n++] = 't';
     for (size_t k = 0; k < FT_OBS_COUNT; k++)
         if (record & (1u << k))
-            bad |= fprintf(out, ",%s", ft_obs_name(k)) < 0;
-    bad |= fputc('\n', out) == EOF;
-    return bad ? FT_ERR_IO : FT_OK;
+            n += (size_t)snprintf(buf + n, FT_TRACE_LINE_MAX - n, ",%s", ft_obs_name(k));
+    buf[n++] = '\n';
+    buf[n] = '\0';
+    return n;
+}
+
+ft_error ft_trace_write_header(unsigned record, FILE *out)
+{
+    char line[FT_TRACE_LINE_MAX];
+    size_t n = ft_trace_format_header(record, line);
+    return fwrite(line, 1, n, out) == n ? FT_OK : FT_ERR_IO;
+}
+
+size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
+{
+    /* "%.17g" reads back to the same binary64 (FORMATS.md section 3): at
+     * most 24 bytes a real, 20 an integer, so 5 * 25 + 21 + 1 < 160. */
+    double v[4] = {obs->rho, obs->mu, obs->R, obs->phi};
+    int n = snprintf(buf, FT_TRACE_LINE_MAX, "%" PRIu64, obs->t);
+    for (int k = 0; k < 4; k++)
+        if (record & (1u << k))
+            n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", v[k]);
+    if (record & FT_REC_N)
+        n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%zu", obs->N);
+    buf[n++] = '\n';
+    buf[n] = '\0';
+    return (size_t)n;
 }
 
 ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out)
 {
-    /* "%.17g" reads back to the same binary64 (FORMATS.md section 3). */
-    double v[4] = {obs->rho, obs->mu, obs->R, obs->phi};
-    int bad = fprintf(out, "%" PRIu64, obs->t) < 0;
-    for (int k = 0; k < 4; k++)
-        if (record & (1u << k))
-            bad |= fprintf(out, ",%.17g", v[k]) < 0;
-    if (record & FT_REC_N)
-        bad |= fprintf(out, ",%zu", obs->N) < 0;
-    bad |= fputc('\n', out) == EOF;
-    return bad ? FT_ERR_IO : FT_OK;
+    char line[FT_TRACE_LINE_MAX];
+    size_t n = ft_trace_format_line(record, obs, line);
+    return fwrite(line, 1, n, out) == n ? FT_OK : FT_ERR_IO;
 }
 
 void ft_trace_clear(ft_trace *tr)

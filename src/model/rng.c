@@ -12,6 +12,7 @@
 #include "rng_internal.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 void ft_mt_seed(ft_mt *m, uint32_t seed)
 {
@@ -67,6 +68,25 @@ void ft_rng_copy(ft_rng *dst, const ft_rng *src)
     *dst = *src;
     dst->observer = fn;
     dst->observer_ctx = ctx;
+}
+
+_Static_assert(FT_RNG_WORDS == FT_MT_N, "ft_rng_state holds MT19937's words");
+
+void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out)
+{
+    memcpy(out->words, rng->mt.s, sizeof out->words);
+    out->index = rng->mt.i;
+    out->count = rng->count;
+}
+
+ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st)
+{
+    if (st->index > FT_MT_N)
+        return FT_ERR_RANGE;
+    memcpy(rng->mt.s, st->words, sizeof rng->mt.s);
+    rng->mt.i = st->index;
+    rng->count = st->count;
+    return FT_OK;
 }
 
 void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx)

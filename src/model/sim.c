@@ -11,6 +11,7 @@
 
 #include <stdbool.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct ft_sim {
     ft_params p;
@@ -51,6 +52,32 @@ static void observe(ft_sim *sim, uint64_t t, double mu)
     sim->obs = obs;
 }
 
+/* run's parameters and options checked, then the engine run names made
+ * from initial; the simulation shows the parameters shown, in run's box. */
+static ft_error sim_create(const ft_params *run, const ft_params *shown, const ft_config *initial,
+                           const ft_sim_options *options, ft_sim **out)
+{
+    ft_error err = ft_params_check(run, NULL);
+    if (err == FT_OK)
+        err = supported(run, options);
+    if (err != FT_OK)
+        return err;
+    ft_sim *sim = calloc(1, sizeof *sim);
+    if (sim == NULL)
+        return FT_ERR_NOMEM;
+    sim->p = *shown;
+    sim->p.width = run->width;
+    sim->p.height = run->height;
+    sim->ops = engine_of(run->engine);
+    err = sim->ops->create(run, initial, options, &sim->state);
+    if (err != FT_OK) {
+        free(sim);
+        return err;
+    }
+    *out = sim;
+    return FT_OK;
+}
+
 ft_error ft_sim_new(const ft_params *p, const ft_config *initial, const ft_sim_options *options,
                     ft_sim **out)
 {
@@ -70,22 +97,57 @@ ft_error ft_sim_new(const ft_params *p, const ft_config *initial, const ft_sim_o
         run.width = ft_config_width(initial); /* the map defines the box */
         run.height = ft_config_height(initial);
     }
-    ft_error err = ft_params_check(&run, NULL);
+    ft_error err = sim_create(&run, &run, initial, options, out);
     if (err == FT_OK)
-        err = supported(&run, options);
+        observe(*out, 0, 0.0); /* R12: t = 0, mu = 0 */
+    return err;
+}
+
+/* The observables of a resumed state are those its saver recorded, bit
+ * for bit (what R12 computes from the configuration; mu is not). */
+static bool same_obs(const ft_obs *a, const ft_obs *b, unsigned record)
+{
+    bool loads = a->N > 0 && (record & (FT_REC_R | FT_REC_PHI));
+    return a->t == b->t && a->N == b->N && memcmp(&a->rho, &b->rho, sizeof a->rho) == 0 &&
+           (!loads || (memcmp(&a->R, &b->R, sizeof a->R) == 0 &&
+                       memcmp(&a->phi, &b->phi, sizeof a->phi) == 0));
+}
+
+ft_error ft_sim_resume(const ft_params *p, const ft_config *cfg, const ft_rng_state *rng,
+                       const ft_obs *last, const ft_sim_options *options, ft_sim **out)
+{
+    static const ft_sim_options none = {NULL, NULL, NULL, NULL, NULL};
+    *out = NULL;
+    if (options == NULL)
+        options = &none;
+    if (rng->index > FT_RNG_WORDS)
+        return FT_ERR_RANGE;
+    if (last->t > p->taps || (p->init != FT_INIT_MAP && (ft_config_width(cfg) != p->width ||
+                                                         ft_config_height(cfg) != p->height)))
+        return FT_ERR_STATE;
+    ft_error err = ft_config_check(cfg, NULL);
     if (err != FT_OK)
         return err;
-    ft_sim *sim = calloc(1, sizeof *sim);
-    if (sim == NULL)
-        return FT_ERR_NOMEM;
-    sim->p = run;
-    sim->ops = engine_of(run.engine);
-    err = sim->ops->create(&sim->p, initial, options, &sim->state);
-    if (err != FT_OK) {
-        free(sim);
+    /* After any tap, and after every initial packing, each grain is stable
+     * (R11(d), R7): the engines take the state as a map that needs no
+     * relaxation, which then draws nothing and moves nothing. */
+    if (ft_config_unstable_count(cfg) != 0)
+        return FT_ERR_STATE;
+    ft_params run = *p;
+    run.init = FT_INIT_MAP;
+    run.max_grains = FT_NO_CAP;
+    run.width = ft_config_width(cfg);
+    run.height = ft_config_height(cfg);
+    ft_sim *sim = NULL;
+    err = sim_create(&run, p, cfg, options, &sim);
+    if (err != FT_OK)
         return err;
+    (void)ft_rng_set_state(sim->ops->rng(sim->state), rng); /* its index is checked */
+    observe(sim, last->t, last->mu);
+    if (!same_obs(&sim->obs, last, sim->p.record)) {
+        ft_sim_free(sim);
+        return FT_ERR_STATE;
     }
-    observe(sim, 0, 0.0); /* R12: t = 0, mu = 0 */
     *out = sim;
     return FT_OK;
 }

@@ -2,7 +2,8 @@
 # sweep.sh FRICTRIS - frictris sweep and merge (spec/FORMATS.md section 8):
 # every run of a sweep equals the same scene run alone (the seed rule);
 # a sweep killed mid-way (SIGTERM to the sweep, and SIGKILL to it and all
-# its workers) leaves only finished runs, and the same command finishes
+# its workers) leaves finished runs, which the manifest lists, and the
+# others' traces (prefixes) and checkpoints, and the same command finishes
 # the rest with results identical to an uninterrupted sweep; --shard I/N
 # over all I covers the sweep exactly once, and merge refuses gaps and
 # duplicates.
@@ -73,15 +74,30 @@ for how in TERM KILL; do
         wait $pid 2>/dev/null
         sleep 0.2
     fi
-    done_n=$(find cut/runs -name '*.csv' | wc -l | tr -d ' ')
+    # a run is finished when the manifest lists it (FORMATS.md section 8);
+    # the others' traces are written in place, with their checkpoints
+    # (section 11)
+    done_n=$(grep -c '^run ' cut/manifest)
     [ "$done_n" -lt 8 ] && ok "SIG$how: stopped mid-way ($done_n of 8 runs finished)" || fail "SIG$how: the sweep was not stopped mid-way"
     # every finished run is complete: identical to the uninterrupted sweep's
     bad=0
-    for f in cut/runs/*.csv; do
-        [ -e "$f" ] || continue
-        cmp -s "$f" "fresh/runs/$(basename "$f")" || bad=1
+    for name in $(sed -n 's/^run \([^ ]*\) .*/\1/p' cut/manifest); do
+        cmp -s "cut/runs/$name.csv" "fresh/runs/$name.csv" || bad=1
     done
     [ $bad = 0 ] && ok "SIG$how: finished runs are complete" || fail "SIG$how: a finished run differs"
+    # every unfinished run's trace is a prefix of the uninterrupted one's
+    bad=0
+    for f in cut/runs/*.csv; do
+        n=$(wc -c <"$f")
+        cmp -s -n "$n" "$f" "fresh/runs/$(basename "$f")" || bad=1
+    done
+    [ $bad = 0 ] && ok "SIG$how: unfinished traces are prefixes of the uninterrupted ones" ||
+        fail "SIG$how: an unfinished trace is not a prefix"
+    if [ $how = TERM ]; then
+        n=$(find cut/runs -name '*.ckpt' | wc -l | tr -d ' ')
+        [ "$n" -ge 1 ] && ok "SIGTERM: the stopped runs left their checkpoints ($n)" ||
+            fail "SIGTERM: no checkpoint left by the stopped runs"
+    fi
     tmps=$(find cut -name '*.tmp.*' | wc -l | tr -d ' ')
     if [ $how = TERM ]; then
         [ "$tmps" = 0 ] && ok "SIGTERM: no temporaries left" || fail "SIGTERM: $tmps temporaries left"
@@ -90,6 +106,8 @@ for how in TERM KILL; do
     fi
     "$F" sweep long.sweep --out cut -j 2 2>/dev/null
     [ $? -eq 0 ] && ok "SIG$how: resumed to the end" || fail "SIG$how: resume failed"
+    [ -z "$(find cut/runs -name '*.ckpt')" ] && ok "SIG$how: no checkpoint left after the end" ||
+        fail "SIG$how: checkpoints left: $(find cut/runs -name '*.ckpt')"
     diff -r fresh cut >/dev/null && ok "SIG$how: the resumed sweep is identical to the uninterrupted one" ||
         fail "SIG$how: resumed sweep differs: $(diff -rq fresh cut | head -n 3)"
 done
@@ -128,6 +146,42 @@ printf 'width = 4096\nheight = 4097\n' >big.sweep
 printf 'height = @width\n' >tie.sweep
 "$F" sweep tie.sweep 2>tie.err
 [ $? -eq 2 ] && ok "@width without width refused" || fail "tie: $(cat tie.err)"
+
+# --- checkpoint keys and --slurm (FORMATS.md sections 8 and 11) -------------
+refused() { # refused "MESSAGE" ARGS...: exit 2, the exact line, no stdout, nothing made
+    want=$1
+    shift
+    "$F" sweep "$@" >r.out 2>r.err
+    st=$?
+    [ $st -eq 2 ] && [ "$(cat r.err)" = "frictris: $want" ] && [ ! -s r.out ] && [ ! -e s.out.slurm ] &&
+        ok "refused: sweep $*" || fail "sweep $*: exit $st, $(cat r.err)"
+}
+printf 'width = 6\ntaps = 5\ncheckpoint_every = 0\n' >ck0.sweep
+refused "ck0.sweep:3:20: error: checkpoint_every = 0: expected a number of taps in [1, 1000000000000]" ck0.sweep
+printf 'width = 6\ntaps = 5\ncheckpoint_seconds = 1 2\n' >ck1.sweep
+refused "ck1.sweep:3:22: error: checkpoint_seconds = 1 2: expected a number of seconds in [1, 4294967295]" ck1.sweep
+# the keys change no result and are not part of the canonical text: a folder
+# made without them is resumed with them
+cp small.sweep ck.sweep
+"$F" sweep ck.sweep --out ckf 2>/dev/null || fail "ck.sweep"
+printf 'checkpoint_every = 3\ncheckpoint_seconds = 60\n' >>ck.sweep
+"$F" sweep ck.sweep --out ckf 2>r.err && diff -r ckf small.sweep.out >/dev/null &&
+    ok "checkpoint keys added to a finished sweep: the same folder" || fail "checkpoint keys: $(cat r.err)"
+refused "error: --slurm 13: expected a number of tasks in [1, 12] (the sweep's runs) (see frictris --help)" small.sweep --out s.out --slurm 13
+refused "error: --slurm needs a number of array tasks in [1, 100000], then sbatch's options (see frictris --help)" small.sweep --slurm 0
+refused "error: --slurm: 'short' is not an sbatch option (they start with '-', e.g. --partition=short) (see frictris --help)" small.sweep --out s.out --slurm 2 short
+refused "error: --slurm: the sbatch option '--x=a\x0ab' holds a character that is not printable ASCII (see frictris --help)" small.sweep --out s.out --slurm 2 "--x=a
+b"
+refused "error: --slurm writes the job scripts only: it takes no --shard (each task runs one) (see frictris --help)" small.sweep --shard 1/2 --slurm 2
+refused "error: --slurm writes the job scripts only: it takes no -j (give sbatch --cpus-per-task=N) (see frictris --help)" small.sweep -j 2 --slurm 2
+"$F" sweep small.sweep --out s.out --slurm 3 --partition=short --time=1:00:00 >r.out 2>r.err
+[ $? -eq 0 ] && [ ! -e s.out ] && grep -q '^#SBATCH --array=0-2$' s.out.slurm/array.sbatch &&
+    grep -q '^#SBATCH --partition=short$' s.out.slurm/merge.sbatch &&
+    grep -q "shard \"\$i/\$n\" --out '$tmp/s.out.shards'/\"\$i\"" s.out.slurm/array.sbatch &&
+    grep -q "s.out.shards'/3$" s.out.slurm/merge.sbatch && sh -n s.out.slurm/submit.sh &&
+    bash -n s.out.slurm/array.sbatch && bash -n s.out.slurm/merge.sbatch &&
+    ok "--slurm 3: the scripts (the folder itself not made)" || fail "--slurm: $(cat r.out r.err)"
+rm -rf s.out.slurm
 
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
 echo "all checks passed"

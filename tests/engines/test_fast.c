@@ -367,12 +367,151 @@ START_TEST(R14_fast_refuses_hooks_and_computes_only_what_is_recorded)
 }
 END_TEST
 
+/* A run's state after tap t, through the checkpoint format (FORMATS.md
+ * section 11): written, read back, the parsed state returned. */
+static void through_checkpoint(ft_sim *sim, ft_checkpoint *c)
+{
+    ft_checkpoint w;
+    ft_checkpoint_init(&w);
+    snprintf(w.program, sizeof w.program, "%s", FT_VERSION);
+    snprintf(w.spec, sizeof w.spec, "%s", FT_SPEC_VERSION);
+    w.last = *ft_sim_observe(sim);
+    ft_rng_get_state(ft_sim_rng(sim), &w.rng);
+    w.cfg = (ft_config *)ft_sim_config(sim);
+    static char scene[] = "width = 3\n";
+    w.scene_text = scene;
+    FILE *f = tmpfile();
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(ft_checkpoint_write(&w, f), FT_OK);
+    long n = ftell(f);
+    char *text = malloc((size_t)n + 1);
+    rewind(f);
+    ck_assert_uint_eq(fread(text, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    ft_diag d;
+    ft_checkpoint_init(c);
+    ck_assert_msg(ft_checkpoint_parse(text, (size_t)n, "t.ckpt", c, &d) == FT_OK, "%s:%zu:%zu: %s",
+                  d.file, d.line, d.column, d.text);
+    free(text);
+}
+
+START_TEST(R14_resume_in_either_engine)
+{
+    /* 400 random scenes: a run stopped after a random tap, its state saved
+     * (half the time through the checkpoint format), and continued by a
+     * random engine gives the uninterrupted run's observations at every
+     * tap and its final map, bit for bit. */
+    ts_rand r = {1222};
+    size_t resumed = 0, crossed = 0, through_text = 0;
+    for (int i = 0; i < 400; i++) {
+        ft_params p;
+        ft_config *initial;
+        random_scene(&r, &p, &initial);
+        p.engine = ts_below(&r, 2) ? FT_ENGINE_FAST : FT_ENGINE_REF;
+        ft_sim *whole = NULL, *first = NULL, *rest = NULL;
+        ck_assert_int_eq(ft_sim_new(&p, initial, NULL, &whole), FT_OK);
+        ck_assert_int_eq(ft_sim_new(&p, initial, NULL, &first), FT_OK);
+        uint64_t stop = ts_below(&r, p.taps + 1);
+        for (uint64_t t = 0; t < stop; t++)
+            ft_sim_tap(first);
+        ft_params q = p;
+        q.engine = ts_below(&r, 2) ? FT_ENGINE_FAST : FT_ENGINE_REF;
+        if (q.init == FT_INIT_MAP) /* the map defines the box */
+            q.width = q.height = 2;
+        if (ts_below(&r, 2)) {
+            ft_checkpoint c;
+            through_checkpoint(first, &c);
+            ck_assert_int_eq(ft_sim_resume(&q, c.cfg, &c.rng, &c.last, NULL, &rest), FT_OK);
+            ft_checkpoint_clear(&c);
+            through_text++;
+        } else {
+            ft_rng_state st;
+            ft_rng_get_state(ft_sim_rng(first), &st);
+            ft_obs last = *ft_sim_observe(first);
+            ck_assert_int_eq(ft_sim_resume(&q, ft_sim_config(first), &st, &last, NULL, &rest),
+                             FT_OK);
+        }
+        ft_sim_free(first); /* nothing of it is left but the saved state */
+        for (uint64_t t = 0; t <= p.taps; t++) {
+            if (t > stop)
+                ft_sim_tap(rest);
+            if (t >= stop)
+                ck_assert_msg(same_obs(ft_sim_observe(whole), ft_sim_observe(rest)),
+                              "case %d: stopped after tap %llu, differs at tap %llu", i,
+                              (unsigned long long)stop, (unsigned long long)t);
+            if (t < p.taps)
+                ft_sim_tap(whole);
+        }
+        char *ma = ts_map_text(ft_sim_config(whole)), *mb = ts_map_text(ft_sim_config(rest));
+        ck_assert_msg(strcmp(ma, mb) == 0, "case %d: final maps differ", i);
+        free(ma);
+        free(mb);
+        resumed++;
+        crossed += p.engine != q.engine;
+        ft_sim_free(whole);
+        ft_sim_free(rest);
+        ft_config_free(initial);
+    }
+    ck_assert_uint_gt(crossed, 150);
+    ck_assert_uint_gt(through_text, 150);
+    ck_assert_uint_eq(resumed, 400);
+}
+END_TEST
+
+/* What ft_sim_resume refuses: a state that does not describe itself. */
+START_TEST(R14_resume_refuses_inconsistent_states)
+{
+    ft_params p;
+    ft_params_init(&p);
+    p.width = p.height = 8;
+    p.taps = 5;
+    ft_sim *sim = NULL, *out = NULL;
+    ck_assert_int_eq(ft_sim_new(&p, NULL, NULL, &sim), FT_OK);
+    ft_sim_tap(sim);
+    ft_rng_state st;
+    ft_rng_get_state(ft_sim_rng(sim), &st);
+    ft_obs last = *ft_sim_observe(sim);
+    const ft_config *cfg = ft_sim_config(sim);
+    ck_assert_int_eq(ft_sim_resume(&p, cfg, &st, &last, NULL, &out), FT_OK);
+    ft_sim_free(out);
+    ft_obs bad = last;
+    bad.rho = nextafter(bad.rho, 2.0); /* one ulp: not the map's rho */
+    ck_assert_int_eq(ft_sim_resume(&p, cfg, &st, &bad, NULL, &out), FT_ERR_STATE);
+    bad = last;
+    bad.N++;
+    ck_assert_int_eq(ft_sim_resume(&p, cfg, &st, &bad, NULL, &out), FT_ERR_STATE);
+    bad = last;
+    bad.t = p.taps + 1;
+    ck_assert_int_eq(ft_sim_resume(&p, cfg, &st, &bad, NULL, &out), FT_ERR_STATE);
+    ft_rng_state bst = st;
+    bst.index = FT_RNG_WORDS + 1;
+    ck_assert_int_eq(ft_sim_resume(&p, cfg, &bst, &last, NULL, &out), FT_ERR_RANGE);
+    ft_params other = p;
+    other.width = 9;
+    ck_assert_int_eq(ft_sim_resume(&other, cfg, &st, &last, NULL, &out), FT_ERR_STATE);
+    /* a grain in the air (not stable, R9) */
+    ft_config *lifted = NULL;
+    ck_assert_int_eq(ft_config_new(4, 3, &lifted), FT_OK);
+    ck_assert_int_eq(ft_config_place(lifted, 2, 2, FT_A), FT_OK);
+    ft_params small = p;
+    small.width = 4;
+    small.height = 3;
+    ft_obs zero = {0, 0.0, 0.0, 0.0, 0.0, 1};
+    ck_assert_int_eq(ft_sim_resume(&small, lifted, &st, &zero, NULL, &out), FT_ERR_STATE);
+    ck_assert_ptr_null(out);
+    ft_config_free(lifted);
+    ft_sim_free(sim);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fast engine (R14)");
     TCase *tc = tcase_create("fast");
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, R14_fast_equals_ref_on_random_scenes);
+    tcase_add_test(tc, R14_resume_in_either_engine);
+    tcase_add_test(tc, R14_resume_refuses_inconsistent_states);
     tcase_add_test(tc, R14_fast_equals_ref_on_larger_boxes);
     tcase_add_test(tc, R14_incremental_loads_equal_the_full_pass);
     tcase_add_test(tc, R14_compare_loads_can_fail);

@@ -761,6 +761,170 @@ START_TEST(formats7_draw_log_empty_box_and_u3_spelling)
 }
 END_TEST
 
+/* ------------------------------------------- checkpoints (section 11) */
+
+/* A checkpoint of the rain of seed 3 at L = H = 6 after 4 taps, as text. */
+static char *checkpoint_text(size_t *len)
+{
+    ft_params p;
+    ft_params_init(&p);
+    p.width = p.height = 6;
+    p.seed = 3;
+    p.taps = 9;
+    ft_sim *sim = NULL;
+    ck_assert_int_eq(ft_sim_new(&p, NULL, NULL, &sim), FT_OK);
+    for (int t = 0; t < 4; t++)
+        ft_sim_tap(sim);
+    ft_checkpoint c;
+    ft_checkpoint_init(&c);
+    snprintf(c.program, sizeof c.program, "1.3.0");
+    snprintf(c.spec, sizeof c.spec, "1.2.0");
+    c.last = *ft_sim_observe(sim);
+    ft_rng_get_state(ft_sim_rng(sim), &c.rng);
+    c.trace_bytes = 123;
+    c.trace_sum = 0xfedcba9876543210u;
+    c.every = 2;
+    c.seconds = 60;
+    c.cfg = (ft_config *)ft_sim_config(sim);
+    static char scene[] = "width = 6\nheight = 6\nseed = 3\ntaps = 9\n";
+    c.scene_text = scene;
+    FILE *f = tmpfile();
+    ck_assert_int_eq(ft_checkpoint_write(&c, f), FT_OK);
+    *len = (size_t)ftell(f);
+    char *text = malloc(*len + 1);
+    rewind(f);
+    ck_assert_uint_eq(fread(text, 1, *len, f), *len);
+    text[*len] = '\0';
+    fclose(f);
+    ft_sim_free(sim);
+    return text;
+}
+
+/* text with its first `from` replaced by `to`, its checksum line made
+ * right again when resum (malloc'ed). */
+static char *edited(const char *text, const char *from, const char *to, int resum, size_t *len)
+{
+    const char *at = strstr(text, from);
+    ck_assert_msg(at != NULL, "'%s' not in the checkpoint", from);
+    size_t n = strlen(text) - strlen(from) + strlen(to);
+    char *out = malloc(n + 40);
+    size_t head = (size_t)(at - text);
+    memcpy(out, text, head);
+    strcpy(out + head, to);
+    strcat(out, at + strlen(from));
+    if (resum) {
+        char *sum = strstr(out, "\nsum ") + 1;
+        uint64_t h = ft_checksum(FT_CHECKSUM_INIT, out, (size_t)(sum - out));
+        sprintf(sum, "sum %016llx\n", (unsigned long long)h);
+    }
+    *len = strlen(out);
+    return out;
+}
+
+START_TEST(formats11_checkpoint_round_trip)
+{
+    size_t len = 0;
+    char *text = checkpoint_text(&len);
+    ft_checkpoint c;
+    ft_checkpoint_init(&c);
+    ft_diag d;
+    ck_assert_int_eq(ft_checkpoint_parse(text, len, "c.ckpt", &c, &d), FT_OK);
+    ck_assert_str_eq(c.program, "1.3.0");
+    ck_assert_str_eq(c.spec, "1.2.0");
+    ck_assert_uint_eq(c.last.t, 4);
+    ck_assert_uint_eq(c.trace_bytes, 123);
+    ck_assert_uint_eq(c.trace_sum, 0xfedcba9876543210u);
+    ck_assert_uint_eq(c.every, 2);
+    ck_assert_uint_eq(c.seconds, 60);
+    ck_assert_int_eq(c.scene.params.seed, 3);
+    ck_assert_uint_eq(ft_config_grain_count(c.cfg), c.last.N);
+    /* written again, the same bytes */
+    FILE *f = tmpfile();
+    ck_assert_int_eq(ft_checkpoint_write(&c, f), FT_OK);
+    ck_assert_uint_eq((size_t)ftell(f), len);
+    rewind(f);
+    char *again = malloc(len);
+    ck_assert_uint_eq(fread(again, 1, len, f), len);
+    ck_assert_int_eq(memcmp(again, text, len), 0);
+    fclose(f);
+    free(again);
+    ft_checkpoint_clear(&c);
+    free(text);
+}
+END_TEST
+
+START_TEST(formats11_checkpoint_refusals)
+{
+    size_t len = 0;
+    char *text = checkpoint_text(&len);
+    /* each edit, with the checksum made right where `resum`, and what the
+     * reader says: the code, the line, the column, a piece of the text */
+    static const struct {
+        const char *from, *to;
+        int resum;
+        ft_error code;
+        size_t line, column;
+        const char *says;
+    } cases[] = {
+        {"frictris checkpoint 1", "frictris checkpoint 2", 0, FT_ERR_UNSUPPORTED, 1, 21,
+         "format version 2 (written by frictris 1.3.0)"},
+        {"frictris checkpoint 1", "frictris checkpoint x", 0, FT_ERR_SYNTAX, 1, 21, "decimal"},
+        {"frictris checkpoint 1", "frictris map 1", 0, FT_ERR_SYNTAX, 1, 1,
+         "not a frictris checkpoint"},
+        {"\ntap 4\n", "\ntap 5\n", 0, FT_ERR_SYNTAX, 0, 5, "corrupt"},
+        {"\nsum ", "\nsum x", 0, FT_ERR_SYNTAX, 0, 1, "truncated: the last line"},
+        {"program 1.3.0", "program 1.3.0-rc", 1, FT_ERR_SYNTAX, 2, 14, "digits and dots"},
+        {"\nspec 1.2.0", "\nspeck 1.2.0", 1, FT_ERR_SYNTAX, 3, 1, "expected the line 'spec"},
+        {"\ntap 4\n", "\ntap 4 4\n", 1, FT_ERR_SYNTAX, 4, 8, "'tap' takes 1 field"},
+        {"\ntap 4\n", "\ntap  4\n", 1, FT_ERR_SYNTAX, 4, 5, "exactly one space"},
+        {"\ntap 4\n", "\ntap 1000000000001\n", 1, FT_ERR_RANGE, 4, 5, "[0, 1000000000000]"},
+        {"\nlast ", "\nlast nan", 1, FT_ERR_SYNTAX, 5, 6, "rho: expected a real"},
+        {"\nrng ", "\nrng 9", 1, FT_ERR_RANGE, 6, 5,
+         "index: expected a decimal integer in [0, 624]"},
+        {"\nevery 2 60\n", "\nevery 2 4294967296\n", 1, FT_ERR_RANGE, 0, 9, "seconds"},
+        {"\ntrace 123 fedcba9876543210\n", "\ntrace 123 FEDCBA9876543210\n", 1, FT_ERR_SYNTAX, 0,
+         11, "lower-case hexadecimal"},
+        {"\ntrace 123 fedcba9876543210\n", "\ntrace 123 fedcba98765432\n", 1, FT_ERR_SYNTAX, 0, 25,
+         "16 lower-case hexadecimal digits, found 14"},
+        {"\nscene 4\n", "\nscene 40\n", 1, FT_ERR_SYNTAX, 0, 1,
+         "the scene ends before its lines do"},
+        {"\nscene 4\n", "\nscene 3\n", 1, FT_ERR_SYNTAX, 0, 1, "expected the line 'map'"},
+        {"\nseed = 3\n", "\nseed = 0\n", 1, FT_ERR_RANGE, 0, 0, "seed"},
+        {"\nmap\n", "\nmapp\n", 1, FT_ERR_SYNTAX, 0, 1, "expected the line 'map'"},
+        {"\nwidth 6\n", "\nwidth 7\n", 1, FT_ERR_SYNTAX, 0, 0, ""},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        size_t n = 0;
+        char *bad = edited(text, cases[k].from, cases[k].to, cases[k].resum, &n);
+        ft_checkpoint c;
+        ft_checkpoint_init(&c);
+        ft_diag d;
+        ft_error err = ft_checkpoint_parse(bad, n, "c.ckpt", &c, &d);
+        ck_assert_msg(err == cases[k].code, "case %zu: %s (%d): %s:%zu:%zu: %s", k, cases[k].to,
+                      err, d.file, d.line, d.column, d.text);
+        if (cases[k].line != 0)
+            ck_assert_msg(d.line == cases[k].line, "case %zu: line %zu", k, d.line);
+        if (cases[k].column != 0)
+            ck_assert_msg(d.column == cases[k].column, "case %zu: column %zu: %s", k, d.column,
+                          d.text);
+        ck_assert_msg(strstr(d.text, cases[k].says) != NULL, "case %zu: %s", k, d.text);
+        ck_assert_str_eq(d.file, "c.ckpt");
+        ft_checkpoint_clear(&c);
+        free(bad);
+    }
+    /* cut anywhere: truncated or corrupt, never accepted */
+    for (size_t cut = 0; cut < len; cut += 37) {
+        ft_checkpoint c;
+        ft_checkpoint_init(&c);
+        ft_diag d;
+        ck_assert_msg(ft_checkpoint_parse(text, cut, "c.ckpt", &c, &d) == FT_ERR_SYNTAX,
+                      "cut at %zu accepted", cut);
+        ft_checkpoint_clear(&c);
+    }
+    free(text);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("io (FORMATS 0, 3, 4, 7, 8)");
@@ -782,6 +946,8 @@ int main(void)
     tcase_add_test(tc, formats8_run_names_are_file_names);
     tcase_add_test(tc, formats1_scene_owns_its_map_path);
     tcase_add_test(tc, formats7_draw_log_empty_box_and_u3_spelling);
+    tcase_add_test(tc, formats11_checkpoint_round_trip);
+    tcase_add_test(tc, formats11_checkpoint_refusals);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

@@ -13,6 +13,8 @@
  *    that links GSL. */
 #include "support.h"
 
+#include <string.h>
+
 /* MT19937 exactly as spec/MODEL.md R6 spells it out. */
 typedef struct spec_mt {
     uint32_t mt[624];
@@ -237,6 +239,41 @@ START_TEST(R6_primitives_of_one_raw_output)
 }
 END_TEST
 
+/* R6: a stream's whole state (checkpoints) saved at any position, every
+ * index from 0 to 624 included, continues raw output for raw output in a
+ * fresh stream; an index above 624 is refused and changes nothing. */
+START_TEST(R6_state_saved_and_restored)
+{
+    ft_rng *a = NULL, *b = NULL;
+    ck_assert_int_eq(ft_rng_new(4242, &a), FT_OK);
+    ck_assert_int_eq(ft_rng_new(1, &b), FT_OK);
+    ft_rng_state st;
+    for (int pos = 0; pos < 2000; pos += pos < 630 ? 1 : 97) {
+        while (ft_rng_count(a) < (uint64_t)pos)
+            (void)ft_rng_raw(a);
+        ft_rng_get_state(a, &st);
+        ck_assert_uint_le(st.index, FT_RNG_WORDS);
+        ck_assert_int_eq(ft_rng_set_state(b, &st), FT_OK);
+        ck_assert_uint_eq(ft_rng_count(b), (uint64_t)pos);
+        for (int k = 0; k < 700; k++)
+            ck_assert_msg(ft_rng_raw(a) == ft_rng_raw(b), "position %d, output %d", pos, k);
+        ft_rng_set_state(a, &st); /* back where it was */
+    }
+    ft_rng_get_state(b, &st);
+    ft_rng_state bad = st;
+    bad.index = FT_RNG_WORDS + 1;
+    bad.words[0] ^= 1u;
+    ck_assert_int_eq(ft_rng_set_state(b, &bad), FT_ERR_RANGE);
+    ft_rng_state after;
+    ft_rng_get_state(b, &after);
+    ck_assert_int_eq(memcmp(after.words, st.words, sizeof st.words), 0);
+    ck_assert_uint_eq(after.index, st.index);
+    ck_assert_uint_eq(after.count, st.count);
+    ft_rng_free(a);
+    ft_rng_free(b);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("rng (R6)");
@@ -250,6 +287,7 @@ int main(void)
     tcase_add_test(tc, R6_copy_continues_the_stream);
     tcase_add_test(tc, R6_names_of_purposes_and_primitives);
     tcase_add_test(tc, R6_primitives_of_one_raw_output);
+    tcase_add_test(tc, R6_state_saved_and_restored);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

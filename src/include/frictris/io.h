@@ -135,6 +135,12 @@ FT_EXPORT size_t ft_map_row(const ft_config *cfg, int32_t y, char *buf);
 FT_EXPORT ft_error ft_trace_write_header(unsigned record, FILE *out);
 /* Writes one line for obs: integers in decimal, reals with "%.17g". */
 FT_EXPORT ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out);
+/* The same line (its LF included) into buf (NUL-terminated), which has
+ * room for FT_TRACE_LINE_MAX bytes; returns its length. */
+#define FT_TRACE_LINE_MAX 160
+FT_EXPORT size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf);
+/* The header line likewise (its LF included); returns its length. */
+FT_EXPORT size_t ft_trace_format_header(unsigned record, char *buf);
 
 /* A trace read back: n observations; columns it does not record are NaN.
  * Caller-owned: filled by ft_trace_parse, released by ft_trace_clear. */
@@ -248,6 +254,11 @@ FT_EXPORT const char *ft_sweep_base_scene(const ft_sweep *sw);
 FT_EXPORT void ft_sweep_path_place(const ft_sweep *sw, int out, size_t *line, size_t *col);
 FT_EXPORT const char *ft_sweep_out_dir(const ft_sweep *sw);
 FT_EXPORT int ft_sweep_maps(const ft_sweep *sw);
+/* The keys checkpoint_every (taps) and checkpoint_seconds (FORMATS.md
+ * section 11): 0 when not set.  They change no result and are not part of
+ * the sweep's canonical text (ft_sweep_write). */
+FT_EXPORT uint64_t ft_sweep_checkpoint_every(const ft_sweep *sw);
+FT_EXPORT uint64_t ft_sweep_checkpoint_seconds(const ft_sweep *sw);
 FT_EXPORT size_t ft_sweep_runs(const ft_sweep *sw);
 
 /* The index columns: the keys the sweep lists, in order, then "seed";
@@ -352,6 +363,51 @@ FT_EXPORT const ft_manifest_run *ft_manifest_run_at(const ft_manifest *m, size_t
 FT_EXPORT ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
                                           const char *map_text, ft_manifest_file index, FILE *out);
 FT_EXPORT ft_error ft_manifest_write_run(const ft_manifest_run *run, FILE *out);
+
+/* ------------------------------------------ checkpoints (FORMATS.md 11) */
+
+/* The checkpoint format's version (the first line: "frictris checkpoint
+ * 1"); a reader refuses another. */
+#define FT_CHECKPOINT_FORMAT 1
+/* The largest checkpoint a reader need accept: a map of the largest box
+ * (FT_MAP_MAX_BYTES) and the rest, which is under 16 KiB and a scene. */
+#define FT_CHECKPOINT_MAX_BYTES (FT_MAP_MAX_BYTES + FT_SCENE_MAX_BYTES + ((size_t)1 << 20))
+
+/* Everything a run needs to continue bit for bit after tap last.t
+ * (FORMATS.md section 11).  Caller-owned: ft_checkpoint_init,
+ * ft_checkpoint_clear (which frees scene_text, scene and cfg). */
+typedef struct ft_checkpoint {
+    char program[32];     /* FT_VERSION of the program that wrote it */
+    char spec[32];        /* its spec/MODEL.md version (FT_SPEC_VERSION) */
+    ft_obs last;          /* the observation of tap last.t, the tap counter */
+    ft_rng_state rng;     /* the stream after that tap */
+    uint64_t trace_bytes; /* the trace's length after that tap's line */
+    uint64_t trace_sum;   /* ft_checksum of those bytes */
+    uint64_t every;       /* the interval it was written at, in taps (0: none) */
+    uint64_t seconds;     /* and in seconds of wall time (0: none) */
+    char *scene_text;     /* the scene, as ft_scene_write writes it (malloc'ed) */
+    ft_scene scene;       /* the same, parsed (ft_checkpoint_parse fills it) */
+    ft_config *cfg;       /* the configuration after that tap (owned) */
+} ft_checkpoint;
+
+FT_EXPORT void ft_checkpoint_init(ft_checkpoint *c);
+FT_EXPORT void ft_checkpoint_clear(ft_checkpoint *c);
+
+/* Writes c (its scene_text, cfg and numbers; program and spec as they
+ * are) with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out);
+
+/* Reads a checkpoint from len bytes: the first line (another format
+ * version is FT_ERR_UNSUPPORTED, naming the version and the program that
+ * wrote it), the checksum line and every byte it covers (a file cut short
+ * or changed is FT_ERR_SYNTAX: "truncated" or "corrupt"), then every
+ * field, the scene (ft_scene_parse: file and lines are the checkpoint's)
+ * and the map (ft_map_parse).  c must be initialised; on error it holds
+ * nothing to keep (clear it anyway).  Errors with diag at file:line:column:
+ * FT_ERR_SYNTAX, FT_ERR_UNSUPPORTED, FT_ERR_RANGE and the scene's and the
+ * map's; FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file,
+                                       ft_checkpoint *c, ft_diag *diag);
 
 /* ------------------------------------------------------------------ CSV */
 

@@ -175,6 +175,22 @@ FT_EXPORT uint64_t ft_rng_count(const ft_rng *rng);
  * replayed many times (fuzzing), or saved and restored. */
 FT_EXPORT void ft_rng_copy(ft_rng *dst, const ft_rng *src);
 
+/* The whole state of a stream (R6), for checkpoints (FORMATS.md section
+ * 11): MT19937's 624 words, the index of the next word to temper (624:
+ * the next output twists first), and the raw outputs consumed so far.  A
+ * plain struct. */
+#define FT_RNG_WORDS 624
+typedef struct ft_rng_state {
+    uint32_t words[FT_RNG_WORDS];
+    uint32_t index; /* 0 .. FT_RNG_WORDS */
+    uint64_t count;
+} ft_rng_state;
+/* Copies rng's state into *out. */
+FT_EXPORT void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out);
+/* Makes rng continue from *st (its observer and purpose kept): FT_OK, or
+ * FT_ERR_RANGE for an index above FT_RNG_WORDS (rng unchanged). */
+FT_EXPORT ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st);
+
 /* What a draw is for (spec/MODEL.md names each draw; draw logs print the
  * names). */
 typedef enum ft_purpose {
@@ -472,6 +488,23 @@ typedef struct ft_sim_options {
 FT_EXPORT ft_error ft_sim_new(const ft_params *p, const ft_config *initial,
                               const ft_sim_options *options, ft_sim **out);
 FT_EXPORT void ft_sim_free(ft_sim *sim);
+
+/* A run continued from a saved state (checkpoints, FORMATS.md section 11):
+ * p the run's parameters as for ft_sim_new, cfg its configuration after
+ * tap last->t (copied; a relaxed state the model allows, in p's box, or
+ * for init = map in any box, which becomes the run's), rng the stream's
+ * state after that tap, last the observation recorded for it.  No initial
+ * packing is made: the next ft_sim_tap is tap last->t + 1, and it draws
+ * and computes exactly what it would have in the run that saved the state,
+ * with either engine (R14: the engine is not part of the result).  The
+ * observables of cfg are computed again and must be last's (rho, N, and R
+ * and phi when recorded, bit for bit; mu is last's): a saved state that
+ * does not describe itself is refused.  Errors: ft_sim_new's for p and
+ * options; FT_ERR_STATE for a box that is not p's, a grain that is not
+ * stable (R9), last->t above p->taps, or observables that differ;
+ * FT_ERR_RANGE for rng's index; ft_config_check's errors for cfg. */
+FT_EXPORT ft_error ft_sim_resume(const ft_params *p, const ft_config *cfg, const ft_rng_state *rng,
+                                 const ft_obs *last, const ft_sim_options *options, ft_sim **out);
 
 /* Replaces the step hook (fn may be NULL) from now on: FT_OK, or
  * FT_ERR_UNSUPPORTED with engine = fast (unless fn is NULL). */

@@ -1,0 +1,168 @@
+/* checkpoint.c - a run's checkpoints as the program handles them
+ * (spec/FORMATS.md section 11): read and checked before a resume, the
+ * scene compared, written atomically (temporary, fsync, rename, fsync of
+ * the folder).  The run loop that writes them is cmd_run.c's. */
+#include "util.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static ft_error parse_checkpoint(const char *text, size_t len, const char *file,
+                                 const char *base_dir, void *out, ft_diag *diag)
+{
+    (void)base_dir; /* a checkpoint's scene keeps its map path as it was run */
+    return ft_checkpoint_parse(text, len, file, out, diag);
+}
+
+/* The major version of a "MAJOR.MINOR.PATCH" string. */
+static long major_of(const char *version) { return strtol(version, NULL, 10); }
+
+int cli_checkpoint_load(const char *path, const ft_diag *ref, ft_checkpoint *c)
+{
+    ft_checkpoint_init(c);
+    int st = cli_parse_file(path, FT_CHECKPOINT_MAX_BYTES, ref, parse_checkpoint, c);
+    if (st != 0)
+        return st;
+    /* Within a major version of spec/MODEL.md no scene's results change
+     * (its change log): a checkpoint of another major version would go on
+     * by other rules. */
+    if (major_of(c->spec) != major_of(FT_SPEC_VERSION)) {
+        cli_say("%s:3:6: error: written by frictris %s for spec/MODEL.md %s; this frictris (%s) "
+                "implements spec/MODEL.md %s, whose rules differ: resume it with frictris %s",
+                path, c->program, c->spec, FT_VERSION, FT_SPEC_VERSION, c->program);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+static ft_error write_scene(const void *sc, FILE *f) { return ft_scene_write(sc, f); }
+
+int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scene *given)
+{
+    /* R14: the engine is not part of the result, so it is not compared */
+    ft_scene a, b;
+    ft_scene_init(&a);
+    ft_scene_init(&b);
+    int st = ft_scene_copy(&a, &c->scene) == FT_OK && ft_scene_copy(&b, given) == FT_OK
+                 ? 0
+                 : EXIT_RUNTIME;
+    a.params.engine = b.params.engine = FT_ENGINE_REF;
+    char *ta = NULL, *tb = NULL, diff[700];
+    if (st == 0)
+        st = cli_text_of(write_scene, &a, &ta, NULL);
+    if (st == 0)
+        st = cli_text_of(write_scene, &b, &tb, NULL);
+    if (st == EXIT_RUNTIME)
+        cli_say("error: out of memory");
+    if (st == 0 && cli_text_difference(ta, tb, diff, sizeof diff)) {
+        cli_say("%s: error: the scene is not the checkpoint's (%s): resume with the scene it "
+                "was written for (its engine may differ)",
+                path, diff);
+        st = EXIT_INPUT;
+    }
+    free(ta);
+    free(tb);
+    ft_scene_clear(&a);
+    ft_scene_clear(&b);
+    return st;
+}
+
+/* The checksum of the first n bytes of the file fd, or -1 when it has
+ * fewer (errno 0) or cannot be read. */
+static int prefix_sum(int fd, uint64_t n, uint64_t *sum)
+{
+    static char buf[1 << 16];
+    *sum = FT_CHECKSUM_INIT;
+    uint64_t done = 0;
+    while (done < n) {
+        size_t want = n - done < sizeof buf ? (size_t)(n - done) : sizeof buf;
+        ssize_t got = read(fd, buf, want);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got <= 0) {
+            if (got == 0)
+                errno = 0;
+            return -1;
+        }
+        *sum = ft_checksum(*sum, buf, (size_t)got);
+        done += (uint64_t)got;
+    }
+    return 0;
+}
+
+/* A resumed trace: the bytes the checkpoint continues, checked, and the
+ * rest cut (FORMATS.md section 11). */
+static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
+{
+    struct stat st;
+    uint64_t sum = 0;
+    if (fstat(fd, &st) != 0 || prefix_sum(fd, from->trace_bytes, &sum) != 0) {
+        if (errno != 0) {
+            cli_say("%s: error: cannot read: %s", path, strerror(errno));
+            return EXIT_INPUT;
+        }
+        cli_say("%s: error: the trace has %llu bytes, fewer than the %llu its checkpoint "
+                "continues: not the trace of this checkpoint",
+                path, (unsigned long long)st.st_size, (unsigned long long)from->trace_bytes);
+        return EXIT_INPUT;
+    }
+    if (sum != from->trace_sum) {
+        cli_say("%s: error: not the trace this checkpoint continues: its first %llu bytes "
+                "have the checksum %016llx, the checkpoint's trace %016llx",
+                path, (unsigned long long)from->trace_bytes, (unsigned long long)sum,
+                (unsigned long long)from->trace_sum);
+        return EXIT_INPUT;
+    }
+    if (ftruncate(fd, (off_t)from->trace_bytes) != 0 ||
+        lseek(fd, (off_t)from->trace_bytes, SEEK_SET) < 0) {
+        cli_say("%s: error: cannot cut the trace to its checkpoint's %llu bytes: %s", path,
+                (unsigned long long)from->trace_bytes, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *from, uint64_t *bytes,
+                       uint64_t *sum)
+{
+    memset(o, 0, sizeof *o);
+    struct stat st;
+    bool exists = stat(path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) {
+        cli_say("%s: error: not a regular file: a checkpointed run writes its trace in place, "
+                "to be continued",
+                path);
+        return EXIT_INPUT;
+    }
+    if (from != NULL && !exists) {
+        cli_say("%s: error: cannot read: %s (the trace its checkpoint continues, %llu bytes)", path,
+                strerror(errno), (unsigned long long)from->trace_bytes);
+        return EXIT_INPUT;
+    }
+    int fd = open(path, from != NULL ? O_RDWR : O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0) {
+        int saved = errno;
+        cli_say("%s: error: cannot %s: %s", path, from != NULL ? "open" : "create",
+                strerror(saved));
+        return cli_exit_status(ft_error_of_errno(saved));
+    }
+    int st_cont = from != NULL ? trace_continue(fd, path, from) : 0;
+    o->f = st_cont == 0 ? fdopen(fd, "wb") : NULL;
+    if (o->f == NULL) {
+        int saved = errno;
+        close(fd);
+        if (st_cont != 0)
+            return st_cont;
+        cli_say("%s: error: cannot write: %s", path, strerror(saved));
+        return EXIT_RUNTIME;
+    }
+    snprintf(o->path_copy, sizeof o->path_copy, "%s", path);
+    o->path = o->path_copy;
+    *bytes = from != NULL ? from->trace_bytes : 0;
+    *sum = from != NULL ? from->trace_sum : FT_CHECKSUM_INIT;
+    return 0;
+}
