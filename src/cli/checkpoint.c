@@ -71,13 +71,16 @@ int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scen
     return st;
 }
 
-/* The checksum of the first n bytes of the file fd, or -1 when it has
- * fewer (errno 0) or cannot be read. */
-static int prefix_sum(int fd, uint64_t n, uint64_t *sum)
+/* The checksum of the first n bytes of the file fd, and their last line
+ * (without its LF, cut to its first size - 1 bytes) into last; -1 when the
+ * file has fewer (errno 0) or cannot be read. */
+static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size)
 {
     static char buf[1 << 16];
     *sum = FT_CHECKSUM_INIT;
     uint64_t done = 0;
+    size_t used = 0; /* bytes of the line under way kept in last */
+    last[0] = '\0';
     while (done < n) {
         size_t want = n - done < sizeof buf ? (size_t)(n - done) : sizeof buf;
         ssize_t got = read(fd, buf, want);
@@ -89,18 +92,27 @@ static int prefix_sum(int fd, uint64_t n, uint64_t *sum)
             return -1;
         }
         *sum = ft_checksum(*sum, buf, (size_t)got);
+        for (ssize_t k = 0; k < got; k++) { /* the last complete line */
+            if (buf[k] == '\n' && done + (uint64_t)k + 1 < n)
+                used = 0;
+            else if (buf[k] != '\n' && used + 1 < size)
+                last[used++] = buf[k];
+            last[used] = '\0';
+        }
         done += (uint64_t)got;
     }
     return 0;
 }
 
-/* A resumed trace: the bytes the checkpoint continues, checked, and the
- * rest cut (FORMATS.md section 11). */
+/* A resumed trace: the bytes the checkpoint continues, checked (their
+ * checksum, and their last line is the checkpoint's tap), and the rest cut
+ * (FORMATS.md section 11). */
 static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
 {
     struct stat st;
     uint64_t sum = 0;
-    if (fstat(fd, &st) != 0 || prefix_sum(fd, from->trace_bytes, &sum) != 0) {
+    char last[64];
+    if (fstat(fd, &st) != 0 || prefix_sum(fd, from->trace_bytes, &sum, last, sizeof last) != 0) {
         if (errno != 0) {
             cli_say("%s: error: cannot read: %s", path, strerror(errno));
             return EXIT_INPUT;
@@ -115,6 +127,14 @@ static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
                 "have the checksum %016llx, the checkpoint's trace %016llx",
                 path, (unsigned long long)from->trace_bytes, (unsigned long long)sum,
                 (unsigned long long)from->trace_sum);
+        return EXIT_INPUT;
+    }
+    char want[32];
+    int n = snprintf(want, sizeof want, "%llu", (unsigned long long)from->last.t);
+    if (strncmp(last, want, (size_t)n) != 0 || (last[n] != ',' && last[n] != '\0')) {
+        cli_say("%s: error: the checkpoint's %llu bytes of the trace end with the line '%.24s', "
+                "not tap %s's: the checkpoint does not describe its trace",
+                path, (unsigned long long)from->trace_bytes, last, want);
         return EXIT_INPUT;
     }
     if (ftruncate(fd, (off_t)from->trace_bytes) != 0 ||
@@ -132,7 +152,7 @@ int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *fro
     memset(o, 0, sizeof *o);
     struct stat st;
     bool exists = stat(path, &st) == 0;
-    if (exists && !S_ISREG(st.st_mode)) {
+    if (cli_descriptor_of(path) >= 0 || (exists && !S_ISREG(st.st_mode))) {
         cli_say("%s: error: not a regular file: a checkpointed run writes its trace in place, "
                 "to be continued",
                 path);

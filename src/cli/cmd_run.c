@@ -2,12 +2,14 @@
  * 3) on stdout or in a file, and if asked its final map, final loads and
  * draw log; every output replaced only when all of them are complete. */
 #include "cmd.h"
+#include "spawn.h"
 #include "util.h"
 
 #include <errno.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -24,25 +26,27 @@ enum { OUT_TRACE, OUT_MAP, OUT_LOADS, OUT_DRAWS, N_OUT };
 
 /* Opens the outputs asked for (the trace always: stdout without a path),
  * none of them one of the run's inputs (the scene file, the initial map),
+ * nor the checkpoint resumed (resumed: when the checkpoints go elsewhere),
  * nor the checkpoints (ckpt, may be NULL), beside which the trace is
  * written in place (cli_trace_in_place): it is not opened here. */
 static int open_outputs(const cli_run_outputs *out, const char *map_in, const char *ckpt,
-                        cli_output *outs)
+                        const char *ck_option, const char *resumed, cli_output *outs)
 {
-    const char *paths[N_OUT + 3] = {out->trace, out->map, out->loads, out->draws,
-                                    out->scene, map_in,   ckpt};
-    const char *const labels[N_OUT + 3] = {out->trace ? "--trace" : "the trace",
+    const char *paths[N_OUT + 4] = {out->trace, out->map, out->loads, out->draws,
+                                    out->scene, map_in,   resumed,    ckpt};
+    const char *const labels[N_OUT + 4] = {out->trace ? "--trace" : "the trace",
                                            "--final-map",
                                            "--final-loads",
                                            "--draws",
                                            "the scene",
                                            "the initial map",
-                                           "--checkpoint"};
+                                           "--resume",
+                                           ck_option};
     memset(outs, 0, N_OUT * sizeof *outs);
     unsigned given = 1u; /* the trace always */
-    for (int k = 1; k < N_OUT + 3; k++)
+    for (int k = 1; k < N_OUT + 4; k++)
         given |= paths[k] != NULL ? 1u << k : 0u;
-    int status = cli_outputs_distinct(paths, labels, N_OUT + 3, given, 3u << N_OUT);
+    int status = cli_outputs_distinct(paths, labels, N_OUT + 4, given, 7u << N_OUT);
     if (status != 0)
         return status;
     if (ckpt == NULL)
@@ -142,6 +146,7 @@ typedef struct run_state {
     ft_sim *sim;
     const ft_params *p;
     cli_output *outs;
+    const cli_run_outputs *paths; /* as given, for the stop's hint */
     cli_progress progress;
     const cli_checkpointing *ck; /* NULL: no checkpoints */
     char *scene_text;            /* the scene as run, for the checkpoints */
@@ -213,6 +218,29 @@ static int checkpoint_after(run_state *rs, uint64_t t)
     return save_checkpoint(rs);
 }
 
+/* "stopped by signal 15 after tap 2831 of 8000: checkpoint C written;
+ * continue with frictris run --resume C --trace T ...", the paths as given,
+ * quoted for the shell where they need it. */
+static void say_stopped(const run_state *rs)
+{
+    const char *opt[3] = {"--trace", "--final-map", "--final-loads"};
+    const char *path[3] = {rs->paths->trace, rs->paths->map, rs->paths->loads};
+    char hint[3 * (PATH_MAX + 40) + PATH_MAX + 40], q[PATH_MAX * 4 + 8];
+    size_t n = 0;
+    (void)cli_shell_quote(rs->ck->path, q, sizeof q);
+    n += (size_t)snprintf(hint + n, sizeof hint - n, "frictris run --resume %s",
+                          strpbrk(rs->ck->path, " '\"$`\\;&|<>()*?[]#~!{}") ? q : rs->ck->path);
+    for (int k = 0; k < 3 && n < sizeof hint; k++)
+        if (path[k] != NULL) {
+            (void)cli_shell_quote(path[k], q, sizeof q);
+            n += (size_t)snprintf(hint + n, sizeof hint - n, " %s %s", opt[k],
+                                  strpbrk(path[k], " '\"$`\\;&|<>()*?[]#~!{}") ? q : path[k]);
+        }
+    cli_say("stopped by signal %d after tap %llu of %llu: checkpoint %s written; continue with %s",
+            (int)ck_stop, (unsigned long long)ft_sim_observe(rs->sim)->t,
+            (unsigned long long)rs->p->taps, rs->ck->path, hint);
+}
+
 /* ------------------------------------------------------------- taps */
 
 /* The taps and the trace, then the final map and loads.  Returns 0, an
@@ -249,13 +277,10 @@ static int run_taps(run_state *rs)
     if (st == 0 && ok && ck_stop && rs->ck != NULL && ft_sim_observe(rs->sim)->t < p->taps) {
         if (ft_sim_observe(rs->sim)->t == first && first > 0) /* stopped before a tap */
             st = save_checkpoint(rs);
-        if (st == 0) {
-            cli_say("stopped by signal %d after tap %llu of %llu: checkpoint %s written; "
-                    "continue with frictris run --resume %s",
-                    (int)ck_stop, (unsigned long long)ft_sim_observe(rs->sim)->t,
-                    (unsigned long long)p->taps, rs->ck->path, rs->ck->path);
+        if (st == 0 && !rs->ck->quiet)
+            say_stopped(rs);
+        if (st == 0)
             return EXIT_STOPPED;
-        }
     }
     if (st != 0)
         return st;
@@ -298,11 +323,49 @@ static int check_checkpointing(ft_scene *scene, const cli_run_outputs *out,
     if (out->trace == NULL || strcmp(out->trace, "-") == 0)
         return cli_usage_error("a checkpointed run needs --trace FILE: its trace is written in "
                                "place, to be continued, and standard output cannot be");
+    /* the checkpoint is replaced, then removed, by name: a link or a device
+     * there (/dev/null) would be removed instead of a checkpoint */
+    struct stat st;
+    if (lstat(ck->path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        cli_say("%s: error: not a regular file: a checkpoint is a regular file (or absent), "
+                "replaced as the run goes and removed at its end",
+                ck->path);
+        return EXIT_INPUT;
+    }
     if (ck->from != NULL && scene->params.init == FT_INIT_MAP) {
         scene->params.width = ft_config_width(ck->from->cfg);
         scene->params.height = ft_config_height(ck->from->cfg);
     }
     return 0;
+}
+
+/* The option that named the checkpoints: --resume FILE without
+ * --checkpoint writes them to FILE. */
+static const char *option_of(const cli_checkpointing *ck)
+{
+    return ck->from_path != NULL && strcmp(ck->from_path, ck->path) == 0 ? "--resume"
+                                                                         : "--checkpoint";
+}
+
+/* The checkpoint's temporary can be made beside it (its folder exists and
+ * is writable), so that a checkpoint that cannot be written is refused
+ * before the trace is emptied or cut. */
+static int probe_checkpoint(const cli_checkpointing *ck)
+{
+    cli_output o;
+    int st = cli_output_open(&o, ck->path, option_of(ck));
+    if (st == 0 && (st = cli_output_finish(&o)) == 0)
+        st = cli_output_commit(&o, false);
+    return st;
+}
+
+/* The checkpoint a run resumes is one of its inputs when its checkpoints
+ * go elsewhere (given as the same path, it is the checkpoint it replaces). */
+static const char *resumed_input(const cli_checkpointing *ck)
+{
+    if (ck == NULL || ck->from == NULL || ck->from_path == NULL)
+        return NULL;
+    return strcmp(ck->from_path, ck->path) == 0 ? NULL : ck->from_path;
 }
 
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
@@ -323,7 +386,8 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     cli_output outs[N_OUT];
     if (status == 0)
         status = open_outputs(out, p->init == FT_INIT_MAP ? scene->init_map : NULL,
-                              ck ? ck->path : NULL, outs);
+                              ck ? ck->path : NULL, ck ? option_of(ck) : NULL, resumed_input(ck),
+                              outs);
     if (status != 0) {
         ft_config_free(initial);
         return status;
@@ -354,15 +418,17 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
             cli_say("error: %s", ft_error_message(err));
         status = cli_exit_status(err);
     }
-    run_state rs = {sim, p, outs, progress, ck, NULL, 0, FT_CHECKSUM_INIT, cli_now()};
+    run_state rs = {sim, p, outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT, cli_now()};
     if (status == 0 && ck != NULL)
         status = cli_text_of(write_scene, scene, &rs.scene_text, NULL);
+    if (status == 0 && ck != NULL) /* before the trace is touched */
+        status = probe_checkpoint(ck);
     if (status == 0 && ck != NULL)
         status = cli_trace_in_place(&outs[OUT_TRACE], out->trace, ck->from, &rs.bytes, &rs.sum);
     int ran = status == 0 ? run_taps(&rs) : status;
     bool done = ran == 0;
     int closing = close_outputs(outs, done);
-    if (done && closing == 0 && ck != NULL && !ck->keep)
+    if (done && closing == 0 && ck != NULL)
         (void)unlink(ck->path); /* its run is done */
     free(rs.scene_text);
     ft_sim_free(sim);

@@ -177,7 +177,7 @@ static int run_checkpoint(const char *name, const char *path, const ft_scene *sc
                 name);
         ft_checkpoint_clear(from);
     } else {
-        cli_say("sweep: run %s: continued from its checkpoint after tap %llu", name,
+        cli_say("sweep: run %s: continuing from its checkpoint after tap %llu", name,
                 (unsigned long long)from->last.t);
     }
     return bad == 0;
@@ -206,7 +206,7 @@ static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, si
     ft_checkpoint from;
     ft_checkpoint_init(&from);
     cli_checkpointing ck = {
-        ckpt, ft_sweep_checkpoint_every(sw), ft_sweep_checkpoint_seconds(sw), NULL, ckpt, false};
+        ckpt, ft_sweep_checkpoint_every(sw), ft_sweep_checkpoint_seconds(sw), NULL, ckpt, true};
     if (run_checkpoint(name, ckpt, &scene, &from))
         ck.from = &from;
     int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE, &ck);
@@ -288,12 +288,16 @@ static int count_runs(const ft_sweep *sw, const char *dir, const sweep_args *sa,
         t->shard_done += finished;
         if (!finished)
             t->todo[t->n_todo++] = i;
-        for (int k = 0; !finished && !sa->status_only && k < 2; k++) {
+        for (int k = 0; !finished && !sa->status_only && k < 3; k++) {
             /* a run writes regular files only: a pipe would hang it, a
              * link would be written through and never be finished */
             char path[PATH_MAX + 1100];
             struct stat st;
-            sweepdir_run_path(sw, dir, i, k == 0 ? "csv" : "map", path, sizeof path);
+            sweepdir_run_path(sw, dir, i,
+                              k == 0   ? "csv"
+                              : k == 1 ? "map"
+                                       : "ckpt",
+                              path, sizeof path);
             if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
                 cli_say("%s: error: not a regular file: remove it to run the run again", path);
                 return EXIT_INPUT;
@@ -396,6 +400,12 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
                 t->done++;
                 t->shard_done++;
             }
+        } else if (!stop_signal && WIFEXITED(ws) && WEXITSTATUS(ws) == EXIT_STOPPED) {
+            ft_sweep_name(sw, i, name, sizeof name);
+            cli_say("sweep: run %s was stopped by a signal after its checkpoint: run the sweep "
+                    "again to continue it",
+                    name);
+            pl->failed++;
         } else if (!stop_signal) {
             ft_sweep_name(sw, i, name, sizeof name);
             cli_say("sweep: run %s failed (%s %d)", name, WIFEXITED(ws) ? "exit status" : "signal",

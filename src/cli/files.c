@@ -261,7 +261,7 @@ void cli_install_signal_cleanup(void) { cli_install_stop_handler(remove_temporar
  * /proc/self/fd/N), or -1: output to it goes to the descriptor as it is
  * open (at its offset, appending if the caller opened it so), never to a
  * temporary renamed over the file behind it. */
-static int cli_descriptor_of(const char *path)
+int cli_descriptor_of(const char *path)
 {
     if (strcmp(path, "/dev/stdout") == 0)
         return STDOUT_FILENO;

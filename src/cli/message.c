@@ -4,6 +4,7 @@
 #include "util.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 /* Writes "frictris: " and the message as one line on stderr.  A control
  * character (one that came with a file name or a --set argument, e.g. a
@@ -22,14 +23,29 @@ void cli_say_v(const char *fmt, va_list ap)
         vsnprintf(msg, (size_t)need + 1, fmt, ap);
     if (msg == NULL)
         msg = small; /* no memory: the message cut short */
-    fputs("frictris: ", stderr);
-    for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
-        if (*c < 0x20 || *c >= 0x7f) /* a control byte, or one outside ASCII */
-            fprintf(stderr, "\\x%02x", (unsigned)*c);
-        else
-            fputc(*c, stderr);
+    /* The line built whole, then written in one write: stderr is unbuffered,
+     * and the runs of a sweep write to it at once (one line each, never
+     * interleaved byte by byte). */
+    size_t n = strlen(msg), len = 0;
+    char line_small[4096];
+    char *line = 10 + 4 * n + 2 <= sizeof line_small ? line_small : malloc(10 + 4 * n + 2);
+    if (line == NULL) {
+        line = line_small;
+        n = (sizeof line_small - 12) / 4; /* no memory: the message cut short */
     }
-    fputc('\n', stderr);
+    memcpy(line, "frictris: ", 10);
+    len = 10;
+    for (size_t k = 0; k < n; k++) {
+        unsigned char c = (unsigned char)msg[k];
+        if (c < 0x20 || c >= 0x7f) /* a control byte, or one outside ASCII */
+            len += (size_t)snprintf(line + len, 5, "\\x%02x", (unsigned)c);
+        else
+            line[len++] = (char)c;
+    }
+    line[len++] = '\n';
+    fwrite(line, 1, len, stderr);
+    if (line != line_small)
+        free(line);
     if (msg != small)
         free(msg);
 }

@@ -10,6 +10,7 @@
 #include "sweepdir.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -18,8 +19,33 @@
 /* An sbatch option as given: it must start with '-' and be one line of
  * printable ASCII (it becomes an #SBATCH line, which a newline would
  * end). */
+/* The options the scripts set themselves, which an option given may not
+ * override: long ones also as the abbreviations sbatch takes (--out=X is
+ * --output), short ones with or without their value. */
+static const char *const reserved_long[] = {"array",      "output",   "open-mode",
+                                            "signal",     "requeue",  "no-requeue",
+                                            "dependency", "parsable", "wrap"};
+static const char reserved_short[] = "aod";
+
+static bool reserved(const char *opt)
+{
+    if (opt[1] != '-')
+        return opt[1] != '\0' && strchr(reserved_short, opt[1]) != NULL;
+    const char *name = opt + 2;
+    size_t n = strcspn(name, "=");
+    for (size_t k = 0; k < sizeof reserved_long / sizeof reserved_long[0]; k++)
+        if (n > 0 && strncmp(reserved_long[k], name, n) == 0)
+            return true;
+    return false;
+}
+
 static int check_option(const char *opt)
 {
+    if (opt[0] == '-' && reserved(opt))
+        return cli_usage_error("--slurm: the sbatch option '%s' is one the scripts set "
+                               "themselves (--array, --output, --open-mode, --signal, --requeue, "
+                               "--dependency, --parsable)",
+                               opt);
     if (opt[0] != '-')
         return cli_usage_error("--slurm: '%s' is not an sbatch option (they start with '-', "
                                "e.g. --partition=short)",
@@ -121,14 +147,14 @@ static void write_submit(FILE *f, const slurm_paths *sp, long tasks)
     (void)cli_shell_quote(sp->dir, dir, sizeof dir);
     fprintf(f,
             "#!/bin/sh\n"
-            "# frictris sweep --slurm: submits the array of %ld tasks, then the merge that\n"
+            "# frictris sweep --slurm: submits the array of %ld task%s, then the merge that\n"
             "# waits for all of them (afterok); prints the two job ids\n"
             "set -eu\n"
             "array=$(sbatch --parsable %s/array.sbatch)\narray=${array%%%%;*}\n"
             "merge=$(sbatch --parsable --dependency=afterok:\"$array\" --kill-on-invalid-dep=yes "
             "%s/merge.sbatch)\nmerge=${merge%%%%;*}\n"
-            "echo \"frictris: submitted the array $array (%ld tasks) and the merge $merge\"\n",
-            tasks, dir, dir, tasks);
+            "echo \"frictris: submitted the array $array (%ld task%s) and the merge $merge\"\n",
+            tasks, tasks == 1 ? "" : "s", dir, dir, tasks, tasks == 1 ? "" : "s");
 }
 
 typedef void (*script_writer)(FILE *f, const slurm_paths *sp, long tasks, int n_opts,
@@ -186,9 +212,10 @@ int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks
         snprintf(sp.dir, sizeof sp.dir, "%s/%s", cwd, dir);
     else if (st == 0)
         snprintf(sp.dir, sizeof sp.dir, "%s", dir);
-    if (st == 0 && strpbrk(sp.dir, "'\" \t") != NULL) /* #SBATCH --output= is not quoted */
-        st = cli_usage_error("--slurm: the folder %s holds a quote or a space, which sbatch's "
-                             "--output cannot carry",
+    /* #SBATCH --output= is not a shell word, and sbatch expands % and \ */
+    if (st == 0 && strpbrk(sp.dir, "'\" \t%\\") != NULL)
+        st = cli_usage_error("--slurm: the folder %s holds a quote, a space, %% or \\, which "
+                             "sbatch's --output cannot carry",
                              sp.dir);
     if (st == 0)
         st = cli_mkdirs(sp.dir);
@@ -199,8 +226,8 @@ int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks
     if (st == 0)
         st = write_script(&sp, "submit.sh", write_submit_any, tasks, n_opts, opts);
     if (st == 0)
-        printf("frictris: wrote %s/array.sbatch (%ld tasks), %s/merge.sbatch and %s/submit.sh: "
+        printf("frictris: wrote %s/array.sbatch (%ld task%s), %s/merge.sbatch and %s/submit.sh: "
                "submit them with sh %s/submit.sh\n",
-               dir, tasks, dir, dir, dir);
+               dir, tasks, tasks == 1 ? "" : "s", dir, dir, dir);
     return st;
 }

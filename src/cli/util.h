@@ -87,6 +87,10 @@ typedef struct cli_output {
  * or removes it; close = finish + commit.  Each returns 0 or an exit
  * status after a message. */
 int cli_output_open(cli_output *o, const char *path, const char *option);
+/* The open descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N,
+ * /proc/self/fd/N), which an output writes where it stands; -1 for any
+ * other path. */
+int cli_descriptor_of(const char *path);
 int cli_output_finish(cli_output *o);
 int cli_output_commit(cli_output *o, bool keep);
 int cli_output_close(cli_output *o, bool keep);
@@ -213,7 +217,7 @@ typedef struct cli_checkpointing {
     uint64_t seconds;          /* and after every `seconds` of wall time (0: not by time) */
     const ft_checkpoint *from; /* the checkpoint resumed (NULL: from tap 0) */
     const char *from_path;     /* its file, for messages */
-    bool keep;                 /* keep the last checkpoint when the run is done */
+    bool quiet;                /* a stop is said by the caller (a sweep), not by the run */
 } cli_checkpointing;
 
 /* Runs scene (with its initial map when init = map) and writes its
@@ -222,7 +226,7 @@ typedef struct cli_checkpointing {
  * written in place instead (it must be a regular file) and a checkpoint
  * is written as ck asks, on SIGUSR1, and on SIGINT, SIGTERM or SIGHUP,
  * which then end the run (EXIT_STOPPED); the checkpoint is removed when
- * the run is done (unless ck->keep).  With ck->from, the run continues
+ * the run is done.  With ck->from, the run continues
  * from that checkpoint: the trace is checked against it and cut to its
  * length.  Returns the exit status. */
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,

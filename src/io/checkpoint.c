@@ -111,6 +111,8 @@ typedef struct reader {
     const char *file;
     ft_diag *diag;
     ft_text_line ln;
+    size_t n_column; /* where the last observation's N stands */
+    size_t map_line; /* the map's first line */
 } reader;
 
 static ft_error fail(reader *r, ft_error code, size_t column, const char *what)
@@ -358,8 +360,10 @@ static ft_error read_numbers(reader *r, ft_checkpoint *c)
     static const char *const names[4] = {"rho", "mu", "R", "phi"};
     for (int k = 0; k < 4 && err == FT_OK; k++)
         err = real_field(r, f[k], fl[k], names[k], reals[k]);
-    if (err == FT_OK && (err = uint_field(r, f[4], fl[4], FT_MAX_SITES, "N", &v[0])) == FT_OK)
+    if (err == FT_OK && (err = uint_field(r, f[4], fl[4], FT_MAX_SITES, "N", &v[0])) == FT_OK) {
         c->last.N = (size_t)v[0];
+        r->n_column = (size_t)(f[4] - r->ln.start) + 1;
+    }
     if (err == FT_OK)
         err = fields(r, "rng", 2, f, fl);
     if (err == FT_OK &&
@@ -420,29 +424,65 @@ static ft_error read_texts(reader *r, ft_checkpoint *c)
             return fail(r, FT_ERR_SYNTAX, 1, "the scene ends before its lines do");
         }
     size_t n = r->pos - start;
+    /* the scene read behind `first` empty lines (which a scene file skips),
+     * so that every line its reader names, "first set on line N" too, is
+     * the checkpoint's */
+    char *padded = malloc(first + n + 1);
     c->scene_text = malloc(n + 1);
-    if (c->scene_text == NULL)
+    if (c->scene_text == NULL || padded == NULL) {
+        free(padded);
         return FT_ERR_NOMEM;
+    }
     memcpy(c->scene_text, r->text + start, n);
     c->scene_text[n] = '\0';
-    err = ft_scene_parse(&c->scene, c->scene_text, n, r->file, NULL, NULL, r->diag);
-    if (err != FT_OK) {
-        shift_lines(r->diag, first);
+    memset(padded, '\n', first);
+    memcpy(padded + first, c->scene_text, n + 1);
+    err = ft_scene_parse(&c->scene, padded, first + n, r->file, NULL, NULL, r->diag);
+    free(padded);
+    if (err != FT_OK)
         return err;
-    }
     if ((err = expect(r, "map", true, NULL, NULL)) != FT_OK)
         return err;
-    first = r->number;
+    r->map_line = r->number + 1;
     err = ft_map_parse(r->text + r->pos, r->len - r->pos, r->file, &c->cfg, r->diag);
-    shift_lines(r->diag, first);
+    shift_lines(r->diag, r->number);
     return err;
+}
+
+/* The fields that must agree with each other: the tap with the scene's
+ * taps, the map's box with the scene's (unless the map defines it), N
+ * with the map's grains. */
+static ft_error read_agreement(reader *r, const ft_checkpoint *c)
+{
+    const ft_params *p = &c->scene.params;
+    int32_t L = ft_config_width(c->cfg), H = ft_config_height(c->cfg);
+    if (c->last.t > p->taps) {
+        ft_diag_set(r->diag, FT_ERR_RANGE, r->file, 4, 5,
+                    "tap %llu: after the scene's last tap (taps = %llu)",
+                    (unsigned long long)c->last.t, (unsigned long long)p->taps);
+        return FT_ERR_RANGE;
+    }
+    if (p->init != FT_INIT_MAP && (L != p->width || H != p->height)) {
+        ft_diag_set(r->diag, FT_ERR_RANGE, r->file, r->map_line + 1, 1,
+                    "the map's box (width %ld, height %ld) is not the scene's (width %ld, "
+                    "height %ld)",
+                    (long)L, (long)H, (long)p->width, (long)p->height);
+        return FT_ERR_RANGE;
+    }
+    if (c->last.N != ft_config_grain_count(c->cfg)) {
+        ft_diag_set(r->diag, FT_ERR_SYNTAX, r->file, 5, r->n_column,
+                    "N = %zu: the last observation's N is not the map's number of grains (%zu)",
+                    c->last.N, ft_config_grain_count(c->cfg));
+        return FT_ERR_SYNTAX;
+    }
+    return FT_OK;
 }
 
 ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file, ft_checkpoint *c,
                              ft_diag *diag)
 {
     ft_diag_clear(diag);
-    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}};
+    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, 0, 0};
     ft_error err = read_format(&r);
     if (err == FT_OK)
         err = read_sum(&r);
@@ -454,11 +494,7 @@ ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file, ft_
         err = read_numbers(&r, c);
     if (err == FT_OK)
         err = read_texts(&r, c);
-    if (err == FT_OK && c->last.N != ft_config_grain_count(c->cfg)) {
-        ft_diag_set(diag, FT_ERR_SYNTAX, r.file, 5, 0,
-                    "the last observation's N (%zu) is not the map's number of grains (%zu)",
-                    c->last.N, ft_config_grain_count(c->cfg));
-        err = FT_ERR_SYNTAX;
-    }
+    if (err == FT_OK)
+        err = read_agreement(&r, c);
     return err;
 }

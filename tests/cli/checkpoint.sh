@@ -108,7 +108,7 @@ for sig in TERM INT HUP TERM INT HUP TERM INT HUP TERM INT HUP; do
     st=$?
     [ $st -eq 0 ] && break
     [ $st -eq 3 ] || fail "SIG$sig: exit status $st, not 3 ($(cat s.err))"
-    grep -q "^frictris: stopped by signal [0-9]* after tap [0-9]* of 30000: checkpoint s.ck written; continue with frictris run --resume s.ck$" s.err ||
+    grep -q "^frictris: stopped by signal [0-9]* after tap [0-9]* of 30000: checkpoint s.ck written; continue with frictris run --resume s.ck --trace s.csv --final-map s.map --final-loads s.loads$" s.err ||
         fail "SIG$sig: the message: $(cat s.err)"
     [ ! -e s.map ] && [ ! -e s.loads ] || fail "SIG$sig: a final output exists after a stop"
     ls ./*.tmp.* >/dev/null 2>&1 && fail "SIG$sig: a temporary is left: $(ls ./*.tmp.*)"

@@ -93,12 +93,12 @@ st=$(slurm_wait_job "$merge" 300) || fail "the merge job did not end in 300 s"
 t_slurm=$(elapsed "$t0")
 log=res.slurm/shard-$requeued.log
 grep -q 'restart 1' "$log" || fail "task $requeued did not run again after its requeue"
-grep -q 'continued from its checkpoint after tap' "$log" ||
+grep -q 'continuing from its checkpoint after tap' "$log" ||
     fail "task $requeued's runs did not continue from their checkpoints"
 case $st in COMPLETED*) ;; *) fail "the merge job ended $st: $(cat res.slurm/merge.log)" ;; esac
 diff -r ref res >diff.out || fail "the merged folder differs from the single sweep: $(head -n 5 diff.out)"
 [ -z "$(find res.shards -name '*.ckpt')" ] || fail "checkpoints left in the shards"
-say "task $requeued: $(grep -c 'continued from its checkpoint' "$log") runs continued from their checkpoints; $(grep -c '^run ' res/manifest) runs merged, identical to the single sweep"
+say "task $requeued: $(grep -c 'continuing from its checkpoint' "$log") runs continued from their checkpoints; $(grep -c '^run ' res/manifest) runs merged, identical to the single sweep"
 awk -v a="$t_ref" -v b="$t_slurm" 'BEGIN {
     printf "slurm: throughput: sweep -j 2: 36 runs in %.1f s (%.0f runs/min); SLURM 2 CPUs, 4 tasks with a requeue, submit to merge: %.1f s (%.0f runs/min)\n", a, 36 * 60 / a, b, 36 * 60 / b }'
 

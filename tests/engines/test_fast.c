@@ -378,9 +378,22 @@ static void through_checkpoint(ft_sim *sim, ft_checkpoint *c)
     w.last = *ft_sim_observe(sim);
     ft_rng_get_state(ft_sim_rng(sim), &w.rng);
     w.cfg = (ft_config *)ft_sim_config(sim);
-    static char scene[] = "width = 3\n";
-    w.scene_text = scene;
+    /* the run's scene, as a checkpoint holds it (a map's path is not read) */
+    ft_scene sc;
+    ft_scene_init(&sc);
+    sc.params = *ft_sim_params(sim);
+    if (sc.params.init == FT_INIT_MAP)
+        ck_assert_int_eq(ft_scene_set_map(&sc, "start.map"), FT_OK);
     FILE *f = tmpfile();
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(ft_scene_write(&sc, f), FT_OK);
+    long sn = ftell(f);
+    w.scene_text = calloc((size_t)sn + 1, 1);
+    rewind(f);
+    ck_assert_uint_eq(fread(w.scene_text, 1, (size_t)sn, f), (size_t)sn);
+    fclose(f);
+    ft_scene_clear(&sc);
+    f = tmpfile();
     ck_assert_ptr_nonnull(f);
     ck_assert_int_eq(ft_checkpoint_write(&w, f), FT_OK);
     long n = ftell(f);
@@ -393,6 +406,7 @@ static void through_checkpoint(ft_sim *sim, ft_checkpoint *c)
     ck_assert_msg(ft_checkpoint_parse(text, (size_t)n, "t.ckpt", c, &d) == FT_OK, "%s:%zu:%zu: %s",
                   d.file, d.line, d.column, d.text);
     free(text);
+    free(w.scene_text);
 }
 
 START_TEST(R14_resume_in_either_engine)
