@@ -51,6 +51,15 @@ int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scen
                  ? 0
                  : EXIT_RUNTIME;
     a.params.engine = b.params.engine = FT_ENGINE_REF;
+    /* init = map: the map is not read again (the checkpoint holds the
+     * configuration), so neither its path's spelling nor the box a scene
+     * file may leave to the map is compared */
+    if (st == 0 && a.params.init == FT_INIT_MAP && b.params.init == FT_INIT_MAP) {
+        b.params.width = a.params.width;
+        b.params.height = a.params.height;
+        if (ft_scene_set_map(&b, a.init_map) != FT_OK)
+            st = EXIT_RUNTIME;
+    }
     char *ta = NULL, *tb = NULL, diff[700];
     if (st == 0)
         st = cli_text_of(write_scene, &a, &ta, NULL);

@@ -131,7 +131,10 @@ static void on_ck_signal(int sig)
 
 static void install_ck_signals(void)
 {
-    ck_save = ck_stop = 0;
+    static bool installed = false; /* a sweep's run retried from tap 0 keeps a stop */
+    if (installed)
+        return;
+    installed = true;
     cli_install_stop_handler(on_ck_signal);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -152,6 +155,7 @@ typedef struct run_state {
     char *scene_text;            /* the scene as run, for the checkpoints */
     uint64_t bytes, sum;         /* the trace written so far */
     double last_saved;           /* when the last checkpoint was written */
+    uint64_t saved_tap;          /* the tap of the checkpoint at the path (UINT64_MAX: none) */
 } run_state;
 
 /* The trace's bytes: written, counted and hashed (the checkpoints record
@@ -192,9 +196,9 @@ static int save_checkpoint(run_state *rs)
     c.scene_text = rs->scene_text;               /* borrowed: */
     c.cfg = (ft_config *)ft_sim_config(rs->sim); /* c is not cleared */
     cli_output o;
-    int st = cli_output_open(&o, rs->ck->path, "--checkpoint");
-    if (st != 0)
-        return st;
+    int opened = cli_output_open(&o, rs->ck->path, "--checkpoint");
+    if (opened != 0)
+        return opened;
     o.sync = true; /* temporary, fsync, rename, fsync of the folder */
     ft_error err = ft_checkpoint_write(&c, o.f);
     if (err == FT_ERR_NOMEM) {
@@ -203,7 +207,10 @@ static int save_checkpoint(run_state *rs)
         return EXIT_RUNTIME;
     }
     rs->last_saved = cli_now();
-    return cli_output_close(&o, true);
+    int st = cli_output_close(&o, true);
+    if (st == 0)
+        rs->saved_tap = c.last.t;
+    return st;
 }
 
 /* After tap t: a checkpoint when one is due or asked for. */
@@ -275,7 +282,9 @@ static int run_taps(run_state *rs)
     if (progress == CLI_PROGRESS_TERMINAL && last > start)
         fputs("\r\033[K", stderr);
     if (st == 0 && ok && ck_stop && rs->ck != NULL && ft_sim_observe(rs->sim)->t < p->taps) {
-        if (ft_sim_observe(rs->sim)->t == first && first > 0) /* stopped before a tap */
+        /* a stop that came after the last tap's test, or before any tap of
+         * a resume whose checkpoints go elsewhere: the checkpoint now */
+        if (rs->saved_tap != ft_sim_observe(rs->sim)->t)
             st = save_checkpoint(rs);
         if (st == 0 && !rs->ck->quiet)
             say_stopped(rs);
@@ -326,10 +335,17 @@ static int check_checkpointing(ft_scene *scene, const cli_run_outputs *out,
     /* the checkpoint is replaced, then removed, by name: a link or a device
      * there (/dev/null) would be removed instead of a checkpoint */
     struct stat st;
-    if (lstat(ck->path, &st) == 0 && !S_ISREG(st.st_mode)) {
+    bool exists = lstat(ck->path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) {
         cli_say("%s: error: not a regular file: a checkpoint is a regular file (or absent), "
                 "replaced as the run goes and removed at its end",
                 ck->path);
+        return EXIT_INPUT;
+    }
+    if (exists && ck->from == NULL) { /* a run started again would lose it */
+        cli_say("%s: error: a checkpoint is there: continue its run with --resume %s, or "
+                "remove it to start the run again",
+                ck->path, ck->path);
         return EXIT_INPUT;
     }
     if (ck->from != NULL && scene->params.init == FT_INIT_MAP) {
@@ -368,6 +384,44 @@ static const char *resumed_input(const cli_checkpointing *ck)
     return strcmp(ck->from_path, ck->path) == 0 ? NULL : ck->from_path;
 }
 
+/* What a checkpointed run prepares before its initial packing: the stop
+ * signals (a stop during the rain waits for tap 0's checkpoint), the
+ * scene's text, the checkpoint's folder probed and the trace in place (a
+ * resume's checked and cut); its outputs are synchronised to the disk when
+ * they are finished, before the checkpoint is removed. */
+static int start_checkpointing(run_state *rs, const ft_scene *scene)
+{
+    const cli_checkpointing *ck = rs->ck;
+    install_ck_signals();
+    if (ck->from != NULL && resumed_input(ck) == NULL)
+        rs->saved_tap = ck->from->last.t; /* the checkpoint resumed is at the path */
+    int st = cli_text_of(write_scene, scene, &rs->scene_text, NULL);
+    if (st == 0)
+        st = probe_checkpoint(ck);
+    if (st == 0)
+        st = cli_trace_in_place(&rs->outs[OUT_TRACE], rs->paths->trace, ck->from, &rs->bytes,
+                                &rs->sum);
+    for (int k = 0; k < N_OUT; k++)
+        rs->outs[k].sync = true;
+    return st;
+}
+
+/* The message of a simulation that did not start; its exit status. */
+static int report_start(ft_error err, const cli_checkpointing *ck)
+{
+    if (ck != NULL && ck->from != NULL && err == FT_ERR_STATE)
+        cli_say("%s: error: the checkpoint cannot be continued: its map, stream and last "
+                "observation disagree (a grain that is not stable, or rho, N, R or phi that are "
+                "not its map's)",
+                ck->from_path);
+    else if (ck != NULL && ck->from != NULL)
+        cli_say("%s: error: the checkpoint cannot be continued: %s", ck->from_path,
+                ft_error_message(err));
+    else
+        cli_say("error: %s", ft_error_message(err));
+    return cli_exit_status(err);
+}
+
 int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
             cli_progress progress, const cli_checkpointing *ck)
 {
@@ -400,31 +454,16 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     if (outs[OUT_DRAWS].f != NULL && (err = ft_drawlog_new(outs[OUT_DRAWS].f, p, &log)) == FT_OK)
         ft_drawlog_attach(log, &options);
     ft_sim *sim = NULL;
-    if (ck != NULL) /* a stop during the initial packing waits for tap 0's checkpoint */
-        install_ck_signals();
-    if (err == FT_OK)
+    run_state rs = {NULL,      p,         outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT,
+                    cli_now(), UINT64_MAX};
+    if (err == FT_OK && ck != NULL) /* before the rain, which would be lost */
+        status = start_checkpointing(&rs, scene);
+    if (err == FT_OK && status == 0)
         err = start_sim(p, initial, &options, ck, progress, &sim);
     ft_config_free(initial);
-    if (err != FT_OK) {
-        if (ck != NULL && ck->from != NULL && err == FT_ERR_STATE)
-            cli_say("%s: error: the checkpoint cannot be continued: its map, stream and last "
-                    "observation disagree (a grain that is not stable, or rho, N, R or phi that "
-                    "are not its map's)",
-                    ck->from_path);
-        else if (ck != NULL && ck->from != NULL)
-            cli_say("%s: error: the checkpoint cannot be continued: %s", ck->from_path,
-                    ft_error_message(err));
-        else
-            cli_say("error: %s", ft_error_message(err));
-        status = cli_exit_status(err);
-    }
-    run_state rs = {sim, p, outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT, cli_now()};
-    if (status == 0 && ck != NULL)
-        status = cli_text_of(write_scene, scene, &rs.scene_text, NULL);
-    if (status == 0 && ck != NULL) /* before the trace is touched */
-        status = probe_checkpoint(ck);
-    if (status == 0 && ck != NULL)
-        status = cli_trace_in_place(&outs[OUT_TRACE], out->trace, ck->from, &rs.bytes, &rs.sum);
+    if (err != FT_OK)
+        status = report_start(err, ck);
+    rs.sim = sim;
     int ran = status == 0 ? run_taps(&rs) : status;
     bool done = ran == 0;
     int closing = close_outputs(outs, done);

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #ifdef __linux__
 #include <sys/prctl.h>
 #endif
@@ -176,6 +177,7 @@ static int run_checkpoint(const char *name, const char *path, const ft_scene *sc
         cli_say("sweep: run %s: its checkpoint cannot be used (above): running it from tap 0",
                 name);
         ft_checkpoint_clear(from);
+        (void)unlink(path); /* a regular file (count_runs), of this run */
     } else {
         cli_say("sweep: run %s: continuing from its checkpoint after tap %llu", name,
                 (unsigned long long)from->last.t);
@@ -215,6 +217,7 @@ static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, si
                 "tap 0",
                 name);
         ck.from = NULL;
+        (void)unlink(ckpt);
         st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE, &ck);
     }
     ft_checkpoint_clear(&from);
@@ -443,8 +446,16 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
         save_signal = 0;
         if (pl.running == 0)
             break;
+        /* polled, not blocked in: a signal that comes between the tests
+         * above and a blocking wait would wait for a run to end before it
+         * is passed on (SLURM's warning, 60 s before the limit) */
         int ws = 0;
-        pid_t pid = waitpid(-1, &ws, 0);
+        pid_t pid = waitpid(-1, &ws, WNOHANG);
+        if (pid == 0) {
+            struct timespec pause = {0, 20000000}; /* 20 ms */
+            nanosleep(&pause, NULL);
+            continue;
+        }
         if (pid < 0 && errno == EINTR)
             continue;
         if (pid < 0)
@@ -567,6 +578,13 @@ static int slurm_scripts(const sweep_args *sa)
 
 int cmd_sweep(int argc, char **argv)
 {
+    /* SIGUSR1 (SLURM's warning) never ends a sweep: outside the pool of
+     * runs there is nothing to checkpoint */
+    struct sigaction usr1;
+    memset(&usr1, 0, sizeof usr1);
+    usr1.sa_handler = on_stop;
+    sigemptyset(&usr1.sa_mask);
+    sigaction(SIGUSR1, &usr1, NULL);
     sweep_args sa;
     int st = parse_args(argc, argv, &sa);
     if (st != 0)

@@ -105,7 +105,9 @@ static void write_array(FILE *f, const slurm_paths *sp, long tasks, int n_opts, 
     sbatch_lines(f, n_opts, opts);
     fprintf(f,
             "set -u\nF=${FRICTRIS:-%s}\n"
-            "i=$((SLURM_ARRAY_TASK_ID + 1))\nn=$SLURM_ARRAY_TASK_COUNT\n"
+            "# shard i of the %ld the merge expects (not $SLURM_ARRAY_TASK_COUNT: a task\n"
+            "# resubmitted alone, sbatch --array=K, is still shard K+1 of %ld)\n"
+            "i=$((SLURM_ARRAY_TASK_ID + 1))\nn=%ld\n"
             "echo \"frictris: shard $i/$n, job ${SLURM_JOB_ID:-?}, restart "
             "${SLURM_RESTART_COUNT:-0}, on $(hostname)\"\n"
             "\"$F\" sweep %s --shard \"$i/$n\" --out %s/\"$i\" -j \"${SLURM_CPUS_PER_TASK:-1}\" &\n"
@@ -114,12 +116,12 @@ static void write_array(FILE *f, const slurm_paths *sp, long tasks, int n_opts, 
             "# a stop (scancel, requeue, the limit): checkpoints, then the end\n"
             "trap 'kill -USR1 $pid 2>/dev/null' USR1\n"
             "trap 'kill -TERM $pid 2>/dev/null' TERM INT\n"
-            "while :; do\n"
-            "    wait $pid\n    rc=$?\n"
-            "    # a trap interrupted the wait: wait again while the sweep runs\n"
-            "    if [ $rc -gt 128 ] && kill -0 $pid 2>/dev/null; then continue; fi\n"
-            "    break\ndone\nexit $rc\n",
-            sp->exe, sp->sweep, sp->shards);
+            "# a trap interrupts wait: wait again while the sweep runs\n"
+            "while kill -0 $pid 2>/dev/null; do wait $pid; done\n"
+            "# the task succeeded when every run of its shard is finished, whatever\n"
+            "# interrupted the wait\n"
+            "\"$F\" sweep %s --shard \"$i/$n\" --out %s/\"$i\" --status\n",
+            sp->exe, tasks, tasks, tasks, sp->sweep, sp->shards, sp->sweep, sp->shards);
 }
 
 /* The merge: after every task succeeded, the shards into OUT, and OUT's

@@ -238,7 +238,8 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
  * spec/MODEL.md).  0 or an exit status after the message. */
 int cli_checkpoint_load(const char *path, const ft_diag *ref, ft_checkpoint *c);
 /* The scene given for a resume is the checkpoint's but for its engine
- * (R14: the engine is not part of the result): else "PATH: error: the
+ * (R14: the engine is not part of the result) and, for init = map, the
+ * map's path and the box (the checkpoint holds the map): else "PATH: error: the
  * scene is not the checkpoint's (KEY = A there, KEY = B now)", EXIT_INPUT.
  * 0 or an exit status. */
 int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scene *given);

@@ -191,6 +191,27 @@ printf '99999,junk the run did not write\n' >>l.csv # longer, whatever the kill'
     fail "resume with a longer trace"
 same u l
 echo "ok: a trace longer than its checkpoint's $bytes bytes is cut and continued"
+# init = map, resumed with its scene file from another folder (the map's
+# path is spelt otherwise there, and the box is the map's)
+"$F" run --set width=12 --set height=10 --set taps=0 --final-map m.map --trace /dev/null
+printf 'init = map:m.map\ntaps = 200000\nengine = fast\n' >ms.scene
+"$F" run ms.scene --trace um.csv --final-map um.map || fail "init = map: the uninterrupted run"
+"$F" run ms.scene --trace tm.csv --final-map tm.map --checkpoint m.ck 2>/dev/null &
+pid=$!
+for _ in $(seq 400); do [ -f m.ck ] && break; sleep 0.01; done
+sleep 0.1
+kill -TERM $pid
+wait $pid
+[ $? -eq 3 ] || fail "init = map: the stop"
+mkdir -p sub && cp ms.scene m.map sub/
+"$F" run sub/ms.scene --resume m.ck --trace tm.csv --final-map tm.map ||
+    fail "init = map: resumed with its scene file from another folder"
+cmp -s um.csv tm.csv && cmp -s um.map tm.map || fail "init = map: the resumed run differs"
+echo "ok: init = map resumed with its scene file given from another folder: the same bytes"
+# a new run refuses to start over a checkpoint that is there
+printf 'x' >there.ck
+refuse 2 "there.ck: error: a checkpoint is there: continue its run with --resume there.ck, or remove it to start the run again" --checkpoint there.ck --trace r.csv
+
 # ------------------------------------------------ 5. the vector
 if [ -n "$V" ]; then
     for engine in ref fast; do
