@@ -13,14 +13,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+static ft_error checkpoint_writer(const void *c, FILE *out) { return ft_checkpoint_write(c, out); }
 static char *write_checkpoint(const ft_checkpoint *c, size_t *len)
 {
-    char *text = NULL;
-    FILE *f = open_memstream(&text, len);
-    FUZZ_ASSERT(f != NULL, "open_memstream");
-    FUZZ_ASSERT(ft_checkpoint_write(c, f) == FT_OK, "write");
-    fclose(f);
-    return text;
+    return fuzz_written(checkpoint_writer, c, len);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

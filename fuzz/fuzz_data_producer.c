@@ -48,3 +48,13 @@ ft_config *fdp_config(fdp *p, int32_t L, int32_t H)
     ft_config_renumber(cfg);
     return cfg;
 }
+
+char *fuzz_written(fuzz_writer write, const void *obj, size_t *len)
+{
+    char *text = NULL;
+    FILE *f = open_memstream(&text, len);
+    FUZZ_ASSERT(f != NULL, "open_memstream");
+    FUZZ_ASSERT(write(obj, f) == FT_OK, "write");
+    fclose(f);
+    return text;
+}

@@ -10,6 +10,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 typedef struct fdp {
     const uint8_t *data;
@@ -29,6 +30,12 @@ size_t fdp_remaining(const fdp *p);
  * byte per site in site order picks empty, A or B; a grain that R4 would
  * refuse is left out. */
 ft_config *fdp_config(fdp *p, int32_t L, int32_t H);
+
+/* A writer of io, as fuzz_written takes it. */
+typedef ft_error (*fuzz_writer)(const void *obj, FILE *out);
+/* What write writes of obj, in memory (malloc'ed; *len its length): the
+ * round trips of the text formats' targets. */
+char *fuzz_written(fuzz_writer write, const void *obj, size_t *len);
 
 /* Aborts with a message when a property fails, so that libFuzzer keeps the
  * input (and the replay driver fails its ctest test). */

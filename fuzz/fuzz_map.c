@@ -9,14 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+static ft_error map_writer(const void *cfg, FILE *out) { return ft_map_write(cfg, out); }
 static char *write_map(const ft_config *cfg, size_t *len)
 {
-    char *text = NULL;
-    FILE *f = open_memstream(&text, len);
-    FUZZ_ASSERT(f != NULL, "open_memstream");
-    FUZZ_ASSERT(ft_map_write(cfg, f) == FT_OK, "write");
-    fclose(f);
-    return text;
+    return fuzz_written(map_writer, cfg, len);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -46,15 +46,13 @@ static void check_refusal(ft_error err, const ft_diag *diag)
     FUZZ_ASSERT(strstr(buf, "error: ") != NULL, "formatted: %s", buf);
 }
 
+static ft_error scene_writer(const void *sc, FILE *out) { return ft_scene_write(sc, out); }
+
 /* Writes sc and reads it back: the same scene. */
 static void check_round_trip(const ft_scene *sc)
 {
-    char *text = NULL;
     size_t len = 0;
-    FILE *f = open_memstream(&text, &len);
-    FUZZ_ASSERT(f != NULL, "open_memstream");
-    FUZZ_ASSERT(ft_scene_write(sc, f) == FT_OK, "write");
-    fclose(f);
+    char *text = fuzz_written(scene_writer, sc, &len);
     ft_scene back;
     ft_scene_init(&back);
     ft_diag diag;

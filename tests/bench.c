@@ -434,8 +434,6 @@ static checkpoint_cost checkpoint_of(int32_t L, int quick)
     checkpoint_cost c = {L, ft_sim_observe(sim)->N, 0, INFINITY, 0};
     ft_checkpoint ck;
     ft_checkpoint_init(&ck);
-    snprintf(ck.program, sizeof ck.program, "%s", FT_VERSION);
-    snprintf(ck.spec, sizeof ck.spec, "%s", FT_SPEC_VERSION);
     static char scene[] = "width = 100\nheight = 100\nengine = fast\n";
     ck.scene_text = scene;
     char path[] = "/tmp/frictris-bench-ckpt.XXXXXX";
@@ -447,8 +445,7 @@ static checkpoint_cost checkpoint_of(int32_t L, int quick)
     snprintf(tmp, sizeof tmp, "%s.new", path);
     for (int k = 0; k < (quick ? 1 : 5); k++) {
         double t0 = now();
-        ck.last = *ft_sim_observe(sim);
-        ft_rng_get_state(ft_sim_rng(sim), &ck.rng);
+        ft_checkpoint_of_sim(&ck, sim);
         ck.cfg = (ft_config *)ft_sim_config(sim);
         FILE *f = fopen(tmp, "wb");
         if (f == NULL || ft_checkpoint_write(&ck, f) != FT_OK || fflush(f) != 0 ||

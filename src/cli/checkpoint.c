@@ -39,8 +39,6 @@ int cli_checkpoint_load(const char *path, const ft_diag *ref, ft_checkpoint *c)
     return 0;
 }
 
-static ft_error write_scene(const void *sc, FILE *f) { return ft_scene_write(sc, f); }
-
 int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scene *given)
 {
     /* R14: the engine is not part of the result, so it is not compared */
@@ -62,9 +60,9 @@ int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scen
     }
     char *ta = NULL, *tb = NULL, diff[700];
     if (st == 0)
-        st = cli_text_of(write_scene, &a, &ta, NULL);
+        st = cli_scene_text(&a, &ta);
     if (st == 0)
-        st = cli_text_of(write_scene, &b, &tb, NULL);
+        st = cli_scene_text(&b, &tb);
     if (st == EXIT_RUNTIME)
         cli_say("error: out of memory");
     if (st == 0 && cli_text_difference(ta, tb, diff, sizeof diff)) {

@@ -13,8 +13,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static ft_error write_scene(const void *sc, FILE *f) { return ft_scene_write(sc, f); }
-
 double cli_now(void)
 {
     struct timespec ts;
@@ -136,11 +134,7 @@ static void install_ck_signals(void)
         return;
     installed = true;
     cli_install_stop_handler(on_ck_signal);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_ck_signal;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(SIGUSR1, &sa, NULL);
+    cli_install_handler(SIGUSR1, on_ck_signal, NULL);
 }
 
 /* A run under way: its simulation, its outputs and, when checkpointed,
@@ -185,10 +179,7 @@ static int save_checkpoint(run_state *rs)
     }
     ft_checkpoint c;
     ft_checkpoint_init(&c);
-    snprintf(c.program, sizeof c.program, "%s", FT_VERSION);
-    snprintf(c.spec, sizeof c.spec, "%s", FT_SPEC_VERSION);
-    c.last = *ft_sim_observe(rs->sim);
-    ft_rng_get_state(ft_sim_rng(rs->sim), &c.rng);
+    ft_checkpoint_of_sim(&c, rs->sim);
     c.trace_bytes = rs->bytes;
     c.trace_sum = rs->sum;
     c.every = rs->ck->every;
@@ -225,6 +216,15 @@ static int checkpoint_after(run_state *rs, uint64_t t)
     return save_checkpoint(rs);
 }
 
+/* path as one shell word: as it is, or single-quoted when the shell would
+ * read it otherwise. */
+static const char *shell_word(const char *path, char *buf, size_t size)
+{
+    if (strpbrk(path, " '\"$`\\;&|<>()*?[]#~!{}") == NULL || cli_shell_quote(path, buf, size) != 0)
+        return path;
+    return buf;
+}
+
 /* "stopped by signal 15 after tap 2831 of 8000: checkpoint C written;
  * continue with frictris run --resume C --trace T ...", the paths as given,
  * quoted for the shell where they need it. */
@@ -233,16 +233,12 @@ static void say_stopped(const run_state *rs)
     const char *opt[3] = {"--trace", "--final-map", "--final-loads"};
     const char *path[3] = {rs->paths->trace, rs->paths->map, rs->paths->loads};
     char hint[3 * (PATH_MAX + 40) + PATH_MAX + 40], q[PATH_MAX * 4 + 8];
-    size_t n = 0;
-    (void)cli_shell_quote(rs->ck->path, q, sizeof q);
-    n += (size_t)snprintf(hint + n, sizeof hint - n, "frictris run --resume %s",
-                          strpbrk(rs->ck->path, " '\"$`\\;&|<>()*?[]#~!{}") ? q : rs->ck->path);
+    size_t n = (size_t)snprintf(hint, sizeof hint, "frictris run --resume %s",
+                                shell_word(rs->ck->path, q, sizeof q));
     for (int k = 0; k < 3 && n < sizeof hint; k++)
-        if (path[k] != NULL) {
-            (void)cli_shell_quote(path[k], q, sizeof q);
+        if (path[k] != NULL)
             n += (size_t)snprintf(hint + n, sizeof hint - n, " %s %s", opt[k],
-                                  strpbrk(path[k], " '\"$`\\;&|<>()*?[]#~!{}") ? q : path[k]);
-        }
+                                  shell_word(path[k], q, sizeof q));
     cli_say("stopped by signal %d after tap %llu of %llu: checkpoint %s written; continue with %s",
             (int)ck_stop, (unsigned long long)ft_sim_observe(rs->sim)->t,
             (unsigned long long)rs->p->taps, rs->ck->path, hint);
@@ -395,7 +391,7 @@ static int start_checkpointing(run_state *rs, const ft_scene *scene)
     install_ck_signals();
     if (ck->from != NULL && resumed_input(ck) == NULL)
         rs->saved_tap = ck->from->last.t; /* the checkpoint resumed is at the path */
-    int st = cli_text_of(write_scene, scene, &rs->scene_text, NULL);
+    int st = cli_scene_text(scene, &rs->scene_text);
     if (st == 0)
         st = probe_checkpoint(ck);
     if (st == 0)

@@ -425,13 +425,9 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
 static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir, long jobs,
                        tally *t)
 {
-    struct sigaction sa, old_int, old_term, old_usr1;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-    sigaction(SIGUSR1, &sa, &old_usr1);
+    struct sigaction old_int, old_term; /* SIGUSR1 is cmd_sweep's */
+    cli_install_handler(SIGINT, on_stop, &old_int);
+    cli_install_handler(SIGTERM, on_stop, &old_term);
     pool pl = {calloc((size_t)jobs, sizeof(pid_t)), calloc((size_t)jobs, sizeof(size_t)), jobs, 0,
                0};
     size_t next = 0;
@@ -466,7 +462,6 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
     free(pl.child_run);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
-    sigaction(SIGUSR1, &old_usr1, NULL);
     progress(t, true);
     return pl.failed;
 }
@@ -580,11 +575,7 @@ int cmd_sweep(int argc, char **argv)
 {
     /* SIGUSR1 (SLURM's warning) never ends a sweep: outside the pool of
      * runs there is nothing to checkpoint */
-    struct sigaction usr1;
-    memset(&usr1, 0, sizeof usr1);
-    usr1.sa_handler = on_stop;
-    sigemptyset(&usr1.sa_mask);
-    sigaction(SIGUSR1, &usr1, NULL);
+    cli_install_handler(SIGUSR1, on_stop, NULL);
     sweep_args sa;
     int st = parse_args(argc, argv, &sa);
     if (st != 0)

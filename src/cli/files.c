@@ -239,6 +239,15 @@ void cli_remove_temporaries(void)
         (void)unlink(pending[n_pending - 1]);
 }
 
+void cli_install_handler(int sig, void (*handler)(int), struct sigaction *old)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(sig, &sa, old);
+}
+
 void cli_install_stop_handler(void (*handler)(int))
 {
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
@@ -248,10 +257,7 @@ void cli_install_stop_handler(void (*handler)(int))
          * a failed write (EPIPE), reported with exit status 1. */
         if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
             continue;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = handler;
-        sigemptyset(&sa.sa_mask);
-        (void)sigaction(sigs[i], &sa, NULL);
+        cli_install_handler(sigs[i], handler, NULL);
     }
 }
 

@@ -58,24 +58,32 @@ static int check_option(const char *opt)
     return 0;
 }
 
-/* path made absolute (against the working folder) and single-quoted for
- * the shell. */
-static int quoted_abs(const char *path, char *out, size_t size)
+/* path made absolute, against the working folder (the jobs start
+ * wherever SLURM puts them). */
+static int absolute(const char *path, char *out, size_t size)
 {
-    char abs[PATH_MAX * 2 + 2], cwd[PATH_MAX];
+    char cwd[PATH_MAX];
     if (path[0] == '/') {
-        snprintf(abs, sizeof abs, "%s", path);
+        snprintf(out, size, "%s", path);
     } else if (getcwd(cwd, sizeof cwd) != NULL) {
-        snprintf(abs, sizeof abs, "%s/%s", cwd, path);
+        snprintf(out, size, "%s/%s", cwd, path);
     } else {
         cli_say("error: cannot find the working folder: %s", strerror(errno));
         return EXIT_RUNTIME;
     }
-    if (cli_shell_quote(abs, out, size) != 0) {
-        cli_say("%s: error: the path is too long for the scripts", path);
-        return EXIT_INPUT;
-    }
     return 0;
+}
+
+/* path made absolute and single-quoted for the shell. */
+static int quoted_abs(const char *path, char *out, size_t size)
+{
+    char abs[PATH_MAX * 2 + 2];
+    int st = absolute(path, abs, sizeof abs);
+    if (st == 0 && cli_shell_quote(abs, out, size) != 0) {
+        cli_say("%s: error: the path is too long for the scripts", path);
+        st = EXIT_INPUT;
+    }
+    return st;
 }
 
 /* What the scripts hold: the program, the sweep file, the folders. */
@@ -143,8 +151,10 @@ static void write_merge(FILE *f, const slurm_paths *sp, long tasks, int n_opts, 
             sp->sweep, sp->out);
 }
 
-static void write_submit(FILE *f, const slurm_paths *sp, long tasks)
+static void write_submit(FILE *f, const slurm_paths *sp, long tasks, int n_opts, char *const *opts)
 {
+    (void)n_opts; /* sbatch's options are the jobs' #SBATCH lines */
+    (void)opts;
     char dir[PATH_MAX * 2 + 8];
     (void)cli_shell_quote(sp->dir, dir, sizeof dir);
     fprintf(f,
@@ -161,14 +171,6 @@ static void write_submit(FILE *f, const slurm_paths *sp, long tasks)
 
 typedef void (*script_writer)(FILE *f, const slurm_paths *sp, long tasks, int n_opts,
                               char *const *opts);
-
-static void write_submit_any(FILE *f, const slurm_paths *sp, long tasks, int n_opts,
-                             char *const *opts)
-{
-    (void)n_opts;
-    (void)opts;
-    write_submit(f, sp, tasks);
-}
 
 static int write_script(const slurm_paths *sp, const char *name, script_writer w, long tasks,
                         int n_opts, char *const *opts)
@@ -209,11 +211,8 @@ int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks
         st = quoted_abs(out, sp.out, sizeof sp.out);
     if (st == 0)
         st = quoted_abs(shards, sp.shards, sizeof sp.shards);
-    char cwd[PATH_MAX];
-    if (st == 0 && dir[0] != '/' && getcwd(cwd, sizeof cwd) != NULL)
-        snprintf(sp.dir, sizeof sp.dir, "%s/%s", cwd, dir);
-    else if (st == 0)
-        snprintf(sp.dir, sizeof sp.dir, "%s", dir);
+    if (st == 0)
+        st = absolute(dir, sp.dir, sizeof sp.dir);
     /* #SBATCH --output= is not a shell word, and sbatch expands % and \ */
     if (st == 0 && strpbrk(sp.dir, "'\" \t%\\") != NULL)
         st = cli_usage_error("--slurm: the folder %s holds a quote, a space, %% or \\, which "
@@ -226,7 +225,7 @@ int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks
     if (st == 0)
         st = write_script(&sp, "merge.sbatch", write_merge, tasks, n_opts, opts);
     if (st == 0)
-        st = write_script(&sp, "submit.sh", write_submit_any, tasks, n_opts, opts);
+        st = write_script(&sp, "submit.sh", write_submit, tasks, n_opts, opts);
     if (st == 0)
         printf("frictris: wrote %s/array.sbatch (%ld task%s), %s/merge.sbatch and %s/submit.sh: "
                "submit them with sh %s/submit.sh\n",

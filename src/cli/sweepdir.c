@@ -110,11 +110,16 @@ int sweepdir_write_index(const ft_sweep *sw, const char *dir, ft_manifest_file *
     return status;
 }
 
+int cli_scene_text(const ft_scene *scene, char **text)
+{
+    return cli_text_of(write_scene, scene, text, NULL);
+}
+
 int sweepdir_canon(const ft_sweep *sw, const ft_scene *base, char **sweep_text, char **scene_text)
 {
     *scene_text = NULL;
     int st = cli_text_of(write_sweep, sw, sweep_text, NULL);
-    if (st == 0 && (st = cli_text_of(write_scene, base, scene_text, NULL)) != 0) {
+    if (st == 0 && (st = cli_scene_text(base, scene_text)) != 0) {
         free(*sweep_text);
         *sweep_text = NULL;
     }

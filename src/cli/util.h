@@ -114,6 +114,10 @@ int cli_output_open_in(cli_output *o, const char *dir, const char *name, const c
 
 /* Removes the program's unfinished temporaries when a signal ends it. */
 void cli_install_signal_cleanup(void);
+/* handler for sig (no flags: a blocking call it interrupts fails with
+ * EINTR), the handler before into old (may be NULL). */
+struct sigaction;
+void cli_install_handler(int sig, void (*handler)(int), struct sigaction *old);
 /* handler for the stop signals, SIGINT, SIGTERM, SIGHUP and SIGPIPE (an
  * ignored SIGPIPE stays ignored). */
 void cli_install_stop_handler(void (*handler)(int));
@@ -259,6 +263,9 @@ typedef ft_error (*cli_text_writer)(const void *obj, FILE *f);
 /* The text write gives for obj, in memory (malloc'ed, NUL-terminated;
  * *len its length, len may be NULL): 0 or EXIT_RUNTIME after a message. */
 int cli_text_of(cli_text_writer write, const void *obj, char **text, size_t *len);
+/* The scene's canonical text (ft_scene_write's) in memory, as cli_text_of
+ * gives it. */
+int cli_scene_text(const ft_scene *scene, char **text);
 /* The first key whose line differs between the `KEY = VALUE` texts a and
  * b, said as "LINE there, LINE now" (or "no KEY") into buf; false if they
  * have the same lines. */

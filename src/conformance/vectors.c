@@ -1117,8 +1117,7 @@ static ft_error ck_run(const char *cdir, const ft_scene *sc, ft_checkpoint *c, f
             ft_sim_tap(sim);
         ck_line(line, ft_trace_format_line(rec, ft_sim_observe(sim), line), t, &full, &prefix, c);
         if (t == CK_TAP && (err = ft_config_copy(ft_sim_config(sim), &c->cfg)) == FT_OK) {
-            c->last = *ft_sim_observe(sim);
-            ft_rng_get_state(ft_sim_rng(sim), &c->rng);
+            ft_checkpoint_of_sim(c, sim);
             if ((err = open_out(cdir, "small.tap10.ckpt", &ck, diag)) == FT_OK) {
                 ck.bad |= ft_checkpoint_write(c, ck.f) != FT_OK;
                 err = close_out(&ck, cdir, "small.tap10.ckpt", diag);
@@ -1158,8 +1157,6 @@ static ft_error write_checkpoint_vector(const char *dir, ft_diag *diag)
     }
     ft_checkpoint c;
     ft_checkpoint_init(&c);
-    snprintf(c.program, sizeof c.program, "%s", FT_VERSION);
-    snprintf(c.spec, sizeof c.spec, "%s", FT_SPEC_VERSION);
     c.trace_sum = FT_CHECKSUM_INIT;
     c.every = CK_TAP;
     if (err == FT_OK)

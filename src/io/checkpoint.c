@@ -34,6 +34,14 @@ void ft_checkpoint_clear(ft_checkpoint *c)
     ft_checkpoint_init(c);
 }
 
+void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim)
+{
+    snprintf(c->program, sizeof c->program, "%s", FT_VERSION);
+    snprintf(c->spec, sizeof c->spec, "%s", FT_SPEC_VERSION);
+    c->last = *ft_sim_observe(sim);
+    ft_rng_get_state(ft_sim_rng(sim), &c->rng);
+}
+
 /* ------------------------------------------------------------- writer */
 
 /* Bytes to the file, hashed on the way for the checksum line. */

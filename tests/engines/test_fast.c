@@ -373,10 +373,7 @@ static void through_checkpoint(ft_sim *sim, ft_checkpoint *c)
 {
     ft_checkpoint w;
     ft_checkpoint_init(&w);
-    snprintf(w.program, sizeof w.program, "%s", FT_VERSION);
-    snprintf(w.spec, sizeof w.spec, "%s", FT_SPEC_VERSION);
-    w.last = *ft_sim_observe(sim);
-    ft_rng_get_state(ft_sim_rng(sim), &w.rng);
+    ft_checkpoint_of_sim(&w, sim);
     w.cfg = (ft_config *)ft_sim_config(sim);
     /* the run's scene, as a checkpoint holds it (a map's path is not read) */
     ft_scene sc;

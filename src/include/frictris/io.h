@@ -393,6 +393,12 @@ typedef struct ft_checkpoint {
 FT_EXPORT void ft_checkpoint_init(ft_checkpoint *c);
 FT_EXPORT void ft_checkpoint_clear(ft_checkpoint *c);
 
+/* c's program and spec (this library's versions, FT_VERSION and
+ * FT_SPEC_VERSION), its last observation and its stream from sim as it
+ * stands; c's scene, configuration, trace and intervals are the caller's
+ * (the configuration is ft_sim_config(sim), borrowed or copied). */
+FT_EXPORT void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim);
+
 /* Writes c (its scene_text, cfg and numbers; program and spec as they
  * are) with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM. */
 FT_EXPORT ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out);
