@@ -7,8 +7,9 @@
 #      cannot start being a failure with its log, never a skip;
 #   2. writes the scripts of the quick preset's L = 20 sweep (DATA_DIR/
 #      quick-L20.sweep, 36 runs) as an array of 4 tasks and submits them;
-#   3. requeues a task mid-run (scontrol requeue: SIGTERM to the task, whose
-#      runs write their checkpoints and stop), and checks that the task ran
+#   3. requeues a task mid-run (stopped first, to be sure a run is in
+#      progress; scontrol requeue: SIGTERM to the task, whose runs write
+#      their checkpoints and stop), and checks that the task ran
 #      again (SLURM_RESTART_COUNT 1) and continued its runs from their
 #      checkpoints;
 #   4. waits for the merge job (afterok on the array) and compares the
@@ -70,29 +71,67 @@ merge=$(sed -n 's/.*submitted the array \([0-9]*\) (4 tasks) and the merge \([0-
 [ -n "$array" ] && [ -n "$merge" ] || fail "submit.sh printed: $(cat submit.out)"
 say "submitted the array $array (4 tasks) and the merge $merge"
 
-# 3. a task requeued mid-run: one that runs and has a checkpoint in its
-# shard's folder; poll every 20 ms (a task lasts about a second)
+# 3. a task requeued mid-run.  A run of this sweep lasts about 0.1 s, less
+# than a requeue's SIGTERM may take to arrive, so the task's processes are
+# first stopped (SIGSTOP, behind SLURM's back) and looked at while they
+# stand still: a run must be in progress, its NAME.ckpt there, its run not
+# in the shard's manifest, and its checkpoint at most at tap 4000 (of 5000;
+# checkpoint_every = 250, so at least 750 taps are left).  Only then is the
+# task requeued (scontrol requeue: SLURM sends SIGCONT, then SIGTERM, which
+# the run reads at its next tap boundary: it writes its checkpoint and
+# stops); a task that is not in that state is continued and looked at again.
+shard_pids() { pgrep -f -- "--shard $1/4" || true; }
+stopped() { # stopped PIDS: every one is stopped (or gone)
+    local pid st
+    for pid in $1; do
+        st=$(awk '{ print $3 }' "/proc/$pid/stat" 2>/dev/null || echo gone)
+        [ "$st" = T ] || [ "$st" = gone ] || return 1
+    done
+}
+in_progress() { # in_progress SHARD: a run with a checkpoint far from its end
+    local ck name tap
+    for ck in "res.shards/$1/runs/"*.ckpt; do
+        [ -f "$ck" ] || continue
+        name=$(basename "$ck" .ckpt)
+        grep -qs "^run $name " "res.shards/$1/manifest" && continue
+        tap=$(sed -n 's/^tap \([0-9]*\)$/\1/p' "$ck")
+        [ -n "$tap" ] && [ "$tap" -le 4000 ] && return 0
+    done
+    return 1
+}
 requeued=""
+tries=0
 deadline=$(($(date +%s) + 120))
 while [ -z "$requeued" ] && [ "$(date +%s)" -lt "$deadline" ]; do
     for task in $(squeue -h -j "$array" -t RUNNING -o '%K' 2>/dev/null); do
         shard=$((task + 1))
-        if ls "res.shards/$shard/runs/"*.ckpt >/dev/null 2>&1 && grep -qs '^run ' "res.shards/$shard/manifest" &&
-            scontrol requeue "${array}_$task" 2>/dev/null; then
+        grep -qs '^run ' "res.shards/$shard/manifest" || continue
+        pids=$(shard_pids "$shard")
+        [ -n "$pids" ] || continue
+        kill -STOP $pids 2>/dev/null || true
+        tries=$((tries + 1))
+        for _ in $(seq 100); do stopped "$pids" && break; sleep 0.01; done
+        # a process the sweep forked since is stopped too
+        more=$(shard_pids "$shard")
+        [ "$more" = "$pids" ] || { kill -STOP $more 2>/dev/null || true; sleep 0.05; }
+        if stopped "$more" && in_progress "$shard" && scontrol requeue "${array}_$task" 2>/dev/null; then
             requeued=$task
             break
         fi
+        kill -CONT $more 2>/dev/null || true
     done
     sleep 0.02
 done
 [ -n "$requeued" ] || fail "no task could be requeued mid-run"
-say "requeued task ${array}_$requeued mid-run (shard $((requeued + 1)) had a checkpoint)"
+say "requeued task ${array}_$requeued mid-run (shard $((requeued + 1)) had a run in progress with its checkpoint; $tries stops)"
 
 # 4. the merge (afterok), then the folder against the single sweep
 st=$(slurm_wait_job "$merge" 300) || fail "the merge job did not end in 300 s"
 t_slurm=$(elapsed "$t0")
 log=res.slurm/shard-$requeued.log
 grep -q 'restart 1' "$log" || fail "task $requeued did not run again after its requeue"
+grep -q 'stopped by signal 15' "$log" ||
+    fail "task $requeued's sweep was not stopped by the requeue's SIGTERM (killed without its checkpoints?)"
 grep -q 'continuing from its checkpoint after tap' "$log" ||
     fail "task $requeued's runs did not continue from their checkpoints"
 case $st in COMPLETED*) ;; *) fail "the merge job ended $st: $(cat res.slurm/merge.log)" ;; esac
