@@ -82,7 +82,7 @@ paper-full: build
 # Speed and memory of the engines and precision modes (spec/reports/bench/
 # keeps a dated copy): a Markdown report into build/bench.md (~10 minutes).
 bench: build
-	./build/tests/frictris_bench | tee build/bench.md
+	./build/tests/frictris_bench --program ./build/frictris | tee build/bench.md
 
 # Statistical accuracy against compute (seeds x taps, L = 40 and 100) into
 # build/accuracy.md; the sweeps stay in build/accuracy/ (~15 minutes, resumes).

@@ -199,7 +199,7 @@ endforeach()
 add_executable(frictris_bench bench.c)
 frictris_target(frictris_bench)
 target_link_libraries(frictris_bench PRIVATE frictris_testsupport)
-add_test(NAME bench/quick COMMAND frictris_bench --quick)
+add_test(NAME bench/quick COMMAND frictris_bench --quick --program $<TARGET_FILE:frictris>)
 set_tests_properties(bench/quick PROPERTIES LABELS "bench" TIMEOUT 300)
 # tests/accuracy.sh on tiny boxes (its numbers mean nothing): the script runs,
 # and its tables have measured rows (a standard deviation over groups).

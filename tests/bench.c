@@ -20,17 +20,21 @@
  * move's cost; 5. the work and time per grain-tap by box size; 6. a
  * checkpoint's size and the time to write one (spec/FORMATS.md section 11),
  * against the taps between two. */
-#define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
+#define _DEFAULT_SOURCE   /* wait4: a child's own peak memory */
+#define _XOPEN_SOURCE 700 /* nftw */
 #include "frictris/frictris.h"
 #include "model/engine_fast.h"
 #include "model/model_internal.h"
 #include "model/precision.h"
+#include "model/rng_internal.h"
 
+#include <ftw.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/utsname.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -241,6 +245,12 @@ static void print_cell(double v, const char *fmt)
     }
 }
 
+/* R1: the sites of an L x H box. */
+static size_t sites_of(int32_t L, int32_t H)
+{
+    return (size_t)((H + 1) / 2) * (size_t)L + (size_t)(H / 2) * (size_t)(L - 1);
+}
+
 /* ------------------------------------------------------- section 2 */
 
 typedef struct skip_spec {
@@ -360,6 +370,8 @@ static move_counts count_move(int32_t L, int quick)
         bare_tap(f, &p);
     mc.ns_tap = (now() - t0) / taps;
     p.move_schedule = true;
+    if (ft_fast_keep_links(f) != FT_OK)
+        die("out of memory");
     ft_fast_stats before = ft_fast_get_stats(f);
     t0 = now();
     for (int t = 0; t < taps; t++)
@@ -382,22 +394,59 @@ static move_counts count_move(int32_t L, int quick)
  * its time. */
 typedef struct size_work {
     double grains, changes, falls, ns;
+    double raws;     /* raw outputs per grain-tap */
+    double floor_ns; /* the same draws alone, per grain-tap (floor_of) */
+    double events;   /* excitation steps and one-site falls per grain-tap */
 } size_work;
+
+/* The floor of a tap: the draws it makes and nothing else - for each of the
+ * N steps I(N) (the engine's divisor), u1, u2, u3, then coins up to the
+ * tap's count of raw outputs - through the engine's generator (the block
+ * of rng_internal.h), `taps` times; seconds.  The sink keeps the draws from
+ * being optimised away. */
+static volatile double floor_sink;
+
+static double floor_of(size_t n, double raws_per_tap, uint64_t taps)
+{
+    ft_rng *r = NULL;
+    if (ft_rng_new(1, &r) != FT_OK || n == 0)
+        die("cannot make the floor's stream");
+    ft_index_divisor d = ft_index_divisor_of((uint32_t)n);
+    double acc = 0;
+    uint64_t picks = 0;
+    double t0 = now();
+    for (uint64_t t = 0; t < taps; t++) {
+        uint64_t r0 = ft_rng_count(r);
+        for (size_t k = 0; k < n; k++) {
+            picks += ft_rng_index_quiet_d(r, &d);
+            acc += ft_rng_uniform_quiet(r) + ft_rng_uniform_quiet(r) + ft_rng_uniform_quiet(r);
+        }
+        while ((double)(ft_rng_count(r) - r0) < raws_per_tap)
+            picks += (uint64_t)ft_rng_coin_quiet(r);
+    }
+    double seconds = now() - t0;
+    floor_sink = acc + (double)picks;
+    ft_rng_free(r);
+    return seconds;
+}
 
 static size_work work_of_size(int32_t L, int quick)
 {
-    size_work w = {0, 0, 0, 0};
+    size_work w = {0, 0, 0, 0, 0, 0, 0};
     double n_est = 0.78 * (double)L * (double)L, seconds = 0;
     uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / (WINDOW * n_est));
-    ft_fast_stats d = {0, 0, 0};
+    ft_fast_stats d = {0, 0, 0, 0};
+    uint64_t raws = 0;
     for (uint64_t r = 0; r < reps; r++) {
         ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
         ft_fast *f = warmed_fast(L, &p, quick ? 3u : WARM);
         ft_fast_stats a = ft_fast_get_stats(f);
+        uint64_t r0 = ft_rng_count(f->rng);
         double t0 = now();
         for (unsigned t = 0; t < WINDOW; t++)
             bare_tap(f, &p);
         seconds += now() - t0;
+        raws += ft_rng_count(f->rng) - r0;
         ft_fast_stats b = ft_fast_get_stats(f);
         d.changes += b.changes - a.changes;
         d.fall_steps += b.fall_steps - a.fall_steps;
@@ -408,7 +457,163 @@ static size_work work_of_size(int32_t L, int quick)
     w.changes = (double)d.changes / gt;
     w.falls = (double)d.fall_steps / gt;
     w.ns = 1e9 * seconds / gt;
+    w.raws = (double)raws / gt;
+    w.events = 1.0 + w.falls;
+    /* the floor of the same taps: the best of 3 (noise only adds time) */
+    double fl = INFINITY;
+    for (int k = 0; k < 3; k++)
+        fl = fmin(fl, floor_of((size_t)w.grains, w.raws * w.grains, reps * WINDOW));
+    w.floor_ns = 1e9 * fl / gt;
     return w;
+}
+
+/* ------------------------------------------------------- section 7 */
+
+/* The old pile: L x L, taps 1 ... warm of the bare engine (rain of seed 1,
+ * schedule = tap, w_c = 0.45 L), then `taps` more timed with their floor.
+ * A late pile changes slowly, so consecutive taps stand for one another. */
+typedef struct late_work {
+    double grains, ns, floor_ns, events;
+} late_work;
+
+static late_work late_of(int32_t L, unsigned warm, int quick)
+{
+    late_work lw = {0, 0, 0, 0};
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
+    ft_fast *f = warmed_fast(L, &p, warm);
+    lw.grains = (double)ft_fast_count(f);
+    uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / lw.grains);
+    ft_fast_stats a = ft_fast_get_stats(f);
+    uint64_t r0 = ft_rng_count(f->rng);
+    double t0 = now();
+    for (uint64_t t = 0; t < taps; t++)
+        bare_tap(f, &p);
+    double seconds = now() - t0;
+    ft_fast_stats b = ft_fast_get_stats(f);
+    double gt = (double)taps * lw.grains;
+    double raws = (double)(ft_rng_count(f->rng) - r0) / (double)taps;
+    lw.ns = 1e9 * seconds / gt;
+    lw.events = 1.0 + (double)(b.fall_steps - a.fall_steps) / gt;
+    double fl = INFINITY;
+    for (int k = 0; k < 3; k++)
+        fl = fmin(fl, floor_of((size_t)lw.grains, raws, taps));
+    lw.floor_ns = 1e9 * fl / gt;
+    ft_fast_free(f);
+    return lw;
+}
+
+/* One full load pass of the bare engine (R10, schedule = tap: the loads
+ * alone, no links) on the pile of late_of's first `warm` taps; ns per
+ * grain, the best of 3 series of at least 0.2 s. */
+static double loads_pass_ns(int32_t L, unsigned warm, int quick)
+{
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
+    ft_fast *f = warmed_fast(L, &p, warm);
+    double best = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        int passes = 0;
+        double t0 = now(), t = 0;
+        do {
+            ft_fast_compute_loads(f, p.w_c, p.q);
+            passes++;
+            t = now() - t0;
+        } while (t < (quick ? 0.02 : 0.2));
+        best = fmin(best, 1e9 * t / passes / (double)ft_fast_count(f));
+    }
+    ft_fast_free(f);
+    return best;
+}
+
+/* The rain of seed 1 in an L x H box with the bare engine (R8): seconds,
+ * grains and one-site falls, in a child of its own (its memory too). */
+typedef struct rain_spec {
+    int32_t L, H;
+} rain_spec;
+
+static run_result rain_fn(const void *arg)
+{
+    const rain_spec *rs = arg;
+    run_result r = {0, 0, 0, 0, 0};
+    ft_fast *f = NULL;
+    double t0 = now();
+    if (ft_fast_new(rs->L, rs->H, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+        die("cannot rain");
+    r.seconds = now() - t0;
+    r.grains = (double)ft_fast_count(f);
+    r.build_seconds = (double)ft_fast_get_stats(f).rain_steps; /* the falls, carried back */
+    ft_fast_free(f);
+    r.ok = 1;
+    return r;
+}
+
+/* ------------------------------------------------------- section 8 */
+
+/* `PROGRAM sweep FILE --out DIR -j J`, quietly; its wall time. */
+static double sweep_seconds(const char *program, const char *file, const char *out, int j)
+{
+    char jobs[16];
+    snprintf(jobs, sizeof jobs, "%d", j);
+    fflush(stdout);
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid < 0)
+        die("fork");
+    if (pid == 0) {
+        FILE *dn = freopen("/dev/null", "w", stdout);
+        dn = dn != NULL ? freopen("/dev/null", "w", stderr) : dn;
+        if (dn != NULL)
+            execl(program, program, "sweep", file, "--out", out, "-j", jobs, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        die("a sweep failed (is --program the frictris program?)");
+    return now() - t0;
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+/* The quick preset's L = 20 box sweep (tests/data/cluster/quick-L20.sweep:
+ * 36 runs of 5000 taps; 200 with --quick) with -j 1 and -j 2, the best of
+ * 2 each; *runs the sweep's runs. */
+static void sweep_speedup(const char *program, int quick, double *j1, double *j2, int *runs)
+{
+    char dir[] = "/tmp/frictris-bench-sweep.XXXXXX";
+    if (mkdtemp(dir) == NULL)
+        die("cannot make a temporary folder");
+    char scene[64], file[64], out[64];
+    snprintf(scene, sizeof scene, "%s/base.scene", dir);
+    snprintf(file, sizeof file, "%s/quick.sweep", dir);
+    FILE *f = fopen(scene, "w");
+    if (f == NULL || fputs("engine = fast\n", f) < 0 || fclose(f) != 0)
+        die("cannot write the sweep's scene");
+    f = fopen(file, "w");
+    if (f == NULL ||
+        fprintf(f,
+                "scene = base.scene\nwidth = 20\nheight = @width\n"
+                "w_c = 1 2 4 6 8 10 12 16 20 30 60 inf\ntaps = %d\nseeds = 3\n",
+                quick ? 200 : 5000) < 0 ||
+        fclose(f) != 0)
+        die("cannot write the sweep file");
+    *runs = 36;
+    *j1 = *j2 = INFINITY;
+    for (int k = 0; k < 2; k++)
+        for (int j = 1; j <= 2; j++) {
+            snprintf(out, sizeof out, "%s/out", dir);
+            double t = sweep_seconds(program, file, out, j);
+            if (nftw(out, remove_entry, 8, FTW_DEPTH | FTW_PHYS) != 0)
+                die("cannot remove a sweep's folder");
+            double *best = j == 1 ? j1 : j2;
+            *best = fmin(*best, t);
+        }
+    if (nftw(dir, remove_entry, 8, FTW_DEPTH | FTW_PHYS) != 0)
+        die("cannot remove the sweep's temporary folder");
 }
 
 /* -------------------------------------------------------------- main */
@@ -468,10 +673,17 @@ static checkpoint_cost checkpoint_of(int32_t L, int quick)
 
 int main(int argc, char **argv)
 {
-    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
-    if (argc > 2 || (argc == 2 && !quick)) {
-        fprintf(stderr, "usage: frictris_bench [--quick]\n");
-        return 2;
+    int quick = 0;
+    const char *program = NULL; /* the frictris program, for section 8 */
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--quick") == 0 && !quick)
+            quick = 1;
+        else if (strcmp(argv[a], "--program") == 0 && a + 1 < argc && program == NULL)
+            program = argv[++a];
+        else {
+            fprintf(stderr, "usage: frictris_bench [--quick] [--program FRICTRIS]\n");
+            return 2;
+        }
     }
     static const int32_t full_sizes[] = {20, 40, 100, 200, 400, 1000};
     static const int32_t quick_sizes[] = {20, 40};
@@ -513,20 +725,29 @@ int main(int argc, char **argv)
         fprintf(stderr, "section 1: L = H = %d\n", (int)sizes[k]);
         measure_row(&rows[k], sizes[k], quick);
     }
+    /* section 5's work by size, for section 1's columns too */
+    size_work work[6];
+    for (size_t k = 0; k < n_sizes; k++) {
+        fprintf(stderr, "section 5: L = H = %d\n", (int)sizes[k]);
+        work[k] = work_of_size(sizes[k], quick);
+    }
     printf("## 1. Throughput\n\n");
-    printf("L = H, rain then %d warm-up taps, then taps %d to %d of that pile, timed and repeated "
-           "from the same pile to about %.0g grain-taps (the fast engine; %.0g for the reference "
-           "path; schedule = move: a twentieth, and for the reference path fewer still); the best "
-           "of 3 for schedule = tap. Every box is timed at the same age, as young piles move more. "
-           "w_c = 0.45 L, near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds "
-           "per grain-tap (time / (taps x N)). Memory: the run's peak resident memory, less a bare "
-           "process's, per grain (schedule = tap).\n\n",
-           WARM, WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST),
-           grain_taps_budget(quick, FT_ENGINE_REF));
+    printf(
+        "L = H, rain then %d warm-up taps, then taps %d to %d of that pile, timed and repeated "
+        "from the same pile to about %.0g grain-taps (the fast engine; %.0g for the reference "
+        "path; schedule = move: a twentieth, and for the reference path fewer still); the best "
+        "of 3 for schedule = tap. Every box is timed at the same age, as young piles move more. "
+        "w_c = 0.45 L, near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds "
+        "per grain-tap (time / (taps x N)). Memory: the run's peak resident memory, less a bare "
+        "process's, per grain (schedule = tap), and per site of the box (fast engine). bare: the "
+        "fast engine alone (section 5: no observations); floor: the same draws alone "
+        "(section 7); ns/event: bare time per excitation step or one-site fall.\n\n",
+        WARM, WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST),
+        grain_taps_budget(quick, FT_ENGINE_REF));
     printf("| L | N | ref tap taps/s | ref ns/gt | fast tap taps/s | fast ns/gt | fast/ref | ref "
            "move ns/gt | fast move ns/gt | fast/ref move | move/tap (fast) | ref B/grain | fast "
-           "B/grain |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+           "B/grain | fast B/site | bare ns/gt | floor ns/gt | bare/floor | ns/event |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t k = 0; k < n_sizes; k++) {
         row *r = &rows[k];
         printf("| %d | %.0f |", (int)r->L, r->n);
@@ -541,6 +762,11 @@ int main(int argc, char **argv)
         print_cell(r->ns[1][1] / r->ns[1][0], "%.1fx");
         print_cell(r->mem[0], "%.0f");
         print_cell(r->mem[1], "%.0f");
+        print_cell(r->mem[1] * r->n / (double)sites_of(r->L, r->L), "%.1f");
+        print_cell(work[k].ns, "%.1f");
+        print_cell(work[k].floor_ns, "%.1f");
+        print_cell(work[k].ns / work[k].floor_ns, "%.2fx");
+        print_cell(work[k].ns / work[k].events, "%.1f");
         printf("\n");
     }
     printf("\n");
@@ -680,12 +906,12 @@ int main(int argc, char **argv)
            "grain, and the one-site falls of the relaxations; the state the engine keeps is "
            "section 1's bytes per grain.\n\n",
            WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST));
-    printf("| L | N | changes per grain-tap | falls per grain-tap | ns/gt | state (MB) "
-           "|\n|---|---|---|---|---|---|\n");
+    printf("| L | N | changes per grain-tap | falls per grain-tap | raw outputs per grain-tap | "
+           "ns/gt | ns/event | state (MB) |\n|---|---|---|---|---|---|---|---|\n");
     for (size_t k = 0; k < n_sizes; k++) {
-        size_work w = work_of_size(sizes[k], quick);
-        printf("| %d | %.0f | %.4f | %.4f | %.1f | %.1f |\n", (int)sizes[k], w.grains, w.changes,
-               w.falls, w.ns, rows[k].mem[1] * w.grains / 1e6);
+        size_work w = work[k];
+        printf("| %d | %.0f | %.4f | %.4f | %.3f | %.1f | %.1f | %.1f |\n", (int)sizes[k], w.grains,
+               w.changes, w.falls, w.raws, w.ns, w.ns / w.events, rows[k].mem[1] * w.grains / 1e6);
     }
     printf("\n");
 
@@ -707,9 +933,119 @@ int main(int argc, char **argv)
     }
     printf("\n");
 
+    /* 7 */
+    fprintf(stderr, "section 7\n");
+    int32_t L7 = quick ? 40 : 100;
+    unsigned late_warm = quick ? 30u : 1000u;
+    late_work lw = late_of(L7, late_warm, quick);
+    size_work yw = work[quick ? 1 : 2];
+    double pass_ns = loads_pass_ns(L7, WARM, quick);
+    /* the reference and fast engines through the library on the late pile */
+    row late = {0};
+    {
+        double n_est = lw.grains;
+        for (int e = 0; e < 2; e++) {
+            uint64_t reps = (uint64_t)ceil(grain_taps_budget(quick, (ft_engine)e) /
+                                           (WINDOW * n_est));
+            run_spec rs = {L7,         0.45 * L7, (ft_engine)e, FT_SCHEDULE_TAP,
+                           FT_REC_ALL, late_warm, WINDOW,       reps};
+            run_result r = in_child(run_fn, &rs);
+            late.ns[e][0] = 1e9 * r.seconds / ((double)(WINDOW * reps) * r.grains);
+        }
+    }
+    printf("## 7. The floor, the late pile, the loads pass and the rain (engine = fast)\n\n");
+    printf("floor: the draws of the same taps and nothing else (I(N) through the engine's divisor, "
+           "u1, u2, u3 per step, then coins up to the taps' count of raw outputs, through the "
+           "engine's generator), the best of 3. Young pile: taps %u to %u of the rain of seed 1 "
+           "(section 5); late pile: taps %u on, %.0g grain-taps. L = H = %d, w_c = 0.45 L, "
+           "schedule = tap.\n\n",
+           WARM + 1, WARM + WINDOW, late_warm + 1, grain_taps_budget(quick, FT_ENGINE_FAST),
+           (int)L7);
+    printf("| pile | N | bare ns/gt | floor ns/gt | bare/floor | events per grain-tap | ns/event | "
+           "ref ns/gt (library) | fast ns/gt (library) | fast/ref |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n");
+    printf("| young | %.0f | %.1f | %.1f | %.2fx | %.3f | %.1f | %.1f | %.1f | %.2fx |\n",
+           yw.grains, yw.ns, yw.floor_ns, yw.ns / yw.floor_ns, yw.events, yw.ns / yw.events,
+           rows[quick ? 1 : 2].ns[0][0], rows[quick ? 1 : 2].ns[1][0],
+           rows[quick ? 1 : 2].ns[0][0] / rows[quick ? 1 : 2].ns[1][0]);
+    printf("| late | %.0f | %.1f | %.1f | %.2fx | %.3f | %.1f | %.1f | %.1f | %.2fx |\n\n",
+           lw.grains, lw.ns, lw.floor_ns, lw.ns / lw.floor_ns, lw.events, lw.ns / lw.events,
+           late.ns[0][0], late.ns[1][0], late.ns[0][0] / late.ns[1][0]);
+    printf("A full load pass of the fast engine (R10, schedule = tap: the loads alone) on the "
+           "young pile: %.2f ns per grain.\n\n",
+           pass_ns);
+    static const rain_spec rains_full[] = {{100, 100}, {1000, 1000}, {4096, 4096}};
+    static const rain_spec rains_quick[] = {{40, 40}, {100, 100}, {200, 200}};
+    const rain_spec *rains = quick ? rains_quick : rains_full;
+    double rain_ns[3];
+    printf("The rain (R8) of seed 1, the bare fast engine, one run each (L = H = 4096 is the "
+           "largest square box, FT_MAX_SITES):\n\n| L = H | N | falls | time (s) | ns per "
+           "fall step | peak memory (B/site) |\n|---|---|---|---|---|---|\n");
+    for (int k = 0; k < 3; k++) {
+        fprintf(stderr, "section 7: rain L = H = %d\n", (int)rains[k].L);
+        run_result r = in_child(rain_fn, &rains[k]);
+        rain_ns[k] = 1e9 * r.seconds / r.build_seconds;
+        printf("| %d | %.0f | %.4g | %.3f | %.2f | %.1f |\n", (int)rains[k].L, r.grains,
+               r.build_seconds, r.seconds, rain_ns[k],
+               1024.0 * (r.rss_kib - baseline_kib) / (double)sites_of(rains[k].L, rains[k].H));
+    }
+    printf("\n");
+
+    /* 8 */
+    double j1 = NAN, j2 = NAN;
+    int runs = 0;
+    if (program != NULL) {
+        fprintf(stderr, "section 8\n");
+        sweep_speedup(program, quick, &j1, &j2, &runs);
+        printf(
+            "## 8. Sweeps\n\n`frictris sweep` of the quick preset's L = 20 box sweep (%d runs "
+            "of %d taps, engine = fast), the best of 2: -j 1 %.2f s (%.0f runs/min), -j 2 %.2f s "
+            "(%.0f runs/min): %.2fx on %ld cores.\n\n",
+            runs, quick ? 200 : 5000, j1, 60.0 * runs / j1, j2, 60.0 * runs / j2, j1 / j2,
+            sysconf(_SC_NPROCESSORS_ONLN));
+    }
+
     /* summary */
-    printf("## Goals (issue 6)\n\n");
-    size_t k100 = quick ? 1 : 2;
+    size_t k100 = quick ? 1 : 2, klast = n_sizes - 1;
+    printf("## Goals (issue 13)\n\n");
+    double fy = yw.ns / yw.floor_ns, fl = lw.ns / lw.floor_ns;
+    printf("- engine/floor at most 2x at L = %d, schedule = tap: young %.2fx, late %.2fx, %s.\n",
+           (int)L7, fy, fl, fy <= 2 && fl <= 2 ? "met" : "missed");
+    double sy = rows[k100].ns[0][0] / rows[k100].ns[1][0], sl = late.ns[0][0] / late.ns[1][0];
+    printf("- fast at least 10x the reference at L = %d: young %.2fx, late %.2fx, %s.\n", (int)L7,
+           sy, sl, sy >= 10 && sl >= 10 ? "met" : "missed");
+    double elo = INFINITY, ehi = 0;
+    for (size_t k = 0; k < n_sizes; k++) {
+        elo = fmin(elo, work[k].ns / work[k].events);
+        ehi = fmax(ehi, work[k].ns / work[k].events);
+    }
+    printf("- ns per event flat within 1.5x from L = %d to L = %d: %.1f to %.1f, max/min %.2f, "
+           "%s.\n",
+           (int)sizes[0], (int)sizes[klast], elo, ehi, ehi / elo,
+           ehi / elo <= 1.5 ? "met" : "missed");
+    double bsite = rows[klast].mem[1] * rows[klast].n /
+                   (double)sites_of(sizes[klast], sizes[klast]);
+    printf(
+        "- at most 16 bytes per site, schedule = tap, peak resident memory at L = %d: %.1f B/site, "
+        "%s.\n",
+        (int)sizes[klast], bsite, bsite <= 16 ? "met" : "missed");
+    printf("- the loads pass at most 3 ns per grain at L = %d: %.2f ns, %s.\n", (int)L7, pass_ns,
+           pass_ns <= 3 ? "met" : "missed");
+    double m100 = rows[k100].ns[1][1] / rows[k100].ns[1][0],
+           mlast = rows[klast].ns[1][1] / rows[klast].ns[1][0];
+    printf(
+        "- schedule = move at most 4x schedule = tap at L = %d: %.1fx, %s; at most 10x at L = %d: "
+        "%.1fx, %s.\n",
+        (int)rows[k100].L, m100, m100 <= 4 ? "met" : "missed", (int)rows[klast].L, mlast,
+        mlast <= 10 ? "met" : "missed");
+    printf("- the rain at most 4 ns per fall step at L = %d: %.2f ns, %s.\n", (int)rains[1].L,
+           rain_ns[1], rain_ns[1] <= 4 ? "met" : "missed");
+    if (program != NULL)
+        printf("- sweep -j 2 at least 1.85x -j 1: %.2fx, %s.\n", j1 / j2,
+               j1 / j2 >= 1.85 ? "met" : "missed");
+    else
+        printf("- sweep -j 2 at least 1.85x -j 1: not measured (no --program).\n");
+    printf("\n## Earlier goals (issue 6)\n\n");
     double speed = rows[k100].ns[0][0] / rows[k100].ns[1][0];
     double move_ratio = rows[k100].ns[1][1] / rows[k100].ns[1][0];
     double lo = INFINITY, hi = 0;

@@ -43,7 +43,7 @@ turn-two-free @@ rule @@ R11(c): 2 free neighbours suffice to turn (both engines
 region-third @@ rule @@ R12: the bottom third, not the quarter (both engines) @@ src/model/rules.h @@ return H / 4 > 1 ? H / 4 : 1; @@ return H / 3 > 1 ? H / 3 : 1;
 map-not-relaxed @@ rule @@ init = map: the map not relaxed first @@ src/model/engine_ref.c @@         relax(e, 0); @@         (void)0;
 uniform-int @@ rule @@ R6: I(n) without rejection (both engines) @@ src/model/rng_internal.h @@     return *k < n; @@     *k %= n; return 1;
-scale-2to32 @@ rule @@ R6: I(n) with floor(2^32 / n) (both engines) @@ src/model/rng_internal.h @@     *k = raw / (UINT32_MAX / n); @@     *k = (uint32_t)(raw / (4294967296ull / n));
+scale-2to32 @@ rule @@ R6: I(n) with floor(2^32 / n) (both engines) @@ src/model/rng_internal.h @@     return UINT32_MAX / n; @@     return 4294967296ull / n;
 u1-not-strict @@ rule @@ R11(c): u1 <= p_up moves up (both engines) @@ src/model/rules.h @@     *dy = u1 < p_up ? +1 : -1; @@     *dy = u1 <= p_up ? +1 : -1;
 coin-not-strict @@ rule @@ R6: coin() = U() <= 0.5 (both engines) @@ src/model/rng_internal.h @@ static inline int ft_coin_of(uint32_t raw) { return ft_u_of(raw) < 0.5; } @@ static inline int ft_coin_of(uint32_t raw) { return ft_u_of(raw) <= 0.5; }
 axis @@ misreading @@ R10: the q share given to the obstacle opposite the axis @@ src/model/loads.c @@     *a = ft_config_obstacle(cfg, x, y, o == FT_A ? FT_DL : FT_DR);\n    *b = ft_config_obstacle(cfg, x, y, o == FT_A ? FT_DR : FT_DL); @@     *a = ft_config_obstacle(cfg, x, y, o == FT_A ? FT_DR : FT_DL);\n    *b = ft_config_obstacle(cfg, x, y, o == FT_A ? FT_DL : FT_DR);

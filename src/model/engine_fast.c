@@ -1,22 +1,37 @@
 /* engine_fast.c - the fast engine (engine = fast): the same model as the
  * reference engine, computed faster, with byte-identical results
  * (spec/MODEL.md R14; tests/engines/test_fast.c and ctest label `fast` prove
- * the equality on the vectors, the reference files and random scenes).
+ * the equality on the vectors, the reference files and random scenes, and
+ * fuzz/fuzz_dynamics.c on every input).
  *
- * What makes it fast, each measured (spec/reports/bench/):
+ * What makes it fast, each permitted by R14's list, each measured by `make
+ * bench` (spec/reports/bench/), each with the test that keeps its results:
  *  - a padded grid of cells (engine_fast.h): every neighbour is an offset,
- *    no bounds checks;
- *  - R6's MT19937 drawn inline (rng_internal.h: the same generator as the
- *    reference path's, without an observer);
+ *    no bounds checks, and R9's floor and walls are the margin's cells
+ *    (fast_loads.c) - every differential test;
+ *  - R6's MT19937 drawn inline, its outputs tempered in blocks of 624 at
+ *    each twist (rng_internal.h) - R6_known_answers_seed_5489,
+ *    R6_state_saved_and_restored (a block rebuilt after a restore);
+ *  - I(N) of a tap's picks without a division: a divisor made once a tap
+ *    (rng_internal.h) - R6_index_divisor, every raw's k against R6's;
  *  - relaxation visits only candidate sites: a grain's stability depends on
  *    seven cells below and beside it (R9), and only a cell that loses its
  *    grain (or whose grain turns) can make a stable grain unstable, since an
  *    arrival only closes sites.  Candidates are visited in site order, and
  *    those found behind the sweep wait for the next sweep, so the falls -
- *    and their coins - come in exactly the order of R11(d)'s full sweeps;
+ *    and their coins - come in exactly the order of R11(d)'s full sweeps -
+ *    R14_fast_equals_ref_on_random_scenes, _on_larger_boxes;
+ *  - a falling grain is held in hand: nothing of it is written until it
+ *    stops (fall()); the rain's grains fall through open space as coins
+ *    alone, branch-free, reading no cell (fall_in_open()) -
+ *    R14_fast_rain_equals_ref_rain, R6_coin_is_raw_below_2_31;
  *  - the loads (fast_loads.c) walk the grid in R10's order with R10's
- *    rules, and schedule = move recomputes only the loads downstream of a
- *    change; mu's bookkeeping happens only when mu is recorded.
+ *    rules; schedule = tap computes the loads alone, and schedule = move
+ *    keeps who gives what to whom (ft_fast_keep_links) and recomputes only
+ *    the loads downstream of a change - R14_incremental_loads_equal_the_
+ *    full_pass, after every changing step;
+ *  - mu's bookkeeping happens only when mu is recorded -
+ *    R14_fast_refuses_hooks_and_computes_only_what_is_recorded.
  * The decisions of a tap are rules.h's, as the reference engine's are. */
 #include "engine_fast.h"
 
@@ -69,6 +84,15 @@ static ft_error allocate(ft_fast *f, size_t sites)
     f->frozen = calloc(f->cells, 1);
     f->grain_frozen = calloc(per_grain, 1);
     f->moved = calloc(per_grain, 1);
+    bool ok = f->cell && f->gid && f->pos && f->now && f->next && f->load && f->frozen &&
+              f->grain_frozen && f->moved;
+    return ok ? FT_OK : FT_ERR_NOMEM;
+}
+
+ft_error ft_fast_keep_links(ft_fast *f)
+{
+    if (f->out_a != NULL)
+        return FT_OK;
     f->dirty = calloc(f->words, sizeof *f->dirty);
     f->out_a = malloc(f->cells * sizeof *f->out_a);
     f->out_b = malloc(f->cells * sizeof *f->out_b);
@@ -77,10 +101,18 @@ static ft_error allocate(ft_fast *f, size_t sites)
     f->kind_a = calloc(f->cells, 1);
     f->kind_b = calloc(f->cells, 1);
     f->geo = calloc(f->words, sizeof *f->geo);
-    bool ok = f->cell && f->gid && f->pos && f->now && f->next && f->load && f->frozen &&
-              f->grain_frozen && f->moved && f->dirty && f->out_a && f->out_b && f->sh_a &&
-              f->sh_b && f->kind_a && f->kind_b && f->geo;
-    return ok ? FT_OK : FT_ERR_NOMEM;
+    if (!(f->dirty && f->out_a && f->out_b && f->sh_a && f->sh_b && f->kind_a && f->kind_b &&
+          f->geo)) {
+        free(f->dirty), free(f->out_a), free(f->out_b), free(f->sh_a), free(f->sh_b);
+        free(f->kind_a), free(f->kind_b), free(f->geo);
+        f->dirty = f->geo = NULL, f->out_a = f->out_b = NULL, f->sh_a = f->sh_b = NULL;
+        f->kind_a = f->kind_b = NULL;
+        return FT_ERR_NOMEM;
+    }
+    for (size_t c = 0; c < f->cells; c++)
+        f->out_a[c] = f->out_b[c] = FT_FAST_NONE;
+    f->loads_valid = false; /* the links are made by the next full pass */
+    return FT_OK;
 }
 
 ft_error ft_fast_new(int32_t L, int32_t H, uint32_t seed, ft_fast **out)
@@ -113,7 +145,6 @@ ft_error ft_fast_new(int32_t L, int32_t H, uint32_t seed, ft_fast **out)
         f->cell[c] = ft_is_site(L, H, ft_fast_x(f, c), ft_fast_y(f, c)) ? FT_FAST_EMPTY
                                                                         : FT_FAST_OUT;
         f->gid[c] = -1;
-        f->out_a[c] = f->out_b[c] = FT_FAST_NONE;
     }
     f->dirty_max = FT_FAST_NONE;
     *out = f;
@@ -164,25 +195,38 @@ static inline void move_grain(ft_fast *f, size_t from, size_t to)
 
 /* R7 for the grain on cell c; returns its final cell.  `at` is the sweep's
  * position; NO_MARKS (the rain, whose packing is relaxed by construction,
- * R8) marks no candidates. */
+ * R8) marks no candidates.  The grain is held in hand while it falls: its
+ * cell is empty (it never blocks itself, R7) and nothing of it is written
+ * until it stops, so that a step through open space is two reads of R4's
+ * cells and, where both ways are open, one coin. */
 #define NO_MARKS (SIZE_MAX - 1)
 static size_t fall(ft_fast *f, size_t c, size_t at, size_t *moves)
 {
+    const uint8_t o = f->cell[c];
+    const size_t from = c;
+    const ptrdiff_t DL = f->DL, DR = f->DR;
+    size_t m = 0;
+    f->cell[c] = FT_FAST_EMPTY; /* lift the grain */
     for (;;) {
-        uint8_t o = f->cell[c];
-        f->cell[c] = FT_FAST_EMPTY; /* lift the grain: it never blocks itself */
-        size_t dl = (size_t)((ptrdiff_t)c + f->DL), dr = (size_t)((ptrdiff_t)c + f->DR);
+        size_t dl = (size_t)((ptrdiff_t)c + DL), dr = (size_t)((ptrdiff_t)c + DR);
         bool l = admits(f, dl, o), r = admits(f, dr, o);
-        f->cell[c] = o;
         if (!l && !r)
-            return c;
+            break;
         size_t to = l && r ? (ft_rng_coin_quiet(f->rng) ? dl : dr) : l ? dl : dr;
-        move_grain(f, c, to);
         if (at != NO_MARKS)
             vacated(f, c, at);
-        (*moves)++;
+        m++;
         c = to;
     }
+    f->cell[c] = o;
+    if (c != from) {
+        int32_t g = f->gid[from];
+        f->gid[from] = -1;
+        f->gid[c] = g;
+        f->pos[g] = c;
+    }
+    *moves += m;
+    return c;
 }
 
 /* R11(d) over the candidates: sweeps in site order until one moves nothing. */
@@ -247,8 +291,32 @@ static int top_pairs(const ft_fast *f, int32_t x)
     return admits(f, c, FT_FAST_A) + admits(f, c, FT_FAST_B);
 }
 
+/* R7 for a grain of the rain held in hand on the empty cell c, through open
+ * space: while every cell R4 reads for a step from row y (rows y - 2 to y)
+ * is above the highest grain, a way down is open exactly where it stays in
+ * the box, so a step is a coin where both are (DL on true, as fall()), and
+ * nothing else: no cell is read or written.  Returns the cell where the
+ * grain comes within reach of the pile (fall() goes on from there). */
+static size_t fall_in_open(ft_fast *f, size_t c, int32_t highest)
+{
+    int32_t x = ft_fast_x(f, c), y = ft_fast_y(f, c), xmax = 2 * f->L - 2, y0 = y;
+    while (y - 2 > highest) {
+        bool l = x > 0, r = x < xmax;
+        if (!l && !r)
+            break;
+        x += l && r ? ft_coin_step_of(ft_rng_next_quiet(f->rng)) : l ? -1 : 1;
+        y--;
+    }
+    f->stats.rain_steps += (uint64_t)(y0 - y);
+    return ft_fast_cell(f, x, y);
+}
+
 ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
 {
+    int32_t highest = -1; /* the highest row that holds a grain */
+    for (size_t i = 0; i < f->n; i++)
+        if (ft_fast_y(f, f->pos[i]) > highest)
+            highest = ft_fast_y(f, f->pos[i]);
     int32_t y = f->H - 1, first = y & 1;
     uint32_t row = (uint32_t)(y & 1 ? f->L - 1 : f->L);
     size_t admissible = 0;
@@ -266,11 +334,15 @@ ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
         /* the pairs of the top sites this drop can change: its own site and
          * the two beside it (their DL or DR is where it may fall) */
         int before = top_pairs(f, x - 2) + top_pairs(f, x) + top_pairs(f, x + 2);
+        c = fall_in_open(f, c, highest);
         f->cell[c] = o;
         f->gid[c] = (int32_t)f->n;
         f->pos[f->n++] = c;
         size_t m = 0;
-        (void)fall(f, c, NO_MARKS, &m);
+        c = fall(f, c, NO_MARKS, &m);
+        f->stats.rain_steps += m;
+        if (ft_fast_y(f, c) > highest)
+            highest = ft_fast_y(f, c);
         int after = top_pairs(f, x - 2) + top_pairs(f, x) + top_pairs(f, x + 2);
         admissible = admissible - (size_t)before + (size_t)after;
     }
@@ -354,6 +426,8 @@ size_t ft_fast_tap_begin(ft_fast *f, const ft_fast_params *p)
     f->tap_changed = false;
     /* (a) grains in site order, the bottom region's first */
     f->tap_region = renumber(f, ft_rule_region_rows(f->H));
+    if (f->n > 0)
+        f->pick = ft_index_divisor_of((uint32_t)f->n);
     if (p->track_moves)
         memset(f->moved, 0, f->n);
     /* (b) schedule = tap: frozen fixed by the loads at the start of the tap */
@@ -398,11 +472,12 @@ static inline bool turn(ft_fast *f, size_t c, double u3)
     return true;
 }
 
-/* R11(c): one excitation step; returns whether its grain moved or turned. */
-static inline bool step(ft_fast *f)
+/* R11(c): one excitation step; returns whether its grain moved or turned.
+ * Inlined into the tap's loop (a call per step costs about a tenth of it). */
+static inline __attribute__((always_inline)) bool step(ft_fast *f)
 {
     const ft_fast_params *p = &f->tap;
-    size_t i = ft_rng_index_quiet(f->rng, (uint32_t)f->n);
+    size_t i = ft_rng_index_quiet_d(f->rng, &f->pick); /* I(N), R11(c) */
     bool frozen = frozen_now(f, i);
     double u1 = ft_rng_uniform_quiet(f->rng), u2 = ft_rng_uniform_quiet(f->rng),
            u3 = ft_rng_uniform_quiet(f->rng);
@@ -416,7 +491,7 @@ static inline bool step(ft_fast *f)
     f->cell[c] = FT_FAST_EMPTY; /* lift: the grain does not block its own target */
     bool go = admits(f, t, o);
     f->cell[c] = o;
-    bool incremental = !isinf(p->w_c) && p->move_schedule && f->loads_valid;
+    bool incremental = !isinf(p->w_c) && p->move_schedule && f->loads_valid && f->out_a != NULL;
     if (go) {
         if (incremental)
             ft_fast_loads_left(f, c);
@@ -548,7 +623,9 @@ static ft_error fast_create(const ft_params *p, const ft_config *initial,
     e->p = *p;
     e->cfg_stale = true;
     ft_error err = fast_start(e, initial);
-    if (err == FT_OK) /* a box for the configuration's copy, and loads by site */
+    if (err == FT_OK && p->schedule == FT_SCHEDULE_MOVE && !isinf(p->w_c))
+        err = ft_fast_keep_links(e->f); /* the incremental loads of schedule = move */
+    if (err == FT_OK)                   /* a box for the configuration's copy, and loads by site */
         err = ft_config_new(p->width, p->height, &e->cfg);
     if (err == FT_OK)
         err = ft_loads_init(&e->loads, e->cfg);

@@ -12,6 +12,7 @@
 #define FT_ENGINE_FAST_H
 
 #include "frictris/model.h"
+#include "rng_internal.h"
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -25,6 +26,7 @@ typedef struct ft_fast_stats {
     uint64_t changes;      /* excitation steps that moved or turned a grain */
     uint64_t load_updates; /* schedule = move: grains whose load was redone */
     uint64_t fall_steps;   /* R11(d): one-site falls during the relaxations */
+    uint64_t rain_steps;   /* R8: one-site falls of the rain's grains */
 } ft_fast_stats;
 
 /* A tap's parameters. */
@@ -59,7 +61,8 @@ typedef struct ft_fast {
     size_t dirty_max; /* the highest dirty cell, or FT_FAST_NONE */
     /* every grain's grain receivers and the shares it gives them
      * (FT_FAST_NONE where it gives none), kept by the full pass and the
-     * updates */
+     * updates; NULL (with dirty, kind_a, kind_b, geo) unless
+     * ft_fast_keep_links asked for them */
     size_t *out_a, *out_b;
     double *sh_a, *sh_b;
     /* the kinds of every grain's two obstacles, valid with out_a/out_b
@@ -70,6 +73,7 @@ typedef struct ft_fast {
     ft_fast_stats stats;
     /* the tap under way (ft_fast_tap_begin .. ft_fast_tap_end) */
     ft_fast_params tap;
+    ft_index_divisor pick; /* I(N) of the tap's picks, N fixed for the tap */
     size_t tap_region;
     bool tap_changed;
 } ft_fast;
@@ -94,6 +98,12 @@ static inline bool ft_fast_is_grain(uint8_t k) { return k == FT_FAST_A || k == F
  * box), FT_ERR_NOMEM. */
 ft_error ft_fast_new(int32_t L, int32_t H, uint32_t seed, ft_fast **out);
 void ft_fast_free(ft_fast *f);
+/* Keeps, from the next full load pass on, who gives what to whom (out_a ..
+ * geo), which schedule = move's incremental loads need: FT_OK or
+ * FT_ERR_NOMEM (the grid unchanged).  Without it a load pass computes the
+ * loads alone, and schedule = move makes a full pass where it would update
+ * (the same bits, slower). */
+ft_error ft_fast_keep_links(ft_fast *f);
 /* Places a grain (number N) on an empty site: FT_ERR_NOT_SITE,
  * FT_ERR_OCCUPIED. */
 ft_error ft_fast_place(ft_fast *f, int32_t x, int32_t y, ft_orient o);

@@ -16,15 +16,15 @@ static inline ft_obstacle_kind obstacle(const ft_fast *f, size_t c, int32_t x, i
                                         int dx, size_t *to)
 {
     *to = 0;
-    if (y == 0)
-        return FT_OBS_FLOOR;
-    int32_t tx = x + dx;
-    if (tx < 0)
-        return FT_OBS_WALL_LEFT;
-    if (tx > 2 * f->L - 2)
-        return FT_OBS_WALL_RIGHT;
+    (void)x;
+    /* R9: the floor under row 0, else a wall beside the box: exactly where
+     * the cell below is outside the box (the grid's margin holds
+     * FT_FAST_OUT), so one read decides the three */
     size_t t = (size_t)((ptrdiff_t)c + (dx < 0 ? f->DL : f->DR));
-    if (ft_fast_is_grain(f->cell[t])) {
+    uint8_t k = f->cell[t];
+    if (k == FT_FAST_OUT)
+        return y == 0 ? FT_OBS_FLOOR : dx < 0 ? FT_OBS_WALL_LEFT : FT_OBS_WALL_RIGHT;
+    if (ft_fast_is_grain(k)) {
         *to = t;
         return FT_OBS_GRAIN;
     }
@@ -98,7 +98,8 @@ static inline void give(ft_fast *f, size_t c, int32_t x, int32_t y, double w_c, 
     } else {
         f->totals.U += load;
     }
-    remember(f, c, ka, ta, kb, tb, va, vb);
+    if (f->out_a != NULL) /* schedule = move's links */
+        remember(f, c, ka, ta, kb, tb, va, vb);
 }
 
 /* A full pass of R10 on the grid. */
@@ -117,7 +118,8 @@ static inline void visit_give(void *ctx, int32_t x, int32_t y, ft_orient o)
 
 void ft_fast_compute_loads(ft_fast *f, double w_c, double q)
 {
-    if (f->dirty_max != FT_FAST_NONE) { /* a full pass supersedes pending updates */
+    bool links = f->out_a != NULL;
+    if (links && f->dirty_max != FT_FAST_NONE) { /* a full pass supersedes pending updates */
         memset(f->dirty, 0, f->words * sizeof *f->dirty);
         memset(f->geo, 0, f->words * sizeof *f->geo);
         f->dirty_max = FT_FAST_NONE;
@@ -128,7 +130,8 @@ void ft_fast_compute_loads(ft_fast *f, double w_c, double q)
         for (int32_t x = y & 1; x <= 2 * f->L - 2; x += 2, c0 += 2) {
             f->load[c0] = ft_fast_is_grain(f->cell[c0]) ? 1.0 : 0.0;
             f->frozen[c0] = 0;
-            f->out_a[c0] = f->out_b[c0] = FT_FAST_NONE;
+            if (links)
+                f->out_a[c0] = f->out_b[c0] = FT_FAST_NONE;
         }
     }
     full_pass p = {f, w_c, q};

@@ -28,7 +28,9 @@ void ft_mt_seed(ft_mt *m, uint32_t seed)
 static inline uint32_t twist(uint32_t a, uint32_t b, uint32_t far)
 {
     uint32_t y = (a & 0x80000000u) | (b & 0x7fffffffu);
-    return far ^ (y >> 1) ^ ((y & 1u) ? 0x9908b0dfu : 0u);
+    /* (y & 1 ? 0x9908b0df : 0) without a branch, so that the loops below
+     * vectorise */
+    return far ^ (y >> 1) ^ ((0u - (y & 1u)) & 0x9908b0dfu);
 }
 
 void ft_mt_twist(ft_mt *m)
@@ -42,7 +44,14 @@ void ft_mt_twist(ft_mt *m)
     for (; k < FT_MT_N - 1; k++)
         s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M - FT_MT_N]);
     s[FT_MT_N - 1] = twist(s[FT_MT_N - 1], s[0], s[FT_MT_M - 1]);
+    ft_mt_temper_all(m);
     m->i = 0;
+}
+
+void ft_mt_temper_all(ft_mt *m)
+{
+    for (int k = 0; k < FT_MT_N; k++)
+        m->t[k] = ft_mt_temper(m->s[k]);
 }
 
 ft_error ft_rng_new(uint32_t seed, ft_rng **out)
@@ -84,6 +93,7 @@ ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st)
     if (st->index > FT_MT_N)
         return FT_ERR_RANGE;
     memcpy(rng->mt.s, st->words, sizeof rng->mt.s);
+    ft_mt_temper_all(&rng->mt);
     rng->mt.i = st->index;
     rng->count = st->count;
     return FT_OK;

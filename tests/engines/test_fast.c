@@ -216,6 +216,7 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
         checker c = {wcs[ts_below(&r, 7)], qs[ts_below(&r, 6)], 0, 0, 0};
         ft_fast *f = NULL;
         ck_assert_int_eq(ft_fast_new(L, H, seed, &f), FT_OK);
+        ck_assert_int_eq(ft_fast_keep_links(f), FT_OK);
         if (i % 3 == 2) {
             ft_config *cfg = ts_random_config(&r, L, H, 0.3 + 0.6 * ts_unit(&r));
             ck_assert_int_eq(ft_fast_from_config(f, cfg), FT_OK);
@@ -249,6 +250,7 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
         checker c = {deep[k].w_c, deep[k].q, 0, 0, 0};
         ft_fast *f = NULL;
         ck_assert_int_eq(ft_fast_new(50, 50, (uint32_t)(k + 9), &f), FT_OK);
+        ck_assert_int_eq(ft_fast_keep_links(f), FT_OK);
         ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP), FT_OK);
         ft_fast_clear_candidates(f);
         ft_fast_params p = {c.w_c, c.q, 0.5, true, true};
@@ -304,6 +306,43 @@ START_TEST(R14_fast_rain_equals_ref_rain)
         free(a);
         free(b);
     }
+}
+END_TEST
+
+START_TEST(R14_move_without_links_equals_move_with_links)
+{
+    /* schedule = move on a grid that keeps no links (ft_fast_keep_links not
+     * called) makes a full pass where the other updates: the same grid and
+     * the same draws tap after tap, so every pick read the same frozen
+     * flag. */
+    size_t updates = 0, passes = 0;
+    for (uint32_t seed = 1; seed <= 6; seed++) {
+        int32_t L = (int32_t)(8 + 2 * seed);
+        ft_fast *a = NULL, *b = NULL;
+        ck_assert_int_eq(ft_fast_new(L, L, seed, &a), FT_OK);
+        ck_assert_int_eq(ft_fast_new(L, L, seed, &b), FT_OK);
+        ck_assert_int_eq(ft_fast_keep_links(a), FT_OK);
+        ck_assert_int_eq(ft_fast_keep_links(a), FT_OK); /* twice is once */
+        ck_assert_int_eq(ft_fast_rain(a, FT_NO_CAP), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP), FT_OK);
+        ft_fast_clear_candidates(a);
+        ft_fast_clear_candidates(b);
+        ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true};
+        for (int t = 0; t < 4; t++) {
+            size_t ra = 0, ma = 0, rb = 0, mb = 0;
+            ft_fast_tap(a, &p, &ra, &ma);
+            ft_fast_tap(b, &p, &rb, &mb);
+            ck_assert_msg(memcmp(a->cell, b->cell, a->cells) == 0 && ma == mb &&
+                              ft_rng_count(a->rng) == ft_rng_count(b->rng),
+                          "seed %u tap %d: the grids differ", (unsigned)seed, t);
+        }
+        updates += ft_fast_get_stats(a).load_updates;
+        passes += ft_fast_load_passes(b) - ft_fast_load_passes(a);
+        ft_fast_free(a);
+        ft_fast_free(b);
+    }
+    ck_assert_uint_gt(updates, 100); /* the one updated, */
+    ck_assert_uint_gt(passes, 100);  /* the other made full passes */
 }
 END_TEST
 
@@ -527,6 +566,7 @@ int main(void)
     tcase_add_test(tc, R14_incremental_loads_equal_the_full_pass);
     tcase_add_test(tc, R14_compare_loads_can_fail);
     tcase_add_test(tc, R14_fast_rain_equals_ref_rain);
+    tcase_add_test(tc, R14_move_without_links_equals_move_with_links);
     tcase_add_test(tc, R14_fast_refuses_hooks_and_computes_only_what_is_recorded);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);

@@ -171,6 +171,12 @@ START_TEST(R1_allocation_failures_in_the_library)
     ck_assert_int_gt(exhaust(op_sim, &sc, "sim (ground)"), 5);
     sc.scene.init = FT_INIT_MAP;
     ck_assert_int_gt(exhaust(op_sim, &sc, "sim (map)"), 5);
+    /* the fast engine under schedule = move keeps its links (issue 13) */
+    sc.scene.init = FT_INIT_RAIN;
+    sc.scene.engine = FT_ENGINE_FAST;
+    sc.scene.schedule = FT_SCHEDULE_MOVE;
+    sc.scene.w_c = 3.0;
+    ck_assert_int_gt(exhaust(op_sim, &sc, "sim (fast, move)"), 12);
     ft_config_free(m);
     ck_assert_int_gt(exhaust(op_drawlog, NULL, "draw log"), 5);
     char dir[] = "/tmp/frictris-nomem-vectors.XXXXXX";

@@ -11,6 +11,7 @@
  *  - the stream, U() and I(n) are compared with GSL's gsl_rng_mt19937,
  *    gsl_rng_uniform and gsl_rng_uniform_int in test_rng_gsl.c, the one test
  *    that links GSL. */
+#include "model/rng_internal.h"
 #include "support.h"
 
 #include <string.h>
@@ -141,8 +142,12 @@ START_TEST(R6_coin_is_raw_below_2_31)
         int c = ft_rng_coin(a);
         uint32_t raw = ft_rng_raw(b);
         ck_assert_int_eq(c, raw < 2147483648u);
+        ck_assert_int_eq(ft_coin_step_of(raw), c ? -1 : 1); /* the rain's branch-free step */
         heads += c;
     }
+    uint32_t edges[] = {0u, 2147483647u, 2147483648u, 4294967295u};
+    for (int k = 0; k < 4; k++)
+        ck_assert_int_eq(ft_coin_step_of(edges[k]), ft_rng_coin_of(edges[k]) ? -1 : 1);
     /* 4000 fair coins: mean 2000, sigma = sqrt(4000)/2 = 31.6; 5 sigma. */
     ck_assert_int_gt(heads, 2000 - 158);
     ck_assert_int_lt(heads, 2000 + 158);
@@ -274,6 +279,63 @@ START_TEST(R6_state_saved_and_restored)
 }
 END_TEST
 
+/* The fast engine's I(n) without a division (rng_internal.h): the same k
+ * and the same rejection as ft_index_of for every raw tried: the edges of
+ * the range, both sides of every multiple of scale near 0, near n and at
+ * the rejection boundary, and 2^20 random raws per n; n from 1 to
+ * UINT32_MAX, where scale is 1 and the product by 1/scale is exact. */
+START_TEST(R6_index_divisor)
+{
+    static const uint32_t ns[] = {1u,          2u,          3u,          7u,         1000u,
+                                  7499u,       65536u,      1u << 20,    123456789u, 2147483647u,
+                                  2147483648u, 2147483649u, 4294967294u, 4294967295u};
+    enum { N_FIXED = sizeof ns / sizeof ns[0], N_RANDOM = 20, RAWS = 1 << 16 };
+    ts_rand r = {2026};
+    size_t checked = 0, bad = 0;
+    for (size_t a = 0; a < N_FIXED + N_RANDOM; a++) {
+        uint32_t n = a < N_FIXED ? ns[a] : (uint32_t)(1 + ts_below(&r, UINT32_MAX));
+        ft_index_divisor d = ft_index_divisor_of(n);
+        uint64_t scale = UINT32_MAX / n;
+        uint64_t around[] = {0, 1, 2, (uint64_t)n - 1, n, (uint64_t)n + 1, n / 2};
+        static uint64_t raws[21 + RAWS + 2];
+        size_t m = 0;
+        for (int e = 0; e < 7; e++) /* both sides of k scale, k near 0, n / 2 and n */
+            for (int off = -1; off <= 1; off++) {
+                uint64_t v = around[e] * scale + (uint64_t)(int64_t)off;
+                raws[m++] = v > UINT32_MAX ? (off < 0 ? UINT32_MAX : v & UINT32_MAX) : v;
+            }
+        for (int k = 0; k < RAWS; k++)
+            raws[m++] = ts_below(&r, (uint64_t)UINT32_MAX + 1);
+        raws[m++] = UINT32_MAX;
+        raws[m++] = 0;
+        for (size_t k = 0; k < m; k++) {
+            uint32_t raw = (uint32_t)raws[k], k1 = 0, k2 = 0;
+            int ok1 = ft_rng_index_of(raw, n, &k1), ok2 = ft_index_of_divisor(raw, &d, &k2);
+            if (ok1 != ok2 || k1 != k2) {
+                if (bad++ == 0)
+                    fprintf(stderr, "n %u raw %u: %d %u against %d %u\n", (unsigned)n,
+                            (unsigned)raw, ok1, (unsigned)k1, ok2, (unsigned)k2);
+            }
+            checked++;
+        }
+    }
+    ck_assert_uint_eq(bad, 0);
+    ck_assert_uint_gt(checked, (N_FIXED + N_RANDOM) * (size_t)RAWS);
+    /* as a stream: the same indices, the same raws consumed (rejections) */
+    ft_rng *a = NULL, *b = NULL;
+    ck_assert_int_eq(ft_rng_new(99, &a), FT_OK);
+    ck_assert_int_eq(ft_rng_new(99, &b), FT_OK);
+    ft_index_divisor d = ft_index_divisor_of(3000000000u); /* a third of the raws rejected */
+    for (int k = 0; k < 100000; k++) {
+        uint32_t x = ft_rng_index(a, 3000000000u), y = ft_rng_index_quiet_d(b, &d);
+        ck_assert_msg(x == y, "draw %d: %u against %u", k, (unsigned)x, (unsigned)y);
+    }
+    ck_assert_uint_eq(ft_rng_count(a), ft_rng_count(b));
+    ft_rng_free(a);
+    ft_rng_free(b);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("rng (R6)");
@@ -288,6 +350,7 @@ int main(void)
     tcase_add_test(tc, R6_names_of_purposes_and_primitives);
     tcase_add_test(tc, R6_primitives_of_one_raw_output);
     tcase_add_test(tc, R6_state_saved_and_restored);
+    tcase_add_test(tc, R6_index_divisor);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }
