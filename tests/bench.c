@@ -502,26 +502,28 @@ static late_work late_of(int32_t L, unsigned warm, int quick)
     return lw;
 }
 
-/* One full load pass of the bare engine (R10, schedule = tap: the loads
- * alone, no links) on the pile of late_of's first `warm` taps; ns per
- * grain, the best of 3 series of at least 0.2 s. */
+/* The full load pass of the bare engine (R10, schedule = tap: the loads
+ * alone, no links) as the taps make it, on the pile of each tap in turn
+ * from tap warm + 1: timed apart from the rest of the tap, which then
+ * finds its loads made.  (A pass repeated on one pile is faster, about
+ * 0.6 times this at L = 100: the processor learns that pile's branches.)
+ * ns per grain. */
 static double loads_pass_ns(int32_t L, unsigned warm, int quick)
 {
     ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
     ft_fast *f = warmed_fast(L, &p, warm);
-    double best = INFINITY;
-    for (int k = 0; k < 3; k++) {
-        int passes = 0;
-        double t0 = now(), t = 0;
-        do {
-            ft_fast_compute_loads(f, p.w_c, p.q);
-            passes++;
-            t = now() - t0;
-        } while (t < (quick ? 0.02 : 0.2));
-        best = fmin(best, 1e9 * t / passes / (double)ft_fast_count(f));
+    uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / 4 /
+                                   (double)ft_fast_count(f));
+    double pass = 0, grains = 0;
+    for (uint64_t t = 0; t < taps; t++) {
+        double t0 = now();
+        ft_fast_compute_loads(f, p.w_c, p.q);
+        pass += now() - t0;
+        grains += (double)ft_fast_count(f);
+        bare_tap(f, &p);
     }
     ft_fast_free(f);
-    return best;
+    return 1e9 * pass / grains;
 }
 
 /* The rain of seed 1 in an L x H box with the bare engine (R8): seconds,
@@ -542,6 +544,35 @@ static run_result rain_fn(const void *arg)
     r.grains = (double)ft_fast_count(f);
     r.build_seconds = (double)ft_fast_get_stats(f).rain_steps; /* the falls, carried back */
     ft_fast_free(f);
+    r.ok = 1;
+    return r;
+}
+
+/* A run as `frictris run` makes it, in a child of its own: ft_sim_new
+ * (rain, w_c = 0.45 L, schedule = tap, every observable recorded) and two
+ * taps, nothing else alive; its peak memory is the run's. */
+typedef struct mem_spec {
+    int32_t L;
+    ft_engine engine;
+} mem_spec;
+
+static run_result mem_fn(const void *arg)
+{
+    const mem_spec *ms = arg;
+    run_result r = {0, 0, 0, 0, 0};
+    ft_params sc;
+    ft_params_init(&sc);
+    sc.width = sc.height = ms->L;
+    sc.w_c = 0.45 * ms->L;
+    sc.engine = ms->engine;
+    sc.record = FT_REC_ALL;
+    ft_sim *sim = NULL;
+    if (ft_sim_new(&sc, NULL, NULL, &sim) != FT_OK)
+        die("cannot start the run");
+    for (int t = 0; t < 2; t++)
+        ft_sim_tap(sim);
+    r.grains = (double)ft_sim_observe(sim)->N;
+    ft_sim_free(sim);
     r.ok = 1;
     return r;
 }
@@ -971,9 +1002,9 @@ int main(int argc, char **argv)
     printf("| late | %.0f | %.1f | %.1f | %.2fx | %.3f | %.1f | %.1f | %.1f | %.2fx |\n\n",
            lw.grains, lw.ns, lw.floor_ns, lw.ns / lw.floor_ns, lw.events, lw.ns / lw.events,
            late.ns[0][0], late.ns[1][0], late.ns[0][0] / late.ns[1][0]);
-    printf("A full load pass of the fast engine (R10, schedule = tap: the loads alone) on the "
-           "young pile: %.2f ns per grain.\n\n",
-           pass_ns);
+    printf("The full load pass of the fast engine (R10, schedule = tap: the loads alone), as the "
+           "taps from tap %u on make it, timed apart: %.2f ns per grain.\n\n",
+           WARM + 1, pass_ns);
     static const rain_spec rains_full[] = {{100, 100}, {1000, 1000}, {4096, 4096}};
     static const rain_spec rains_quick[] = {{40, 40}, {100, 100}, {200, 200}};
     const rain_spec *rains = quick ? rains_quick : rains_full;
@@ -988,6 +1019,22 @@ int main(int argc, char **argv)
         printf("| %d | %.0f | %.4g | %.3f | %.2f | %.1f |\n", (int)rains[k].L, r.grains,
                r.build_seconds, r.seconds, rain_ns[k],
                1024.0 * (r.rss_kib - baseline_kib) / (double)sites_of(rains[k].L, rains[k].H));
+    }
+    printf("\n");
+    int32_t mem_sizes[2] = {L7, quick ? 200 : 1000};
+    double mem_site[2][2];
+    printf("A run's peak resident memory, less a bare process's (rain, w_c = 0.45 L, schedule = "
+           "tap, every observable recorded, two taps; nothing else alive in the process):\n\n"
+           "| L = H | sites | ref (B/site) | fast (B/site) |\n|---|---|---|---|\n");
+    for (int k = 0; k < 2; k++) {
+        for (int e = 0; e < 2; e++) {
+            mem_spec ms = {mem_sizes[k], (ft_engine)e};
+            run_result r = in_child(mem_fn, &ms);
+            mem_site[k][e] = 1024.0 * (r.rss_kib - baseline_kib) /
+                             (double)sites_of(mem_sizes[k], mem_sizes[k]);
+        }
+        printf("| %d | %zu | %.1f | %.1f |\n", (int)mem_sizes[k],
+               sites_of(mem_sizes[k], mem_sizes[k]), mem_site[k][0], mem_site[k][1]);
     }
     printf("\n");
 
@@ -1023,12 +1070,10 @@ int main(int argc, char **argv)
            "%s.\n",
            (int)sizes[0], (int)sizes[klast], elo, ehi, ehi / elo,
            ehi / elo <= 1.5 ? "met" : "missed");
-    double bsite = rows[klast].mem[1] * rows[klast].n /
-                   (double)sites_of(sizes[klast], sizes[klast]);
-    printf(
-        "- at most 16 bytes per site, schedule = tap, peak resident memory at L = %d: %.1f B/site, "
-        "%s.\n",
-        (int)sizes[klast], bsite, bsite <= 16 ? "met" : "missed");
+    double bsite = mem_site[1][1];
+    printf("- at most 16 bytes per site, schedule = tap, a run's peak resident memory at L = %d: "
+           "%.1f B/site, %s.\n",
+           (int)mem_sizes[1], bsite, bsite <= 16 ? "met" : "missed");
     printf("- the loads pass at most 3 ns per grain at L = %d: %.2f ns, %s.\n", (int)L7, pass_ns,
            pass_ns <= 3 ? "met" : "missed");
     double m100 = rows[k100].ns[1][1] / rows[k100].ns[1][0],

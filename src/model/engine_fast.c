@@ -76,12 +76,12 @@ static ft_error allocate(ft_fast *f, size_t sites)
 {
     size_t per_grain = sites ? sites : 1;
     f->cell = malloc(f->cells);
-    f->gid = malloc(f->cells * sizeof *f->gid);
+    f->gid = malloc(f->slots * sizeof *f->gid);
     f->pos = malloc(per_grain * sizeof *f->pos);
     f->now = calloc(f->words, sizeof *f->now);
     f->next = calloc(f->words, sizeof *f->next);
-    f->load = calloc(f->cells, sizeof *f->load);
-    f->frozen = calloc(f->cells, 1);
+    f->load = calloc(f->slots, sizeof *f->load);
+    f->frozen = calloc(f->slots, 1);
     f->grain_frozen = calloc(per_grain, 1);
     f->moved = calloc(per_grain, 1);
     bool ok = f->cell && f->gid && f->pos && f->now && f->next && f->load && f->frozen &&
@@ -94,12 +94,12 @@ ft_error ft_fast_keep_links(ft_fast *f)
     if (f->out_a != NULL)
         return FT_OK;
     f->dirty = calloc(f->words, sizeof *f->dirty);
-    f->out_a = malloc(f->cells * sizeof *f->out_a);
-    f->out_b = malloc(f->cells * sizeof *f->out_b);
-    f->sh_a = calloc(f->cells, sizeof *f->sh_a);
-    f->sh_b = calloc(f->cells, sizeof *f->sh_b);
-    f->kind_a = calloc(f->cells, 1);
-    f->kind_b = calloc(f->cells, 1);
+    f->out_a = malloc(f->slots * sizeof *f->out_a);
+    f->out_b = malloc(f->slots * sizeof *f->out_b);
+    f->sh_a = calloc(f->slots, sizeof *f->sh_a);
+    f->sh_b = calloc(f->slots, sizeof *f->sh_b);
+    f->kind_a = calloc(f->slots, 1);
+    f->kind_b = calloc(f->slots, 1);
     f->geo = calloc(f->words, sizeof *f->geo);
     if (!(f->dirty && f->out_a && f->out_b && f->sh_a && f->sh_b && f->kind_a && f->kind_b &&
           f->geo)) {
@@ -109,8 +109,8 @@ ft_error ft_fast_keep_links(ft_fast *f)
         f->kind_a = f->kind_b = NULL;
         return FT_ERR_NOMEM;
     }
-    for (size_t c = 0; c < f->cells; c++)
-        f->out_a[c] = f->out_b[c] = FT_FAST_NONE;
+    for (size_t k = 0; k < f->slots; k++)
+        f->out_a[k] = f->out_b[k] = FT_FAST_NONE;
     f->loads_valid = false; /* the links are made by the next full pass */
     return FT_OK;
 }
@@ -129,6 +129,11 @@ ft_error ft_fast_new(int32_t L, int32_t H, uint32_t seed, ft_fast **out)
     f->H = H;
     f->stride = (size_t)(2 * L - 1 + 2 * FT_FAST_PAD);
     f->cells = f->stride * (size_t)(H + 2 * FT_FAST_PAD);
+    f->slots = (f->cells + 1) / 2; /* the even cells, which hold the sites */
+    if (f->cells > UINT32_MAX) {   /* pos holds cells in 32 bits: never, by R1's caps */
+        free(f);
+        return FT_ERR_SIZE;
+    }
     f->UL = (ptrdiff_t)f->stride - 1;
     f->UR = (ptrdiff_t)f->stride + 1;
     f->DL = -(ptrdiff_t)f->stride - 1;
@@ -144,8 +149,9 @@ ft_error ft_fast_new(int32_t L, int32_t H, uint32_t seed, ft_fast **out)
     for (size_t c = 0; c < f->cells; c++) {
         f->cell[c] = ft_is_site(L, H, ft_fast_x(f, c), ft_fast_y(f, c)) ? FT_FAST_EMPTY
                                                                         : FT_FAST_OUT;
-        f->gid[c] = -1;
     }
+    for (size_t k = 0; k < f->slots; k++)
+        f->gid[k] = -1;
     f->dirty_max = FT_FAST_NONE;
     *out = f;
     return FT_OK;
@@ -171,26 +177,26 @@ static inline void mark(ft_fast *f, size_t c, size_t at)
     bits[c >> 6] |= 1ull << (c & 63);
 }
 
-static void vacated(ft_fast *f, size_t c, size_t at)
+static inline void vacated(ft_fast *f, size_t c, size_t at)
 {
+    /* c is a site, so the seven cells are within the margin of two; one
+     * outside the box is marked too, and relax() passes over it as it
+     * passes over an empty site (marking it costs less than testing it) */
     ptrdiff_t s = (ptrdiff_t)f->stride;
     static const int dx[7] = {-1, 1, -2, 2, 0, -2, 2};
     static const int dy[7] = {1, 1, 2, 2, 2, 0, 0};
-    for (int k = 0; k < 7; k++) {
-        size_t q = (size_t)((ptrdiff_t)c + dy[k] * s + dx[k]);
-        if (q < f->cells && f->cell[q] != FT_FAST_OUT)
-            mark(f, q, at);
-    }
+    for (int k = 0; k < 7; k++)
+        mark(f, (size_t)((ptrdiff_t)c + dy[k] * s + dx[k]), at);
 }
 
 static inline void move_grain(ft_fast *f, size_t from, size_t to)
 {
-    int32_t g = f->gid[from];
+    int32_t g = f->gid[ft_fast_slot(from)];
     f->cell[to] = f->cell[from];
-    f->gid[to] = g;
+    f->gid[ft_fast_slot(to)] = g;
     f->cell[from] = FT_FAST_EMPTY;
-    f->gid[from] = -1;
-    f->pos[g] = to;
+    f->gid[ft_fast_slot(from)] = -1;
+    f->pos[g] = (uint32_t)to;
 }
 
 /* R7 for the grain on cell c; returns its final cell.  `at` is the sweep's
@@ -220,10 +226,10 @@ static size_t fall(ft_fast *f, size_t c, size_t at, size_t *moves)
     }
     f->cell[c] = o;
     if (c != from) {
-        int32_t g = f->gid[from];
-        f->gid[from] = -1;
-        f->gid[c] = g;
-        f->pos[g] = c;
+        int32_t g = f->gid[ft_fast_slot(from)];
+        f->gid[ft_fast_slot(from)] = -1;
+        f->gid[ft_fast_slot(c)] = g;
+        f->pos[g] = (uint32_t)c;
     }
     *moves += m;
     return c;
@@ -242,7 +248,7 @@ static size_t relax(ft_fast *f)
                 size_t c = w * 64 + (size_t)b;
                 if (!ft_fast_is_grain(f->cell[c]))
                     continue;
-                int32_t g = f->gid[c];
+                int32_t g = f->gid[ft_fast_slot(c)];
                 size_t m = 0;
                 (void)fall(f, c, c, &m);
                 if (m > 0 && g >= 0)
@@ -273,8 +279,8 @@ ft_error ft_fast_place(ft_fast *f, int32_t x, int32_t y, ft_orient o)
     if (f->cell[c] != FT_FAST_EMPTY)
         return FT_ERR_OCCUPIED;
     f->cell[c] = o == FT_A ? FT_FAST_A : FT_FAST_B;
-    f->gid[c] = (int32_t)f->n;
-    f->pos[f->n++] = c;
+    f->gid[ft_fast_slot(c)] = (int32_t)f->n;
+    f->pos[f->n++] = (uint32_t)c;
     f->loads_valid = false;
     return FT_OK;
 }
@@ -336,8 +342,8 @@ ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
         int before = top_pairs(f, x - 2) + top_pairs(f, x) + top_pairs(f, x + 2);
         c = fall_in_open(f, c, highest);
         f->cell[c] = o;
-        f->gid[c] = (int32_t)f->n;
-        f->pos[f->n++] = c;
+        f->gid[ft_fast_slot(c)] = (int32_t)f->n;
+        f->pos[f->n++] = (uint32_t)c;
         size_t m = 0;
         c = fall(f, c, NO_MARKS, &m);
         f->stats.rain_steps += m;
@@ -398,8 +404,8 @@ static size_t renumber(ft_fast *f, int32_t region_rows)
         size_t c = ft_fast_cell(f, y & 1, y);
         for (int32_t x = y & 1; x <= 2 * f->L - 2; x += 2, c += 2)
             if (ft_fast_is_grain(f->cell[c])) {
-                f->gid[c] = (int32_t)i;
-                f->pos[i++] = c;
+                f->gid[ft_fast_slot(c)] = (int32_t)i;
+                f->pos[i++] = (uint32_t)c;
             }
         if (y == region_rows - 1)
             in_region = i;
@@ -435,7 +441,7 @@ size_t ft_fast_tap_begin(ft_fast *f, const ft_fast_params *p)
         if (!f->loads_valid)
             ft_fast_compute_loads(f, p->w_c, p->q);
         for (size_t i = 0; i < f->n; i++)
-            f->grain_frozen[i] = f->frozen[f->pos[i]];
+            f->grain_frozen[i] = f->frozen[ft_fast_slot(f->pos[i])];
     }
     return f->n;
 }
@@ -453,7 +459,7 @@ static inline bool frozen_now(ft_fast *f, size_t i)
         ft_fast_compute_loads(f, p->w_c, p->q);
     else
         ft_fast_update_loads(f, p->w_c, p->q);
-    return f->frozen[f->pos[i]];
+    return f->frozen[ft_fast_slot(f->pos[i])];
 }
 
 /* The turn of R11(c) on cell c, where R4 admits the other orientation. */

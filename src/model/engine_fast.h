@@ -7,7 +7,8 @@
  * FT_FAST_EMPTY, FT_FAST_A, FT_FAST_B or FT_FAST_OUT (outside the box, or
  * not a site), so that every neighbour is an offset and nothing is bounds
  * checked.  Cells are numbered row by row from the bottom: cell order is
- * site order. */
+ * site order.  What is kept per grain site (its number, load, frozen flag
+ * and links) is kept by slot, ft_fast_slot(c): a site per slot. */
 #ifndef FT_ENGINE_FAST_H
 #define FT_ENGINE_FAST_H
 
@@ -39,16 +40,17 @@ typedef struct ft_fast_params {
 typedef struct ft_fast {
     int32_t L, H;
     size_t stride, cells;
+    size_t slots; /* of the arrays kept by site (ft_fast_slot) */
     ptrdiff_t UL, UR, DL, DR;
     uint8_t *cell;
-    int32_t *gid; /* grain number on a cell, or -1 */
-    size_t *pos;  /* cell of grain i */
+    int32_t *gid;  /* grain number on a site (by slot), or -1 */
+    uint32_t *pos; /* cell of grain i (a box has fewer than 2^26 cells: R1's caps) */
     size_t n;
     ft_rng *rng; /* R6's stream, drawn quietly */
     /* relaxation candidates: bit c of now/next */
     uint64_t *now, *next;
     size_t words;
-    /* loads by cell */
+    /* loads by site (slot) */
     double *load;
     uint8_t *frozen;
     ft_totals totals;
@@ -91,6 +93,11 @@ static inline int32_t ft_fast_y(const ft_fast *f, size_t c)
     return (int32_t)(c / f->stride) - FT_FAST_PAD;
 }
 static inline bool ft_fast_is_grain(uint8_t k) { return k == FT_FAST_A || k == FT_FAST_B; }
+/* The slot of site c in the arrays kept by site (gid, load, frozen, the
+ * links): the stride is odd (2L - 1 plus twice the margin) and x + y is even
+ * on a site, so the sites are exactly the even cells, and c / 2 numbers
+ * them with no room spent on the lattice's holes (half the cells). */
+static inline size_t ft_fast_slot(size_t c) { return c >> 1; }
 
 /* ------------------------------------------------------ engine_fast.c */
 

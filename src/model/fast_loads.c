@@ -50,7 +50,7 @@ static inline void receive(ft_fast *f, ft_obstacle_kind kind, size_t cell, doubl
     case FT_OBS_FLOOR: f->totals.F += v; break;
     case FT_OBS_WALL_LEFT: f->totals.WL += v; break;
     case FT_OBS_WALL_RIGHT: f->totals.WR += v; break;
-    case FT_OBS_GRAIN: f->load[cell] += v; break;
+    case FT_OBS_GRAIN: f->load[ft_fast_slot(cell)] += v; break;
     case FT_OBS_NONE: break; /* never reached: NONE is not effective */
     }
 }
@@ -69,20 +69,20 @@ static inline void obstacles(const ft_fast *f, size_t c, int32_t x, int32_t y, f
 static inline void remember(ft_fast *f, size_t c, ft_obstacle_kind ka, size_t ta,
                             ft_obstacle_kind kb, size_t tb, double va, double vb)
 {
-    f->out_a[c] = ka == FT_OBS_GRAIN ? ta : FT_FAST_NONE;
-    f->out_b[c] = kb == FT_OBS_GRAIN ? tb : FT_FAST_NONE;
-    f->kind_a[c] = (uint8_t)ka;
-    f->kind_b[c] = (uint8_t)kb;
-    f->sh_a[c] = va;
-    f->sh_b[c] = vb;
+    f->out_a[ft_fast_slot(c)] = ka == FT_OBS_GRAIN ? ta : FT_FAST_NONE;
+    f->out_b[ft_fast_slot(c)] = kb == FT_OBS_GRAIN ? tb : FT_FAST_NONE;
+    f->kind_a[ft_fast_slot(c)] = (uint8_t)ka;
+    f->kind_b[ft_fast_slot(c)] = (uint8_t)kb;
+    f->sh_a[ft_fast_slot(c)] = va;
+    f->sh_b[ft_fast_slot(c)] = vb;
 }
 
 /* One grain's turn in R10, as loads.c's give(). */
 static inline void give(ft_fast *f, size_t c, int32_t x, int32_t y, double w_c, double q)
 {
-    double load = f->load[c];
+    double load = f->load[ft_fast_slot(c)];
     bool frozen = ft_rule_frozen(load, w_c);
-    f->frozen[c] = frozen;
+    f->frozen[ft_fast_slot(c)] = frozen;
     f->totals.n_frozen += frozen;
     uint8_t o = f->cell[c];
     size_t ta, tb;
@@ -128,10 +128,10 @@ void ft_fast_compute_loads(ft_fast *f, double w_c, double q)
     for (int32_t y = 0; y < f->H; y++) {
         size_t c0 = ft_fast_cell(f, y & 1, y);
         for (int32_t x = y & 1; x <= 2 * f->L - 2; x += 2, c0 += 2) {
-            f->load[c0] = ft_fast_is_grain(f->cell[c0]) ? 1.0 : 0.0;
-            f->frozen[c0] = 0;
+            f->load[ft_fast_slot(c0)] = ft_fast_is_grain(f->cell[c0]) ? 1.0 : 0.0;
+            f->frozen[ft_fast_slot(c0)] = 0;
             if (links)
-                f->out_a[c0] = f->out_b[c0] = FT_FAST_NONE;
+                f->out_a[ft_fast_slot(c0)] = f->out_b[ft_fast_slot(c0)] = FT_FAST_NONE;
         }
     }
     full_pass p = {f, w_c, q};
@@ -156,7 +156,9 @@ static inline void clear_bit(uint64_t *b, size_t c) { b[c >> 6] &= ~(1ull << (c 
 static inline double share_of(const ft_fast *f, size_t h, size_t g)
 {
     /* +0.0 for a cell that gives g nothing: adding it changes no sum */
-    return f->out_a[h] == g ? f->sh_a[h] : f->out_b[h] == g ? f->sh_b[h] : 0.0;
+    return f->out_a[ft_fast_slot(h)] == g   ? f->sh_a[ft_fast_slot(h)]
+           : f->out_b[ft_fast_slot(h)] == g ? f->sh_b[ft_fast_slot(h)]
+                                            : 0.0;
 }
 
 static double pull(const ft_fast *f, size_t g)
@@ -231,11 +233,11 @@ void ft_fast_loads_around(ft_fast *f, size_t c)
 
 void ft_fast_loads_left(ft_fast *f, size_t c)
 {
-    dirty_cell(f, f->out_a[c]);
-    dirty_cell(f, f->out_b[c]);
-    f->out_a[c] = f->out_b[c] = FT_FAST_NONE;
-    f->load[c] = 0.0;
-    f->frozen[c] = 0;
+    dirty_cell(f, f->out_a[ft_fast_slot(c)]);
+    dirty_cell(f, f->out_b[ft_fast_slot(c)]);
+    f->out_a[ft_fast_slot(c)] = f->out_b[ft_fast_slot(c)] = FT_FAST_NONE;
+    f->load[ft_fast_slot(c)] = 0.0;
+    f->frozen[ft_fast_slot(c)] = 0;
 }
 
 static void update_one(ft_fast *f, size_t g, double w_c, double q)
@@ -244,8 +246,8 @@ static void update_one(ft_fast *f, size_t g, double w_c, double q)
     f->stats.load_updates++;
     double load = pull(f, g);
     bool frozen = ft_rule_frozen(load, w_c);
-    f->load[g] = load;
-    f->frozen[g] = frozen;
+    f->load[ft_fast_slot(g)] = load;
+    f->frozen[ft_fast_slot(g)] = frozen;
     /* its obstacles: recomputed where the geometry changed, else cached */
     ft_obstacle_kind ka, kb;
     size_t ta, tb;
@@ -253,22 +255,22 @@ static void update_one(ft_fast *f, size_t g, double w_c, double q)
         clear_bit(f->geo, g);
         obstacles(f, g, ft_fast_x(f, g), ft_fast_y(f, g), &ka, &ta, &kb, &tb);
     } else {
-        ka = (ft_obstacle_kind)f->kind_a[g];
-        kb = (ft_obstacle_kind)f->kind_b[g];
-        ta = f->out_a[g];
-        tb = f->out_b[g];
+        ka = (ft_obstacle_kind)f->kind_a[ft_fast_slot(g)];
+        kb = (ft_obstacle_kind)f->kind_b[ft_fast_slot(g)];
+        ta = f->out_a[ft_fast_slot(g)];
+        tb = f->out_b[ft_fast_slot(g)];
     }
     double va, vb; /* its shares, as give() computes them */
     (void)ft_rule_shares(load, q, ft_rule_effective(ka, frozen), ft_rule_effective(kb, frozen), &va,
                          &vb);
     size_t na = ka == FT_OBS_GRAIN ? ta : FT_FAST_NONE, nb = kb == FT_OBS_GRAIN ? tb : FT_FAST_NONE;
     /* a receiver whose share changed, gained or lost needs its load redone */
-    if (na != f->out_a[g] || memcmp(&va, &f->sh_a[g], sizeof va) != 0) {
-        dirty_cell(f, f->out_a[g]);
+    if (na != f->out_a[ft_fast_slot(g)] || memcmp(&va, &f->sh_a[ft_fast_slot(g)], sizeof va) != 0) {
+        dirty_cell(f, f->out_a[ft_fast_slot(g)]);
         dirty_cell(f, na);
     }
-    if (nb != f->out_b[g] || memcmp(&vb, &f->sh_b[g], sizeof vb) != 0) {
-        dirty_cell(f, f->out_b[g]);
+    if (nb != f->out_b[ft_fast_slot(g)] || memcmp(&vb, &f->sh_b[ft_fast_slot(g)], sizeof vb) != 0) {
+        dirty_cell(f, f->out_b[ft_fast_slot(g)]);
         dirty_cell(f, nb);
     }
     remember(f, g, ka, ta, kb, tb, va, vb);
@@ -348,8 +350,8 @@ void ft_fast_loads_by_site(const ft_fast *f, ft_loads *ld)
     for (int32_t y = 0; y < f->H; y++) {
         size_t c = ft_fast_cell(f, y & 1, y);
         for (int32_t x = y & 1; x <= 2 * f->L - 2; x += 2, c += 2, s++) {
-            ld->load[s] = f->load[c];
-            ld->frozen[s] = f->frozen[c];
+            ld->load[s] = f->load[ft_fast_slot(c)];
+            ld->frozen[s] = f->frozen[ft_fast_slot(c)];
         }
     }
     ld->totals = f->totals;
