@@ -502,28 +502,59 @@ static late_work late_of(int32_t L, unsigned warm, int quick)
     return lw;
 }
 
-/* The full load pass of the bare engine (R10, schedule = tap: the loads
- * alone, no links) as the taps make it, on the pile of each tap in turn
- * from tap warm + 1: timed apart from the rest of the tap, which then
- * finds its loads made.  (A pass repeated on one pile is faster, about
- * 0.6 times this at L = 100: the processor learns that pile's branches.)
- * ns per grain. */
-static double loads_pass_ns(int32_t L, unsigned warm, int quick)
+/* Where a tap's time goes, on the bare engine (schedule = tap, w_c = 0.45
+ * L) from tap warm + 1, each part timed apart, in ns per grain-tap: the
+ * full load pass (R10: the loads alone, no links) as the taps make it; the
+ * rest of R11(a)-(b) (numbering, the frozen flags of the tap); the N
+ * excitation steps (R11(c), through ft_fast_tap_step: a call each, which
+ * ft_fast_tap inlines); the relaxation and mu's counts (R11(d)).  And the
+ * pass repeated on one pile (`again`): the same work on the same memory,
+ * whose branches the processor learns, so that the difference is what the
+ * pass's mispredicted branches cost. */
+typedef struct phases {
+    double pass, begin, steps, end, again;
+} phases;
+
+static phases phases_of(int32_t L, unsigned warm, int quick)
 {
+    phases ph = {0, 0, 0, 0, 0};
     ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
     ft_fast *f = warmed_fast(L, &p, warm);
     uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / 4 /
                                    (double)ft_fast_count(f));
-    double pass = 0, grains = 0;
+    double gt = 0;
     for (uint64_t t = 0; t < taps; t++) {
         double t0 = now();
         ft_fast_compute_loads(f, p.w_c, p.q);
-        pass += now() - t0;
-        grains += (double)ft_fast_count(f);
-        bare_tap(f, &p);
+        double t1 = now();
+        size_t n = ft_fast_tap_begin(f, &p); /* finds its loads made */
+        double t2 = now();
+        for (size_t k = 0; k < n; k++)
+            (void)ft_fast_tap_step(f);
+        double t3 = now();
+        size_t in_region = 0, moved = 0;
+        ft_fast_tap_end(f, &in_region, &moved);
+        double t4 = now();
+        ph.pass += t1 - t0;
+        ph.begin += t2 - t1;
+        ph.steps += t3 - t2;
+        ph.end += t4 - t3;
+        gt += (double)n;
     }
+    int passes = 0;
+    double t0 = now(), t = 0;
+    do {
+        ft_fast_compute_loads(f, p.w_c, p.q);
+        passes++;
+        t = now() - t0;
+    } while (t < (quick ? 0.02 : 0.2));
+    ph.again = 1e9 * t / passes / (double)ft_fast_count(f);
+    ph.pass *= 1e9 / gt;
+    ph.begin *= 1e9 / gt;
+    ph.steps *= 1e9 / gt;
+    ph.end *= 1e9 / gt;
     ft_fast_free(f);
-    return 1e9 * pass / grains;
+    return ph;
 }
 
 /* The rain of seed 1 in an L x H box with the bare engine (R8): seconds,
@@ -970,7 +1001,8 @@ int main(int argc, char **argv)
     unsigned late_warm = quick ? 30u : 1000u;
     late_work lw = late_of(L7, late_warm, quick);
     size_work yw = work[quick ? 1 : 2];
-    double pass_ns = loads_pass_ns(L7, WARM, quick);
+    phases ph[2] = {phases_of(L7, WARM, quick), phases_of(L7, late_warm, quick)};
+    double pass_ns = ph[0].pass;
     /* the reference and fast engines through the library on the late pile */
     row late = {0};
     {
@@ -1002,9 +1034,19 @@ int main(int argc, char **argv)
     printf("| late | %.0f | %.1f | %.1f | %.2fx | %.3f | %.1f | %.1f | %.1f | %.2fx |\n\n",
            lw.grains, lw.ns, lw.floor_ns, lw.ns / lw.floor_ns, lw.events, lw.ns / lw.events,
            late.ns[0][0], late.ns[1][0], late.ns[0][0] / late.ns[1][0]);
-    printf("The full load pass of the fast engine (R10, schedule = tap: the loads alone), as the "
-           "taps from tap %u on make it, timed apart: %.2f ns per grain.\n\n",
-           WARM + 1, pass_ns);
+    printf("Where a tap's time goes (the bare engine, each part timed apart, ns per grain-tap; "
+           "steps through ft_fast_tap_step, a call each): the full load pass (R10, the loads "
+           "alone), the rest of R11(a)-(b) (numbering, the tap's frozen flags), the N excitation "
+           "steps (R11(c), their draws included: the floor), the relaxation (R11(d)); and the pass "
+           "repeated on one pile, whose branches the processor learns.\n\n"
+           "| pile | load pass | numbering, flags | steps | relaxation | sum | floor | pass "
+           "repeated on one pile |\n|---|---|---|---|---|---|---|---|\n");
+    for (int k = 0; k < 2; k++)
+        printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", k ? "late" : "young",
+               ph[k].pass, ph[k].begin, ph[k].steps, ph[k].end,
+               ph[k].pass + ph[k].begin + ph[k].steps + ph[k].end, k ? lw.floor_ns : yw.floor_ns,
+               ph[k].again);
+    printf("\n");
     static const rain_spec rains_full[] = {{100, 100}, {1000, 1000}, {4096, 4096}};
     static const rain_spec rains_quick[] = {{40, 40}, {100, 100}, {200, 200}};
     const rain_spec *rains = quick ? rains_quick : rains_full;
