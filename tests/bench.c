@@ -513,13 +513,15 @@ static late_work late_of(int32_t L, unsigned warm, int quick)
  * pass's mispredicted branches cost. */
 typedef struct phases {
     double pass, begin, steps, end, again;
+    double falls; /* one-site falls per grain-tap of these taps */
 } phases;
 
 static phases phases_of(int32_t L, unsigned warm, int quick)
 {
-    phases ph = {0, 0, 0, 0, 0};
+    phases ph = {0, 0, 0, 0, 0, 0};
     ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
     ft_fast *f = warmed_fast(L, &p, warm);
+    uint64_t falls0 = ft_fast_get_stats(f).fall_steps;
     uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / 4 /
                                    (double)ft_fast_count(f));
     double gt = 0;
@@ -549,6 +551,7 @@ static phases phases_of(int32_t L, unsigned warm, int quick)
         t = now() - t0;
     } while (t < (quick ? 0.02 : 0.2));
     ph.again = 1e9 * t / passes / (double)ft_fast_count(f);
+    ph.falls = (double)(ft_fast_get_stats(f).fall_steps - falls0) / gt;
     ph.pass *= 1e9 / gt;
     ph.begin *= 1e9 / gt;
     ph.steps *= 1e9 / gt;
@@ -974,6 +977,17 @@ int main(int argc, char **argv)
         size_work w = work[k];
         printf("| %d | %.0f | %.4f | %.4f | %.3f | %.1f | %.1f | %.1f |\n", (int)sizes[k], w.grains,
                w.changes, w.falls, w.raws, w.ns, w.ns / w.events, rows[k].mem[1] * w.grains / 1e6);
+    }
+    printf("\nThe parts of a tap by box size (section 7's split, ns per grain-tap, on consecutive "
+           "taps from tap %u on; the relaxation also per fall):\n\n| L | load pass | numbering, "
+           "flags | steps | relaxation | relaxation per fall | pass repeated on one pile "
+           "|\n|---|---|---|---|---|---|---|\n",
+           WARM + 1);
+    for (size_t k = 0; k < n_sizes; k++) {
+        fprintf(stderr, "section 5: the parts at L = H = %d\n", (int)sizes[k]);
+        phases p5 = phases_of(sizes[k], quick ? 3u : WARM, quick);
+        printf("| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", (int)sizes[k], p5.pass,
+               p5.begin, p5.steps, p5.end, p5.falls > 0 ? p5.end / p5.falls : NAN, p5.again);
     }
     printf("\n");
 
