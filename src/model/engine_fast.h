@@ -95,8 +95,8 @@ static inline int32_t ft_fast_y(const ft_fast *f, size_t c)
 static inline bool ft_fast_is_grain(uint8_t k) { return k == FT_FAST_A || k == FT_FAST_B; }
 /* The slot of site c in the arrays kept by site (gid, load, frozen, the
  * links): the stride is odd (2L - 1 plus twice the margin) and x + y is even
- * on a site, so the sites are exactly the even cells, and c / 2 numbers
- * them with no room spent on the lattice's holes (half the cells). */
+ * on a site, so every site is an even cell; c / 2 gives each site a slot of
+ * its own, and the lattice's holes (the odd cells, half of all) take none. */
 static inline size_t ft_fast_slot(size_t c) { return c >> 1; }
 
 /* ------------------------------------------------------ engine_fast.c */

@@ -39,7 +39,11 @@ void ft_mt_twist(ft_mt *m)
      * k = 0..623, in three runs so that no index needs a modulo. */
     uint32_t *s = m->s;
     int k;
-    for (k = 0; k < FT_MT_N - FT_MT_M; k++)
+    /* the first run in two: 224 words, a multiple of the vector width the
+     * compiler's cheapest vectorisation asks for, then 3 */
+    for (k = 0; k < (FT_MT_N - FT_MT_M) / 8 * 8; k++)
+        s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M]);
+    for (; k < FT_MT_N - FT_MT_M; k++)
         s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M]);
     for (; k < FT_MT_N - 1; k++)
         s[k] = twist(s[k], s[k + 1], s[k + FT_MT_M - FT_MT_N]);
