@@ -130,8 +130,41 @@ static run_result child_run(const run_spec *rs)
 }
 
 /* Runs fn(arg) in a child; its result comes back through a pipe and its
- * peak memory through wait4. */
+ * peak memory with it: the child's peak resident set (VmHWM of
+ * /proc/self/status) is reset when it starts (writing 5 to
+ * /proc/self/clear_refs), and what it held then is taken off, so that the
+ * pages it shares with this process do not count; where /proc cannot do
+ * that, wait4's ru_maxrss, which counts them. */
 typedef run_result (*child_fn)(const void *arg);
+
+/* A field of /proc/self/status in KiB, or -1. */
+static double status_kib(const char *field)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    if (f == NULL)
+        return -1;
+    char line[256];
+    double v = -1;
+    size_t n = strlen(field);
+    while (fgets(line, sizeof line, f) != NULL)
+        if (strncmp(line, field, n) == 0 && line[n] == ':') {
+            v = strtod(line + n + 1, NULL);
+            break;
+        }
+    fclose(f);
+    return v;
+}
+
+/* Resets the peak resident set: the resident set now, or -1. */
+static double reset_peak(void)
+{
+    FILE *f = fopen("/proc/self/clear_refs", "w");
+    if (f == NULL)
+        return -1;
+    int ok = fputs("5", f) >= 0;
+    ok = fclose(f) == 0 && ok;
+    return ok ? status_kib("VmRSS") : -1;
+}
 
 static run_result in_child(child_fn fn, const void *arg)
 {
@@ -144,7 +177,10 @@ static run_result in_child(child_fn fn, const void *arg)
         die("fork");
     if (pid == 0) {
         close(fd[0]);
+        double start = reset_peak();
         run_result r = fn(arg);
+        double peak = start >= 0 ? status_kib("VmHWM") : -1;
+        r.rss_kib = peak >= 0 ? peak - start : -1;
         ssize_t w = write(fd[1], &r, sizeof r);
         _exit(w == (ssize_t)sizeof r ? 0 : 1);
     }
@@ -157,7 +193,8 @@ static run_result in_child(child_fn fn, const void *arg)
     if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
         got != (ssize_t)sizeof r)
         die("a measurement failed");
-    r.rss_kib = (double)ru.ru_maxrss;
+    if (r.rss_kib < 0)
+        r.rss_kib = (double)ru.ru_maxrss;
     return r;
 }
 
@@ -248,7 +285,10 @@ static void print_cell(double v, const char *fmt)
 /* R1: the sites of an L x H box. */
 static size_t sites_of(int32_t L, int32_t H)
 {
-    return (size_t)((H + 1) / 2) * (size_t)L + (size_t)(H / 2) * (size_t)(L - 1);
+    size_t sites = 0;
+    if (ft_config_check_box(L, H, &sites) != FT_OK)
+        die("not a box");
+    return sites;
 }
 
 /* ------------------------------------------------------- section 2 */
@@ -644,9 +684,9 @@ static int remove_entry(const char *path, const struct stat *st, int flag, struc
     return remove(path);
 }
 
-/* The quick preset's L = 20 box sweep (tests/data/cluster/quick-L20.sweep:
- * 36 runs of 5000 taps; 200 with --quick) with -j 1 and -j 2, the best of
- * 2 each; *runs the sweep's runs. */
+/* The quick preset's L = 20 box sweep (the grid of tests/data/cluster/
+ * quick-L20.sweep without its checkpoints: 36 runs of 5000 taps; 200 with
+ * --quick) with -j 1 and -j 2, the best of 2 each; *runs the sweep's runs. */
 static void sweep_speedup(const char *program, int quick, double *j1, double *j2, int *runs)
 {
     char dir[] = "/tmp/frictris-bench-sweep.XXXXXX";
@@ -803,8 +843,9 @@ int main(int argc, char **argv)
         "path; schedule = move: a twentieth, and for the reference path fewer still); the best "
         "of 3 for schedule = tap. Every box is timed at the same age, as young piles move more. "
         "w_c = 0.45 L, near w_c*; q = p_up = 1/2; every observable recorded. ns/gt: nanoseconds "
-        "per grain-tap (time / (taps x N)). Memory: the run's peak resident memory, less a bare "
-        "process's, per grain (schedule = tap), and per site of the box (fast engine). bare: the "
+        "per grain-tap (time / (taps x N)). Memory: the run's own peak resident memory (in_child: "
+        "the growth of its resident set), per grain (schedule = tap), and per site of the box "
+        "(fast engine). bare: the "
         "fast engine alone (section 5: no observations); floor: the same draws alone "
         "(section 7); ns/event: bare time per excitation step or one-site fall.\n\n",
         WARM, WARM + 1, WARM + WINDOW, grain_taps_budget(quick, FT_ENGINE_FAST),
@@ -1079,8 +1120,9 @@ int main(int argc, char **argv)
     printf("\n");
     int32_t mem_sizes[2] = {L7, quick ? 200 : 1000};
     double mem_site[2][2];
-    printf("A run's peak resident memory, less a bare process's (rain, w_c = 0.45 L, schedule = "
-           "tap, every observable recorded, two taps; nothing else alive in the process):\n\n"
+    printf("A run's own peak resident memory, per site (the growth of a child's resident set, its "
+           "peak reset when it starts: rain, w_c = 0.45 L, schedule = tap, every observable "
+           "recorded, two taps; nothing else alive in the process):\n\n"
            "| L = H | sites | ref (B/site) | fast (B/site) |\n|---|---|---|---|\n");
     for (int k = 0; k < 2; k++) {
         for (int e = 0; e < 2; e++) {

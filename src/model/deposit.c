@@ -1,6 +1,7 @@
 /* deposit.c - falling (R7) and rain deposition (R8): the deposition module
  * (ft_deposit_*). */
 #include "model_internal.h"
+#include "rules.h"
 
 size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook, void *hook_ctx)
 {
@@ -17,7 +18,7 @@ size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
         if (dl && dr) {
             const ft_draw_purpose *p = ft_rng_purpose(rng);
             ft_rng_set_purpose(rng, FT_PURPOSE_FALL, p->tap, p->step, (int64_t)g, 0);
-            dx = ft_rng_coin(rng) ? -1 : +1; /* one draw, only on a choice */
+            dx = ft_rule_fall_dx(ft_rng_coin(rng)); /* one draw, only on a choice */
         } else
             dx = dl ? -1 : +1;
         ft_config_move_grain(cfg, g, gr.x + dx, gr.y - 1);

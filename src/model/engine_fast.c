@@ -218,7 +218,10 @@ static size_t fall(ft_fast *f, size_t c, size_t at, size_t *moves)
         bool l = admits(f, dl, o), r = admits(f, dr, o);
         if (!l && !r)
             break;
-        size_t to = l && r ? (ft_rng_coin_quiet(f->rng) ? dl : dr) : l ? dl : dr;
+        size_t to = l && r ? (size_t)((ptrdiff_t)c - (ptrdiff_t)f->stride +
+                                      ft_rule_fall_dx(ft_rng_coin_quiet(f->rng)))
+                    : l    ? dl
+                           : dr;
         if (at != NO_MARKS)
             vacated(f, c, at);
         m++;
@@ -310,7 +313,7 @@ static size_t fall_in_open(ft_fast *f, size_t c, int32_t highest)
         bool l = x > 0, r = x < xmax;
         if (!l && !r)
             break;
-        x += l && r ? ft_coin_step_of(ft_rng_next_quiet(f->rng)) : l ? -1 : 1;
+        x += l && r ? ft_rule_fall_dx(ft_rng_coin_quiet(f->rng)) : l ? -1 : 1;
         y--;
     }
     f->stats.rain_steps += (uint64_t)(y0 - y);

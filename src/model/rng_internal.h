@@ -68,9 +68,6 @@ static inline int ft_index_of(uint32_t raw, uint32_t n, uint32_t *k)
     return ft_index_accept(k, n);
 }
 static inline int ft_coin_of(uint32_t raw) { return ft_u_of(raw) < 0.5; }
-/* coin() as a step without a branch: -1 where coin() is true (U() < 0.5,
- * which is raw < 2^31: R6), +1 where it is false. */
-static inline int32_t ft_coin_step_of(uint32_t raw) { return 1 - 2 * ft_coin_of(raw); }
 
 /* The primitives without an observer (the fast engine). */
 static inline uint32_t ft_rng_next_quiet(ft_rng *r)
@@ -92,8 +89,8 @@ static inline uint32_t ft_rng_index_quiet(ft_rng *r, uint32_t n)
  * whose n is fixed for a tap): ft_index_of's k = floor(raw / scale) from
  * a product by 1/scale, corrected in integers.  The product's error is
  * below 2^-20 for raw < 2^32 (binary64 keeps 53 bits), so the estimate is
- * off by at most one, and the two integer tests make it exact: the same k
- * as ft_index_of for every raw (tests/unit/test_rng.c, R6_index_divisor). */
+ * at most one below, and an integer test makes it exact: the same k as
+ * ft_index_of for every raw (tests/unit/test_rng.c, R6_index_divisor). */
 typedef struct ft_index_divisor {
     uint32_t n;
     uint64_t scale; /* ft_index_scale(n) */
@@ -107,10 +104,13 @@ static inline ft_index_divisor ft_index_divisor_of(uint32_t n)
 }
 static inline int ft_index_of_divisor(uint32_t raw, const ft_index_divisor *d, uint32_t *k)
 {
+    /* the estimate is never above floor(raw / scale): to pass an integer m
+     * the product's relative error (below 2^-52) would have to cover m -
+     * raw / scale >= 1 / scale, which needs raw >= 2^52; it is one below
+     * where the product of an exact multiple rounds down (for instance n =
+     * 2099203, scale 2045, raw = 2097152 * 2045) */
     uint64_t q = (uint64_t)((double)raw * d->inv);
-    if (q * d->scale > raw)
-        q--;
-    else if ((q + 1) * d->scale <= raw)
+    if ((q + 1) * d->scale <= raw)
         q++;
     *k = (uint32_t)q;
     return ft_index_accept(k, d->n);

@@ -85,6 +85,13 @@ static inline void ft_rule_order(int32_t L, int32_t H, ft_rule_visit visit, void
     }
 }
 
+/* ------------------------------------------------------------- R7 */
+
+/* R7: where both ways down are open, a falling grain goes DL (dx = -1) when
+ * coin() is true and DR (dx = +1) when it is false; without a branch, since
+ * a coin is as likely one way as the other. */
+static inline int32_t ft_rule_fall_dx(int coin) { return 1 - 2 * coin; }
+
 /* ---------------------------------------------------------- R11(c) */
 
 /* R11(c): the target of an excitation step: up if u1 < p_up, else down;

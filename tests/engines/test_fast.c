@@ -343,6 +343,23 @@ START_TEST(R14_move_without_links_equals_move_with_links)
     }
     ck_assert_uint_gt(updates, 100); /* the one updated, */
     ck_assert_uint_gt(passes, 100);  /* the other made full passes */
+    /* a run of schedule = move with the fast engine keeps its links: after
+     * the first pass of a tap it updates, so it makes a few full passes a
+     * tap (after a relaxation that moved grains, and for the observables),
+     * not one a change */
+    ft_params sc;
+    ft_params_init(&sc);
+    sc.width = sc.height = 30;
+    sc.w_c = 12;
+    sc.engine = FT_ENGINE_FAST;
+    sc.schedule = FT_SCHEDULE_MOVE;
+    ft_sim *sim = NULL;
+    ck_assert_int_eq(ft_sim_new(&sc, NULL, NULL, &sim), FT_OK);
+    uint64_t before = ft_sim_load_passes(sim);
+    for (int t = 0; t < 5; t++)
+        ft_sim_tap(sim);
+    ck_assert_uint_le(ft_sim_load_passes(sim) - before, 3 * 5);
+    ft_sim_free(sim);
 }
 END_TEST
 

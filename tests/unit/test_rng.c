@@ -142,12 +142,8 @@ START_TEST(R6_coin_is_raw_below_2_31)
         int c = ft_rng_coin(a);
         uint32_t raw = ft_rng_raw(b);
         ck_assert_int_eq(c, raw < 2147483648u);
-        ck_assert_int_eq(ft_coin_step_of(raw), c ? -1 : 1); /* the rain's branch-free step */
         heads += c;
     }
-    uint32_t edges[] = {0u, 2147483647u, 2147483648u, 4294967295u};
-    for (int k = 0; k < 4; k++)
-        ck_assert_int_eq(ft_coin_step_of(edges[k]), ft_rng_coin_of(edges[k]) ? -1 : 1);
     /* 4000 fair coins: mean 2000, sigma = sqrt(4000)/2 = 31.6; 5 sigma. */
     ck_assert_int_gt(heads, 2000 - 158);
     ck_assert_int_lt(heads, 2000 + 158);
@@ -281,9 +277,12 @@ END_TEST
 
 /* The fast engine's I(n) without a division (rng_internal.h): the same k
  * and the same rejection as ft_index_of for every raw tried: the edges of
- * the range, both sides of every multiple of scale near 0, near n and at
- * the rejection boundary, and 2^20 random raws per n; n from 1 to
- * UINT32_MAX, where scale is 1 and the product by 1/scale is exact. */
+ * the range, both sides of the multiples of scale near 0, near n / 2 and at
+ * the rejection boundary, and 2^16 random raws per n, for n from 1 to
+ * UINT32_MAX; and every multiple of scale, each side of it too, for n where
+ * the product of an exact multiple by 1/scale rounds below it, so that the
+ * correction is needed (found by a search over scales: n = 2099203 ...
+ * 2100228 have scale 2045, and raw = 2097152 * 2045 is one of them). */
 START_TEST(R6_index_divisor)
 {
     static const uint32_t ns[] = {1u,          2u,          3u,          7u,         1000u,
@@ -321,6 +320,26 @@ START_TEST(R6_index_divisor)
     }
     ck_assert_uint_eq(bad, 0);
     ck_assert_uint_gt(checked, (N_FIXED + N_RANDOM) * (size_t)RAWS);
+    /* every multiple k scale (k <= n, so past the rejection boundary) */
+    static const uint32_t exact[] = {2099203u, 2100228u, 1000u, 65536u};
+    size_t corrected = 0;
+    for (size_t a = 0; a < sizeof exact / sizeof exact[0]; a++) {
+        uint32_t n = exact[a];
+        ft_index_divisor d = ft_index_divisor_of(n);
+        uint64_t scale = UINT32_MAX / n;
+        for (uint64_t k = 0; k <= n && k * scale <= UINT32_MAX; k++)
+            for (int off = -1; off <= 1; off++) {
+                uint64_t v = k * scale + (uint64_t)(int64_t)off;
+                if (v > UINT32_MAX)
+                    continue;
+                uint32_t raw = (uint32_t)v, k1 = 0, k2 = 0;
+                int ok1 = ft_rng_index_of(raw, n, &k1), ok2 = ft_index_of_divisor(raw, &d, &k2);
+                bad += ok1 != ok2 || k1 != k2;
+                corrected += (uint32_t)((double)raw * d.inv) != k1; /* the estimate alone */
+            }
+    }
+    ck_assert_msg(bad == 0, "%zu multiples of scale differ", bad);
+    ck_assert_uint_gt(corrected, 0); /* the correction was needed, and made */
     /* as a stream: the same indices, the same raws consumed (rejections) */
     ft_rng *a = NULL, *b = NULL;
     ck_assert_int_eq(ft_rng_new(99, &a), FT_OK);
