@@ -29,6 +29,7 @@
 #include "model/rng_internal.h"
 
 #include <ftw.h>
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,8 +134,10 @@ static run_result child_run(const run_spec *rs)
  * peak memory with it: the child's peak resident set (VmHWM of
  * /proc/self/status) is reset when it starts (writing 5 to
  * /proc/self/clear_refs), and what it held then is taken off, so that the
- * pages it shares with this process do not count; where /proc cannot do
- * that, wait4's ru_maxrss, which counts them. */
+ * pages it shares with this process do not count; the free memory it
+ * inherits is returned first (malloc_trim), or its allocations would reuse
+ * pages already counted.  Where /proc cannot do that, wait4's ru_maxrss,
+ * which counts them. */
 typedef run_result (*child_fn)(const void *arg);
 
 /* A field of /proc/self/status in KiB, or -1. */
@@ -177,6 +180,8 @@ static run_result in_child(child_fn fn, const void *arg)
         die("fork");
     if (pid == 0) {
         close(fd[0]);
+        malloc_trim(0); /* the free memory this process kept goes back first, so that
+                           the child's allocations are pages of its own */
         double start = reset_peak();
         run_result r = fn(arg);
         double peak = start >= 0 ? status_kib("VmHWM") : -1;
