@@ -7,8 +7,12 @@
  * What makes it fast, each permitted by R14's list, each measured by `make
  * bench` (spec/reports/bench/), each with the test that keeps its results:
  *  - a padded grid of cells (engine_fast.h): every neighbour is an offset,
- *    no bounds checks, and R9's floor and walls are the margin's cells
- *    (fast_loads.c) - every differential test;
+ *    no bounds checks, R9's floor and walls are the margin's cells
+ *    (fast_loads.c), and a vacated cell's seven dependants are marked
+ *    without tests (the margin holds them) - every differential test;
+ *  - what is kept per site (grain number, load, frozen flag, links) by slot
+ *    (ft_fast_slot: the sites are even cells), positions in 32 bits: 24
+ *    bytes a site at L = 1000 - every differential test;
  *  - R6's MT19937 drawn inline, its outputs tempered in blocks of 624 at
  *    each twist (rng_internal.h) - R6_known_answers_seed_5489,
  *    R6_state_saved_and_restored (a block rebuilt after a restore);
@@ -23,8 +27,9 @@
  *    R14_fast_equals_ref_on_random_scenes, _on_larger_boxes;
  *  - a falling grain is held in hand: nothing of it is written until it
  *    stops (fall()); the rain's grains fall through open space as coins
- *    alone, branch-free, reading no cell (fall_in_open()) -
- *    R14_fast_rain_equals_ref_rain, R6_coin_is_raw_below_2_31;
+ *    alone, branch-free (rules.h's ft_rule_fall_dx, R7's way for both
+ *    engines), reading no cell (fall_in_open()) -
+ *    R14_fast_rain_equals_ref_rain;
  *  - the loads (fast_loads.c) walk the grid in R10's order with R10's
  *    rules; schedule = tap computes the loads alone, and schedule = move
  *    keeps who gives what to whom (ft_fast_keep_links) and recomputes only
