@@ -31,7 +31,7 @@ readme=$root/spec/vectors/README.md
 # replacement [@@ text @@ replacement ...]: each text, in turn, has its first
 # occurrence replaced; \n in a text stands for a line break.
 read -r -d '' mutations <<'LIST' || true
-fall-order @@ rule @@ R7: DL on tails, DR on heads (both engines) @@ src/model/rules.h @@     return 1 - 2 * coin; @@     return 2 * coin - 1;
+fall-order @@ rule @@ R7: DL on tails, DR on heads (both engines) @@ src/model/rules.h @@ { return 1 - 2 * coin; } @@ { return 2 * coin - 1; }
 fall-coin-always @@ rule @@ R7: a coin even with one open direction @@ src/model/deposit.c @@         if (dl && dr) { @@         if (dl || dr) {
 rain-draw-order @@ rule @@ R8: the orientation drawn before the site @@ src/model/deposit.c @@         uint32_t k = ft_rng_index(rng, row); @@         (void)ft_rng_coin(rng); uint32_t k = ft_rng_index(rng, row);
 rain-no-stop-test @@ rule @@ R8: the saturation test after the draws @@ src/model/deposit.c @@         if (admissible_pairs == 0)\n            return FT_OK; @@         if (admissible_pairs == 0 && ft_rng_coin(rng) >= 0)\n            return FT_OK;
