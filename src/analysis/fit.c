@@ -15,7 +15,7 @@
  * (GSL 2.7) would go on with a NULL matrix; around it, and only there, the
  * handler turns GSL_ENOMEM into a jump back to solve(), which reports
  * FT_ERR_NOMEM. */
-#include "frictris/analysis.h"
+#include "analysis_internal.h"
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
@@ -581,8 +581,10 @@ static double f5(const double *par, double rho, const void *extra, double *grad)
     return par[0] + c * pw;
 }
 
+/* F5 from the starts given (n_starts of them, internal parameters), or
+ * from its grid of exponents when starts is NULL. */
 static ft_error fit_mobility(const double *rho, const double *mu, const double *sigma, size_t n,
-                             double rho_inf, ft_fit_result *r)
+                             double rho_inf, const double *given, size_t n_given, ft_fit_result *r)
 {
     static const char *const names[3] = {"mu_0", "c", "beta"};
     ft_error err = check_data(rho, mu, sigma, n, 3, r);
@@ -611,7 +613,7 @@ static ft_error fit_mobility(const double *rho, const double *mu, const double *
     }
     problem pb = {f5, rho, mu, n, 3, &rho_inf};
     double par[3], e[3];
-    err = best_of(&pb, sigma, starts, 5, r, par, e);
+    err = best_of(&pb, sigma, given ? given : starts, given ? n_given : 5, r, par, e);
     if (err != FT_OK || !r->converged)
         return err != FT_OK ? err : FT_ERR_CONVERGE;
     r->value[0] = par[0];
@@ -620,6 +622,68 @@ static ft_error fit_mobility(const double *rho, const double *mu, const double *
     r->error[1] = r->value[1] * e[1];
     r->value[2] = par[2];
     r->error[2] = e[2];
+    return verdict(r);
+}
+
+/* F5 with rho_inf free: internal mu_0, ln c, beta, ln(rho_inf - max rho);
+ * extra points to max rho, so that rho_inf stays above every rho. */
+static double f5_free(const double *par, double rho, const void *extra, double *grad)
+{
+    double top = *(const double *)extra + exp(par[3]);
+    double d = top - rho;
+    double c = exp(par[1]);
+    double pw = pow(d, par[2]);
+    grad[0] = 1.0;
+    grad[1] = c * pw;
+    grad[2] = c * pw * log(d);
+    grad[3] = c * par[2] * pow(d, par[2] - 1.0) * exp(par[3]);
+    return par[0] + c * pw;
+}
+
+static ft_error fit_mobility_free(const double *rho, const double *mu, const double *sigma,
+                                  size_t n, ft_fit_result *r)
+{
+    static const char *const names[4] = {"mu_0", "c", "beta", "rho_inf"};
+    ft_error err = check_data(rho, mu, sigma, n, 4, r);
+    if (err == FT_OK)
+        err = check_spread(rho, n, 4, "rho", r);
+    set_names(r, names, 4);
+    if (err != FT_OK)
+        return err;
+    double top = -INFINITY, bottom = INFINITY, mlo = INFINITY, mhi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        top = fmax(top, rho[i]);
+        bottom = fmin(bottom, rho[i]);
+        mlo = fmin(mlo, mu[i]);
+        mhi = fmax(mhi, mu[i]);
+    }
+    /* starts: rho_inf a little, some and far above the densest point, times
+     * F5's grid of exponents */
+    static const double betas[5] = {0.5, 1.0, 2.0, 4.0, 6.0};
+    static const double above[3] = {1e-3, 1e-2, 0.05};
+    double starts[4 * 15];
+    for (size_t a = 0; a < 3; a++)
+        for (size_t k = 0; k < 5; k++) {
+            double *s = starts + 4 * (5 * a + k);
+            double dmax = top + above[a] - bottom;
+            s[0] = mlo;
+            s[1] = log(fmax(mhi - mlo, 1e-12) / pow(dmax, betas[k]));
+            s[2] = betas[k];
+            s[3] = log(above[a]);
+        }
+    problem pb = {f5_free, rho, mu, n, 4, &top};
+    double par[4], e[4];
+    err = best_of(&pb, sigma, starts, 15, r, par, e);
+    if (err != FT_OK || !r->converged)
+        return err != FT_OK ? err : FT_ERR_CONVERGE;
+    r->value[0] = par[0];
+    r->error[0] = e[0];
+    r->value[1] = exp(par[1]);
+    r->error[1] = r->value[1] * e[1];
+    r->value[2] = par[2];
+    r->error[2] = e[2];
+    r->value[3] = top + exp(par[3]);
+    r->error[3] = exp(par[3]) * e[3];
     return verdict(r);
 }
 
@@ -700,7 +764,24 @@ ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigm
                          double rho_inf, ft_fit_result *r)
 {
     ft_error err;
-    GUARDED(r, fit_mobility(rho, mu, sigma, n, rho_inf, r));
+    GUARDED(r, fit_mobility(rho, mu, sigma, n, rho_inf, NULL, 0, r));
+    return err;
+}
+
+ft_error ft_fit_mobility_from(const double *rho, const double *mu, const double *sigma, size_t n,
+                              double rho_inf, const double *start, ft_fit_result *r)
+{
+    double internal[3] = {start[0], log(start[1]), start[2]};
+    ft_error err;
+    GUARDED(r, fit_mobility(rho, mu, sigma, n, rho_inf, internal, 1, r));
+    return err;
+}
+
+ft_error ft_fit_mobility_free(const double *rho, const double *mu, const double *sigma, size_t n,
+                              ft_fit_result *r)
+{
+    ft_error err;
+    GUARDED(r, fit_mobility_free(rho, mu, sigma, n, r));
     return err;
 }
 
@@ -712,6 +793,12 @@ double ft_fit_inverse_log_at(const double *v, double t)
 double ft_fit_tanh_at(const double *v, double w_c)
 {
     return v[0] + v[1] * tanh((log(w_c) - log(v[2])) / v[3]);
+}
+
+double ft_fit_janssen_at(double chi, double h)
+{
+    double k = h / chi;
+    return 1.0 - (k > 1e-8 ? -expm1(-k) / k : 1.0 - 0.5 * k);
 }
 
 double ft_fit_mobility_at(const double *v, double rho_inf, double rho)

@@ -6,9 +6,10 @@
  * decade of the compaction weighs the same in the fits and the errors come
  * from the spread of independent seeds, not from correlated successive
  * taps. */
-#include "frictris/analysis.h"
+#include "analysis_internal.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,8 +28,7 @@ void ft_point_analysis_clear(ft_point_analysis *pa)
     memset(pa, 0, sizeof *pa);
 }
 
-/* Mean and standard error of the mean of k values. */
-static void mean_err(const double *v, size_t k, double *mean, double *err)
+void ft_mean_err(const double *v, size_t k, double *mean, double *err)
 {
     double s = 0, s2 = 0;
     for (size_t i = 0; i < k; i++)
@@ -46,6 +46,23 @@ static double window_mean(const double *x, size_t a, size_t b)
     for (size_t i = a; i < b; i++)
         s += x[i];
     return s / (double)(b - a);
+}
+
+const double *ft_trace_column_at(const ft_trace *tr, size_t column)
+{
+    const double *x;
+    memcpy(&x, (const char *)tr + column, sizeof x);
+    return x;
+}
+
+void ft_window_seed_means(const ft_trace *tr, size_t seeds, size_t column, const size_t *start,
+                          size_t windows, double *per_seed, double *mean, double *err)
+{
+    for (size_t k = 0; k < windows; k++) {
+        for (size_t s = 0; s < seeds; s++)
+            per_seed[s] = window_mean(ft_trace_column_at(&tr[s], column), start[k], start[k + 1]);
+        ft_mean_err(per_seed, seeds, &mean[k], &err[k]);
+    }
 }
 
 /* Scratch space of one analysis: per seed, and mu's windows. */
@@ -75,17 +92,15 @@ static ft_error allocate(ft_point_analysis *pa, size_t w, size_t seeds, scratch 
 static void windows(const ft_trace *tr, size_t seeds, const size_t *start, ft_point_analysis *pa,
                     scratch *sc)
 {
-    int weighted = seeds > 1;
-    for (size_t k = 0; k < pa->windows; k++) {
+    for (size_t k = 0; k < pa->windows; k++)
         pa->window_t[k] = window_mean(tr[0].t, start[k], start[k + 1]);
-        for (size_t s = 0; s < seeds; s++)
-            sc->per_seed[s] = window_mean(tr[s].rho, start[k], start[k + 1]);
-        mean_err(sc->per_seed, seeds, &pa->window_rho[k], &pa->window_sigma[k]);
+    ft_window_seed_means(tr, seeds, offsetof(ft_trace, rho), start, pa->windows, sc->per_seed,
+                         pa->window_rho, pa->window_sigma);
+    ft_window_seed_means(tr, seeds, offsetof(ft_trace, mu), start, pa->windows, sc->per_seed,
+                         sc->mu, sc->mu_err);
+    int weighted = seeds > 1;
+    for (size_t k = 0; k < pa->windows; k++)
         weighted &= pa->window_sigma[k] > 0;
-        for (size_t s = 0; s < seeds; s++)
-            sc->per_seed[s] = window_mean(tr[s].mu, start[k], start[k + 1]);
-        mean_err(sc->per_seed, seeds, &sc->mu[k], &sc->mu_err[k]);
-    }
     pa->weighted = weighted;
 }
 
@@ -103,7 +118,7 @@ static void late_means(const ft_trace *tr, size_t seeds, ft_point_analysis *pa, 
             const double *x = c == 0 ? tr[s].rho : c == 1 ? tr[s].R : c == 2 ? tr[s].phi : tr[s].mu;
             sc->per_seed[s] = window_mean(x, from, n);
         }
-        mean_err(sc->per_seed, seeds, late[c], late_err[c]);
+        ft_mean_err(sc->per_seed, seeds, late[c], late_err[c]);
     }
 }
 

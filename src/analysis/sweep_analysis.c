@@ -25,6 +25,7 @@ typedef struct point {
     double width, height, w_c;
     ft_point_analysis pa;
     double wc_star, wc_star_err; /* of its box, when fitted */
+    double h;                    /* F7: the pile's mean height (rows) */
 } point;
 
 /* A box's F2. */
@@ -50,6 +51,8 @@ struct ft_sweep_analysis {
     size_t n_fitted; /* boxes with a w_c* */
     ft_fit_result f3_origin, f3_line, f4;
     size_t f4_points;
+    ft_fit_result f7_slope, f7_chi0; /* F7: ln R against ln x; R against h / (2 x) */
+    double f7_chi0_scale;            /* the Birge ratio its error was scaled by */
 };
 
 /* ---------------------------------------------------------- pooling */
@@ -251,37 +254,106 @@ const ft_point_analysis *ft_sweep_analysis_point(const ft_sweep_analysis *a, siz
 /* --------------------------------------------------------- analysis */
 
 /* Point p's replicates first .. first + count - 1, loaded and analysed. */
-static ft_error analyse_point(ft_sweep_analysis *a, point *p, size_t first, size_t count,
-                              ft_trace_loader load, void *ctx, ft_diag *diag)
+/* F7's h: the height in rows that the pile's N grains fill at the bottom
+ * region's late density, N / (rho_late L) (a row of the box has L sites,
+ * MODEL.md R1), with N the seeds' mean of the last observation (N does not
+ * change during taps); the box's height H when N or L is not known. */
+static double mean_height(const point *p, const ft_trace *tr, size_t m)
+{
+    double n = 0;
+    for (size_t k = 0; k < m; k++)
+        n += tr[k].N[tr[k].n - 1] / (double)m;
+    double h = n / (p->pa.rho_late * p->width);
+    return isfinite(h) && h > 0 ? h : p->height;
+}
+
+/* Loads the replicates first .. first + count - 1 of point p (count 0:
+ * all) into *out (calloc'ed, *m of them; release with free_point). */
+static ft_error load_point(const ft_sweep_analysis *a, const point *p, size_t first, size_t count,
+                           ft_trace_loader load, void *ctx, ft_trace **out, size_t *m,
+                           ft_diag *diag)
 {
     char name[1024];
     size_t last = count > 0 ? first + count : p->members;
+    *out = NULL;
+    *m = 0;
     if (count > 0 && last > p->members) {
         name_of(a, p->tab, p->first_row, name, sizeof name);
         ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0, "point %s has %zu replicates", name, p->members);
         return FT_ERR_RANGE;
     }
-    size_t m = last - first;
-    ft_trace *tr = calloc(m ? m : 1, sizeof *tr);
+    *m = last - first;
+    ft_trace *tr = calloc(*m ? *m : 1, sizeof *tr);
     if (tr == NULL)
         return FT_ERR_NOMEM;
+    *out = tr;
     ft_error err = FT_OK;
-    for (size_t k = 0; k < m && err == FT_OK; k++) {
+    for (size_t k = 0; k < *m && err == FT_OK; k++) {
         const member *mb = &a->member[p->first_member + first + k];
         err = load(ctx, mb->d, ft_sweep_index_cell(a->index[mb->d], mb->r, (size_t)a->c_trace),
                    &tr[k], diag);
     }
-    if (err == FT_OK)
-        err = ft_point_analyze(tr, m, &p->pa);
-    if (err == FT_ERR_RANGE) {
-        name_of(a, p->tab, p->first_row, name, sizeof name);
-        ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0, "the runs of point %s do not have the same taps",
-                    name);
-    }
-    for (size_t k = 0; k < m; k++)
+    return err;
+}
+
+static void free_point(ft_trace *tr, size_t m)
+{
+    for (size_t k = 0; tr != NULL && k < m; k++)
         ft_trace_clear(&tr[k]);
     free(tr);
+}
+
+/* The runs of point p do not have the same taps: diag says so. */
+static ft_error not_same_taps(const ft_sweep_analysis *a, const point *p, ft_diag *diag)
+{
+    char name[1024];
+    name_of(a, p->tab, p->first_row, name, sizeof name);
+    ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0, "the runs of point %s do not have the same taps",
+                name);
+    return FT_ERR_RANGE;
+}
+
+static ft_error analyse_point(ft_sweep_analysis *a, point *p, size_t first, size_t count,
+                              ft_trace_loader load, void *ctx, ft_diag *diag)
+{
+    ft_trace *tr;
+    size_t m;
+    ft_error err = load_point(a, p, first, count, load, ctx, &tr, &m, diag);
+    if (err == FT_OK)
+        err = ft_point_analyze(tr, m, &p->pa);
+    if (err == FT_OK)
+        p->h = mean_height(p, tr, m);
+    if (err == FT_ERR_RANGE && (diag == NULL || diag->code == FT_OK))
+        err = not_same_taps(a, p, diag);
+    free_point(tr, m);
     return err;
+}
+
+ft_error ft_sweep_analysis_mobility_study(const ft_sweep_analysis *a, size_t p, size_t first,
+                                          size_t count, const ft_mobility_choice *ch,
+                                          size_t n_choices, size_t resamples, unsigned long seed,
+                                          ft_trace_loader load, void *load_ctx,
+                                          ft_mobility_estimate *est, ft_diag *diag)
+{
+    ft_diag_clear(diag);
+    if (!a->ran || p >= a->n_pts) {
+        ft_diag_set(diag, FT_ERR_STATE, "", 0, 0, "no such point of an analysis that has run");
+        return FT_ERR_STATE;
+    }
+    ft_trace *tr;
+    size_t m;
+    ft_error err = load_point(a, &a->pt[p], first, count, load, load_ctx, &tr, &m, diag);
+    if (err == FT_OK)
+        err = ft_mobility_study(tr, m, ch, n_choices, resamples, seed, est);
+    if (err == FT_ERR_RANGE && (diag == NULL || diag->code == FT_OK))
+        err = not_same_taps(a, &a->pt[p], diag);
+    free_point(tr, m);
+    return err;
+}
+
+double ft_sweep_analysis_point_x(const ft_sweep_analysis *a, size_t p)
+{
+    return a->pt[p].w_c / a->pt[p].wc_star;
 }
 
 /* Points p and q are in the same box: the same width and height, a key
@@ -355,6 +427,53 @@ static ft_error fit_boxes(ft_sweep_analysis *a)
     return err;
 }
 
+/* F7 on every point above its box's threshold (1 <= x = w_c / w_c*, x
+ * finite) with R > 0: ln R against ln x (Janssen's law at small R has
+ * slope -1), and R = k h / (2 x), k = 1 / chi_0, through the origin,
+ * weighted by R's errors, chi_0's error scaled by the Birge ratio
+ * sqrt(chi2/dof) when it exceeds 1 (the scatter the law does not explain). */
+static ft_error fit_walls(ft_sweep_analysis *a)
+{
+    double lx[MAX_F4], lr[MAX_F4], le[MAX_F4], X[MAX_F4], R[MAX_F4], Re[MAX_F4];
+    size_t n = 0;
+    int with_err = 1;
+    for (size_t p = 0; p < a->n_pts && n < MAX_F4; p++) {
+        const point *pt = &a->pt[p];
+        double x = pt->w_c / pt->wc_star;
+        if (!(isfinite(x) && x >= 1.0 && pt->pa.R_late > 0 && isfinite(pt->h)))
+            continue;
+        lx[n] = log(x);
+        lr[n] = log(pt->pa.R_late);
+        le[n] = pt->pa.R_late_err / pt->pa.R_late;
+        X[n] = pt->h / (2.0 * x);
+        R[n] = pt->pa.R_late;
+        Re[n] = pt->pa.R_late_err;
+        with_err &= Re[n] > 0 && isfinite(Re[n]);
+        n++;
+    }
+    a->f7_chi0_scale = NAN;
+    if (n < 3) {
+        snprintf(a->f7_slope.message, sizeof a->f7_slope.message,
+                 "%zu points above w_c* with R > 0: too few for F7", n);
+        return FT_OK;
+    }
+    ft_error e1 = ft_fit_line(lx, lr, with_err ? le : NULL, n, 0, &a->f7_slope);
+    ft_error e2 = ft_fit_line(X, R, with_err ? Re : NULL, n, 1, &a->f7_chi0);
+    ft_fit_result *k = &a->f7_chi0;
+    if (e2 == FT_OK && k->value[0] > 0) {
+        double scale = with_err && k->chi2_dof > 1 ? sqrt(k->chi2_dof) : 1.0;
+        double inv = 1.0 / k->value[0];
+        k->error[0] = k->error[0] * scale * inv * inv;
+        k->value[0] = inv;
+        k->names[0] = "chi_0";
+        a->f7_chi0_scale = scale;
+    } else if (e2 == FT_OK) {
+        k->converged = 0;
+        snprintf(k->message, sizeof k->message, "the slope h / (2 chi_0) came out <= 0");
+    }
+    return e1 == FT_ERR_NOMEM || e2 == FT_ERR_NOMEM ? FT_ERR_NOMEM : FT_OK;
+}
+
 /* F3 over the boxes with a w_c*; F4 on every point with 1 <= w_c/w_c* <= 3. */
 static ft_error fit_summary(ft_sweep_analysis *a)
 {
@@ -382,7 +501,10 @@ static ft_error fit_summary(ft_sweep_analysis *a)
     a->f4_points = n;
     if (n >= 3)
         e3 = ft_fit_janssen(x, R, with_err ? Re : NULL, n, h, &a->f4);
-    return e1 == FT_ERR_NOMEM || e2 == FT_ERR_NOMEM || e3 == FT_ERR_NOMEM ? FT_ERR_NOMEM : FT_OK;
+    ft_error e4 = fit_walls(a);
+    return e1 == FT_ERR_NOMEM || e2 == FT_ERR_NOMEM || e3 == FT_ERR_NOMEM || e4 == FT_ERR_NOMEM
+               ? FT_ERR_NOMEM
+               : FT_OK;
 }
 
 ft_error ft_sweep_analysis_run(ft_sweep_analysis *a, size_t first, size_t count,
@@ -426,6 +548,9 @@ void ft_sweep_analysis_print_summary(const ft_sweep_analysis *a, FILE *out)
         ft_fit_print(&a->f3_line, "F3 w_c* = intercept + slope L", out);
     if (a->f4_points >= 3)
         ft_fit_print(&a->f4, "F4 Janssen", out);
+    ft_fit_print(&a->f7_slope, "F7 ln R = a + slope ln(w_c/w_c*)", out);
+    if (a->f7_slope.n >= 3)
+        ft_fit_print(&a->f7_chi0, "F7 R = h / (2 chi_0 w_c/w_c*)", out);
 }
 
 /* A fit's parameter j as ",value,error", or ",," when it was not fitted. */
@@ -484,6 +609,13 @@ ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, FILE *f)
     if (r4->converged)
         fprintf(f, "F4_chi0 %.17g\nF4_chi0_err %.17g\nF4_points %zu\n", r4->value[0], r4->error[0],
                 a->f4_points);
+    const ft_fit_result *s7 = &a->f7_slope, *c7 = &a->f7_chi0;
+    if (s7->converged)
+        fprintf(f, "F7_slope %.17g\nF7_slope_err %.17g\nF7_points %zu\n", s7->value[1],
+                s7->error[1], s7->n);
+    if (c7->converged)
+        fprintf(f, "F7_chi0 %.17g\nF7_chi0_err %.17g\nF7_birge %.17g\n", c7->value[0], c7->error[0],
+                a->f7_chi0_scale);
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
 
@@ -559,6 +691,103 @@ ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p, 
                          : NAN;
         fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", pa->mobility_rho[k], pa->mobility_mu[k],
                 pa->mobility_sigma[k], fit);
+    }
+    return ferror(f) ? FT_ERR_IO : FT_OK;
+}
+
+/* walls.csv: every point with its x, R, h and the laws' R there. */
+ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *f)
+{
+    fputs("point,width,height,w_c,x,R_late,R_late_err,h,R_janssen_chi0_1,R_F4,R_F7\n", f);
+    for (size_t p = 0; p < a->n_pts; p++) {
+        const point *pt = &a->pt[p];
+        char name[1024];
+        name_of(a, pt->tab, pt->first_row, name, sizeof name);
+        double x = pt->w_c / pt->wc_star;
+        double r4 = a->f4.converged ? ft_fit_janssen_at(a->f4.value[0] * x, pt->h) : NAN;
+        double r7 = a->f7_chi0.converged ? pt->h / (2.0 * a->f7_chi0.value[0] * x) : NAN;
+        fputs(name, f);
+        fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", pt->width,
+                pt->height, pt->w_c, x, pt->pa.R_late, pt->pa.R_late_err, pt->h,
+                ft_fit_janssen_at(x, pt->h), r4, r7);
+    }
+    return ferror(f) ? FT_ERR_IO : FT_OK;
+}
+
+/* The points of box p's width and height with a finite w_c just below
+ * and just above wc (SIZE_MAX: none). */
+static void bracket(const ft_sweep_analysis *a, size_t p, double wc, size_t *below, size_t *above)
+{
+    *below = *above = SIZE_MAX;
+    for (size_t q = 0; q < a->n_pts; q++) {
+        const point *pt = &a->pt[q];
+        if (!same_box(pt, &a->pt[p]) || !isfinite(pt->w_c))
+            continue;
+        if (pt->w_c <= wc && (*below == SIZE_MAX || pt->w_c > a->pt[*below].w_c))
+            *below = q;
+        if (pt->w_c >= wc && (*above == SIZE_MAX || pt->w_c < a->pt[*above].w_c))
+            *above = q;
+    }
+}
+
+/* walls_at_threshold.csv: per box with a w_c*, R (A2) and h interpolated
+ * at w_c = w_c* linearly in ln w_c between the box's nearest points, and
+ * Janssen's R there with chi_0 = 1 (chi = chi_0 w_c/w_c* = 1 row). */
+ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a, FILE *f)
+{
+    fputs("width,height,wc_star,R,R_err,h,R_janssen_chi0_1\n", f);
+    for (size_t p = 0; p < a->n_pts; p++) {
+        const point *pt = &a->pt[p];
+        bool first = true;
+        for (size_t q = 0; q < p && first; q++)
+            first = !same_box(&a->pt[q], pt);
+        if (!first || !isfinite(pt->wc_star))
+            continue;
+        size_t lo, hi;
+        bracket(a, p, pt->wc_star, &lo, &hi);
+        if (lo == SIZE_MAX || hi == SIZE_MAX)
+            continue;
+        const point *u = &a->pt[lo], *v = &a->pt[hi];
+        double w = u == v ? 0.0 : log(pt->wc_star / u->w_c) / log(v->w_c / u->w_c);
+        double R = (1 - w) * u->pa.R_late + w * v->pa.R_late;
+        double Re = (1 - w) * u->pa.R_late_err + w * v->pa.R_late_err;
+        double h = (1 - w) * u->h + w * v->h;
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", pt->width, pt->height,
+                pt->wc_star, R, Re, h, ft_fit_janssen_at(1.0, h));
+    }
+    return ferror(f) ? FT_ERR_IO : FT_OK;
+}
+
+/* mobility-study.csv: one row per point and choice (est[p * n_choices + c]). */
+ft_error ft_sweep_analysis_write_mobility_study(const ft_sweep_analysis *a,
+                                                const ft_mobility_choice *ch, size_t n_choices,
+                                                const ft_mobility_estimate *est, size_t resamples,
+                                                FILE *f)
+{
+    static const char *const par[4] = {"mu_0", "c", "beta", "rho_inf"};
+    fputs("point,width,height,w_c,x,choice,points,beta,beta_err", f);
+    for (size_t j = 0; j < 4; j++)
+        fprintf(f, ",%s_median,%s_lo,%s_hi", par[j], par[j], par[j]);
+    fputs(",fitted,resamples,note\n", f);
+    for (size_t p = 0; p < a->n_pts; p++) {
+        const point *pt = &a->pt[p];
+        char name[1024];
+        name_of(a, pt->tab, pt->first_row, name, sizeof name);
+        for (size_t c = 0; c < n_choices; c++) {
+            const ft_mobility_estimate *e = &est[p * n_choices + c];
+            fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%s,%zu,", name, pt->width, pt->height, pt->w_c,
+                    pt->w_c / pt->wc_star, ch[c].name, e->points);
+            if (e->fit.converged)
+                fprintf(f, "%.17g,%.17g", e->fit.value[2], e->fit.error[2]);
+            else
+                fputc(',', f);
+            for (size_t j = 0; j < 4; j++)
+                fprintf(f, ",%.17g,%.17g,%.17g", e->param[j].median, e->param[j].lo,
+                        e->param[j].hi);
+            fprintf(f, ",%zu,%zu,", e->param[2].fitted, resamples);
+            note(f, e->fit.message);
+            fputc('\n', f);
+        }
     }
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }

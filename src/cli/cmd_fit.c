@@ -3,6 +3,7 @@
  *
  *   frictris fit TRACE...             F1 (and F5) on the seed mean of the traces
  *   frictris fit --sweep DIR [--out OUT] [--seeds FIRST:COUNT] [--taps T]
+ *                [--mobility-study RESAMPLES [-j N]]
  *       every point of the sweeps (A1-A3, F1, F5), then per box F2 (w_c*),
  *       over boxes F3 (w_c* against L) and F4 (Janssen); tables in OUT
  *       (default DIR/analysis) and a summary on stdout.
@@ -18,6 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #define INDEX_MAX_BYTES ((size_t)256 << 20)
 #define MAX_SWEEPS 64
@@ -139,6 +142,8 @@ typedef struct fit_args {
     size_t first, count; /* --seeds FIRST:COUNT (count 0: all) */
     uint64_t taps;       /* --taps T (UINT64_MAX: all) */
     bool seeds_given;    /* --seeds was given */
+    size_t resamples;    /* --mobility-study RESAMPLES (0: no study) */
+    size_t jobs;         /* -j N: processes of the study (0: not given, 1) */
 } fit_args;
 
 /* The trace loader of the analysis: reads DIR/TRACE, cut after --taps. */
@@ -392,8 +397,16 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
  * new ones replace whole); anything else is refused. */
 static int check_out(const char *out)
 {
-    static const char *const ours[] = {
-        "points.csv", "thresholds.csv", "summary.txt", "windows", "mobility", ".", ".."};
+    static const char *const ours[] = {"points.csv",
+                                       "thresholds.csv",
+                                       "summary.txt",
+                                       "walls.csv",
+                                       "walls_at_threshold.csv",
+                                       "mobility-study.csv",
+                                       "windows",
+                                       "mobility",
+                                       ".",
+                                       ".."};
     struct stat sb;
     if (stat(out, &sb) != 0)
         return 0;
@@ -482,6 +495,11 @@ static int write_tables(const ft_sweep_analysis *a, const char *out)
     size_t n = ft_sweep_analysis_points(a);
     if (st == 0 && n > 0)
         st = write_table(out, "points.csv", a, 0, ft_sweep_analysis_write_points, NULL);
+    if (st == 0 && n > 0)
+        st = write_table(out, "walls.csv", a, 0, ft_sweep_analysis_write_walls, NULL);
+    if (st == 0 && ft_sweep_analysis_has_boxes(a))
+        st = write_table(out, "walls_at_threshold.csv", a, 0,
+                         ft_sweep_analysis_write_walls_at_threshold, NULL);
     for (size_t p = 0; p < n && st == 0; p++) {
         char name[1024], file[1200];
         ft_sweep_analysis_point_name(a, p, name, sizeof name);
@@ -491,6 +509,126 @@ static int write_tables(const ft_sweep_analysis *a, const char *out)
         if (st == 0)
             st = write_table(out, file, a, p, NULL, ft_sweep_analysis_write_mobility);
     }
+    return st;
+}
+
+/* The study of the points p = part, part + parts, ... into est. */
+static int study_part(const ft_sweep_analysis *a, const fit_args *fa, loader *ld, size_t part,
+                      size_t parts, ft_mobility_estimate *est)
+{
+    const ft_mobility_choice *ch;
+    size_t nc = ft_mobility_choices(&ch), np = ft_sweep_analysis_points(a);
+    ft_diag diag;
+    for (size_t p = part; p < np; p += parts) {
+        ft_error err = ft_sweep_analysis_mobility_study(a, p, fa->first, fa->count, ch, nc,
+                                                        fa->resamples, 1 + (unsigned long)p,
+                                                        load_trace, ld, est + p * nc, &diag);
+        if (err != FT_OK)
+            return ld->status != 0 ? ld->status : report_error(err, &diag);
+    }
+    return 0;
+}
+
+/* Child `part` of the study: its estimates written whole to fd (the same
+ * program, so the bytes are the parent's structures), then its status. */
+static int study_child(const ft_sweep_analysis *a, const fit_args *fa, loader *ld, size_t part,
+                       size_t parts, ft_mobility_estimate *est, size_t n, int fd)
+{
+    int st = study_part(a, fa, ld, part, parts, est);
+    const char *b = (const char *)est;
+    for (size_t done = 0, size = n * sizeof *est; st == 0 && done < size;) {
+        ssize_t w = write(fd, b + done, size - done);
+        if (w <= 0)
+            st = EXIT_RUNTIME;
+        else
+            done += (size_t)w;
+    }
+    close(fd);
+    return st;
+}
+
+/* Reads child part's estimates from fd and keeps its points' rows. */
+static int study_collect(int fd, pid_t pid, size_t part, size_t parts, size_t nc,
+                         ft_mobility_estimate *est, ft_mobility_estimate *scratch, size_t n)
+{
+    char *b = (char *)scratch;
+    size_t size = n * sizeof *scratch, done = 0;
+    for (ssize_t r; done < size && (r = read(fd, b + done, size - done)) != 0;)
+        if (r > 0)
+            done += (size_t)r;
+        else if (errno != EINTR)
+            break;
+    close(fd);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+    int st = WIFEXITED(status) ? WEXITSTATUS(status) : EXIT_RUNTIME;
+    if (st == 0 && done != size) {
+        cli_say("error: a process of the mobility study ended without its results");
+        st = EXIT_RUNTIME;
+    }
+    for (size_t p = part; st == 0 && p * nc < n; p += parts)
+        memcpy(est + p * nc, scratch + p * nc, nc * sizeof *est);
+    return st;
+}
+
+/* The study in -j processes (fork: GSL's handler is process-wide, so the
+ * points are split between processes, not threads). */
+static int study_parallel(const ft_sweep_analysis *a, const fit_args *fa, loader *ld, size_t parts,
+                          ft_mobility_estimate *est, size_t n, size_t nc)
+{
+    ft_mobility_estimate *scratch = calloc(n + 1, sizeof *scratch);
+    int fds[64];
+    pid_t pids[64];
+    size_t started = 0;
+    int st = scratch == NULL ? EXIT_RUNTIME : 0;
+    fflush(NULL);
+    for (; st == 0 && started < parts; started++) {
+        int pipefd[2];
+        if (pipe(pipefd) != 0 || (pids[started] = fork()) < 0) {
+            cli_say("error: cannot start a process: %s", strerror(errno));
+            st = EXIT_RUNTIME;
+            break;
+        }
+        if (pids[started] == 0) {
+            close(pipefd[0]);
+            for (size_t k = 0; k < started; k++)
+                close(fds[k]);
+            /* exit, not _exit: gcov writes its counts at exit */
+            exit(study_child(a, fa, ld, started, parts, scratch, n, pipefd[1]));
+        }
+        close(pipefd[1]);
+        fds[started] = pipefd[0];
+    }
+    for (size_t k = 0; k < started; k++) {
+        int s = study_collect(fds[k], pids[k], k, parts, nc, est, scratch, n);
+        st = st != 0 ? st : s;
+    }
+    free(scratch);
+    return st;
+}
+
+/* F6 (--mobility-study): every choice on every point, point p's bootstrap
+ * drawn from seed 1 + p, into OUT/mobility-study.csv. */
+static int mobility_study(const ft_sweep_analysis *a, const fit_args *fa, loader *ld,
+                          const char *out)
+{
+    const ft_mobility_choice *ch;
+    size_t nc = ft_mobility_choices(&ch), np = ft_sweep_analysis_points(a);
+    ft_mobility_estimate *est = calloc(np * nc + 1, sizeof *est);
+    if (est == NULL) {
+        cli_say("error: out of memory");
+        return EXIT_RUNTIME;
+    }
+    size_t parts = fa->jobs > np ? np : fa->jobs;
+    int st = parts > 1 ? study_parallel(a, fa, ld, parts, est, np * nc, nc)
+                       : study_part(a, fa, ld, 0, 1, est);
+    cli_output o;
+    if (st == 0 && (st = cli_output_open_in(&o, out, "mobility-study.csv", "fit")) == 0) {
+        (void)ft_sweep_analysis_write_mobility_study(a, ch, nc, est, fa->resamples, o.f);
+        st = cli_output_close(&o, true);
+    }
+    free(est);
     return st;
 }
 
@@ -538,6 +676,8 @@ static int fit_sweep(const fit_args *fa)
         st = ld.status != 0 ? ld.status : report_error(err, &diag);
     if (st == 0)
         st = write_tables(a, tmp);
+    if (st == 0 && fa->resamples > 0)
+        st = mobility_study(a, fa, &ld, tmp);
     if (st == 0) {
         made = false;
         st = sweepdir_install_folder(tmp, out);
@@ -545,8 +685,9 @@ static int fit_sweep(const fit_args *fa)
     if (made)
         sweepdir_remove_folder(tmp);
     if (st == 0)
-        printf("tables in %s: points.csv, %ssummary.txt, windows/, mobility/\n", given,
-               ft_sweep_analysis_has_boxes(a) ? "thresholds.csv, " : "");
+        printf("tables in %s: points.csv, walls.csv, %ssummary.txt, windows/, mobility/%s\n", given,
+               ft_sweep_analysis_has_boxes(a) ? "thresholds.csv, walls_at_threshold.csv, " : "",
+               fa->resamples > 0 ? ", mobility-study.csv" : "");
     sweepdir_lock_release(&out_lock);
     ft_sweep_analysis_free(a);
     for (size_t d = 0; d < fa->n_sweeps; d++) {
@@ -572,6 +713,16 @@ static int parse_seeds(const char *v, fit_args *fa)
     return 0;
 }
 
+static int parse_resamples(const char *v, fit_args *fa)
+{
+    uint64_t r = 0;
+    if (!cli_parse_uint(v, strlen(v), 2, 100000, &r))
+        return cli_usage_error(
+            "--mobility-study %s: expected a number of bootstrap resamples in [2, 100000]", v);
+    fa->resamples = (size_t)r;
+    return 0;
+}
+
 static int parse_taps(const char *v, fit_args *fa)
 {
     uint64_t tt = 0;
@@ -586,10 +737,28 @@ static int parse_option(int argc, char **argv, int *i, fit_args *fa, bool *subse
 {
     const char *opt = argv[*i];
     bool seeds_or_taps = strcmp(opt, "--seeds") == 0 || strcmp(opt, "--taps") == 0;
+    bool study = strcmp(opt, "--mobility-study") == 0, jobs = strcmp(opt, "-j") == 0;
     if (*i + 1 >= argc)
-        return cli_usage_error(
-            seeds_or_taps ? "option '%s' needs a value" : "option '%s' needs a folder", opt);
+        return cli_usage_error(seeds_or_taps || study || jobs ? "option '%s' needs a value"
+                                                              : "option '%s' needs a folder",
+                               opt);
     const char *v = argv[++*i];
+    if (jobs) {
+        uint64_t j = 0;
+        if (fa->jobs > 0)
+            return cli_usage_error("option '-j' given twice");
+        if (!cli_parse_uint(v, strlen(v), 1, 64, &j))
+            return cli_usage_error("-j %s: expected a number of processes in [1, 64]", v);
+        fa->jobs = (size_t)j;
+        *subset = true;
+        return 0;
+    }
+    if (study) {
+        if (fa->resamples > 0)
+            return cli_usage_error("option '%s' given twice", opt);
+        *subset = true;
+        return parse_resamples(v, fa);
+    }
     if (seeds_or_taps) {
         bool seeds = opt[2] == 's';
         if (seeds ? fa->seeds_given : fa->taps != UINT64_MAX)
@@ -624,11 +793,12 @@ int cmd_fit(int argc, char **argv)
     for (int i = 2; i < argc && st == 0; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--seeds") == 0 || strcmp(a, "--taps") == 0 || strcmp(a, "--sweep") == 0 ||
-            strcmp(a, "--out") == 0) {
+            strcmp(a, "--out") == 0 || strcmp(a, "--mobility-study") == 0 || strcmp(a, "-j") == 0) {
             st = parse_option(argc, argv, &i, &fa, &subset);
         } else if (a[0] == '-') {
             return cli_usage_error("unknown option '%s' for fit (it takes traces, or --sweep "
-                                   "DIR... [--out DIR] [--seeds FIRST:COUNT] [--taps T])",
+                                   "DIR... [--out DIR] [--seeds FIRST:COUNT] [--taps T] "
+                                   "[--mobility-study RESAMPLES [-j N]])",
                                    a);
         } else {
             if ((st = cli_path_check(a, "a trace given to fit")) != 0)
@@ -645,8 +815,10 @@ int cmd_fit(int argc, char **argv)
     if ((fa.n_sweeps == 0) == (n_traces == 0))
         return cli_usage_error("fit takes either traces or --sweep DIR (repeated to pool sweeps)");
     if ((subset || fa.out != NULL) && fa.n_sweeps == 0)
-        return cli_usage_error("--seeds, --taps and --out need --sweep DIR: a fit of traces "
-                               "prints its results");
+        return cli_usage_error("--seeds, --taps, --mobility-study, -j and --out need --sweep DIR: "
+                               "a fit of traces prints its results");
+    if (fa.jobs > 0 && fa.resamples == 0)
+        return cli_usage_error("-j needs --mobility-study: only the study runs in processes");
     if (fa.n_sweeps > 0)
         return fit_sweep(&fa);
     return fit_traces(n_traces, argv + first_trace);

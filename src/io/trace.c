@@ -61,6 +61,7 @@ void ft_trace_clear(ft_trace *tr)
     free(tr->mu);
     free(tr->R);
     free(tr->phi);
+    free(tr->N);
     memset(tr, 0, sizeof *tr);
 }
 
@@ -135,8 +136,8 @@ static ft_error grow(ft_trace *tr, size_t *cap)
     if (tr->n < *cap)
         return FT_OK;
     size_t next = *cap ? *cap * 2 : 1024;
-    double **col[5] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi};
-    for (int c = 0; c < 5; c++) {
+    double **col[6] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi, &tr->N};
+    for (int c = 0; c < 6; c++) {
         double *bigger = next > SIZE_MAX / sizeof **col[c]
                              ? NULL
                              : realloc(*col[c], next * sizeof **col[c]);
@@ -227,9 +228,9 @@ static ft_error read_data_line(ft_trace_reader *r)
     if (err != FT_OK)
         return err;
     size_t i = r->tr.n++;
-    double *col[4] = {r->tr.rho, r->tr.mu, r->tr.R, r->tr.phi};
+    double *col[5] = {r->tr.rho, r->tr.mu, r->tr.R, r->tr.phi, r->tr.N};
     r->tr.t[i] = v[0];
-    for (int c = 0; c < 4; c++)
+    for (int c = 0; c < 5; c++)
         col[c][i] = r->col_of[c] > 0 ? v[r->col_of[c]] : NAN;
     return FT_OK;
 }

@@ -76,12 +76,20 @@ FT_EXPORT ft_error ft_fit_janssen(const double *x, const double *R, const double
 FT_EXPORT ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma,
                                    size_t n, double rho_inf, ft_fit_result *r);
 
+/* F5 with rho_inf free (ANALYSIS.md F6's choice "free rho_inf"):
+ * parameters mu_0, c > 0, beta, rho_inf > every rho.  The same refusals as
+ * ft_fit_mobility, with 4 parameters (4 distinct rho at least). */
+FT_EXPORT ft_error ft_fit_mobility_free(const double *rho, const double *mu, const double *sigma,
+                                        size_t n, ft_fit_result *r);
+
 /* The laws at a point, from the parameters as a fit reports them
  * (ft_fit_result.value, in the order of its names): F1 at t, F2 at w_c, F5
  * at rho for the point's rho_inf. */
 FT_EXPORT double ft_fit_inverse_log_at(const double *value, double t);
 FT_EXPORT double ft_fit_tanh_at(const double *value, double w_c);
 FT_EXPORT double ft_fit_mobility_at(const double *value, double rho_inf, double rho);
+/* F4's law: R = 1 - (chi/h)(1 - exp(-h/chi)) for chi, h > 0 (rows). */
+FT_EXPORT double ft_fit_janssen_at(double chi, double h);
 
 /* Splits increasing times t[0..n) into log-spaced windows, per_decade of
  * them per factor 10 (t < 1 each alone), each holding at least one point:
@@ -129,6 +137,78 @@ typedef struct ft_point_analysis {
  * the fits' own failures are in f1 and f5 (converged, message). */
 FT_EXPORT ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *pa);
 FT_EXPORT void ft_point_analysis_clear(ft_point_analysis *pa);
+
+/* ---------------------------- bootstrap over seeds (spec/ANALYSIS.md A4) */
+
+/* A statistic of one resample: pick[0..n) are the units drawn (with
+ * replacement, indexes in [0, n)); it writes its k values to value, NaN
+ * for one it cannot compute (a fit that fails on that resample).  Returns
+ * FT_OK, or an error that stops the bootstrap (FT_ERR_NOMEM). */
+typedef ft_error (*ft_bootstrap_statistic)(void *ctx, const size_t *pick, size_t n, double *value);
+
+/* One value's distribution over the resamples where it was finite: its
+ * median and its 16% and 84% quantiles (a 68% interval, +-1 sigma for a
+ * normal law); fitted = the number of those resamples (0: every quantile
+ * NaN). */
+typedef struct ft_bootstrap_summary {
+    double median, lo, hi;
+    size_t fitted;
+} ft_bootstrap_summary;
+
+/* The percentile bootstrap of A4: `resamples` resamples of n units drawn
+ * with replacement (GSL's mt19937 seeded with seed, one
+ * gsl_rng_uniform_int(n) a pick, resample after resample), fn evaluated on
+ * each, and out[0..k) its values summarised (quantiles: GSL's
+ * gsl_stats_quantile_from_sorted_data).  FT_ERR_RANGE (n = 0, k = 0, fewer
+ * than 2 resamples), FT_ERR_NOMEM, or fn's error. */
+FT_EXPORT ft_error ft_bootstrap(size_t n, size_t k, size_t resamples, unsigned long seed,
+                                ft_bootstrap_statistic fn, void *ctx, ft_bootstrap_summary *out);
+
+/* ------------------------ the mobility's sensitivity (spec/ANALYSIS.md F6) */
+
+/* Which (rho, mu) pairs F5 is fitted on. */
+typedef enum ft_mobility_data {
+    FT_MOBILITY_WINDOWS = 0, /* A1's log windows: seed means, errors over seeds (A3) */
+    FT_MOBILITY_RHO_BINS,    /* every tap of every seed, binned in rho (20 bins) */
+    FT_MOBILITY_RAW          /* every tap of every seed, unweighted */
+} ft_mobility_data;
+
+/* One way of measuring beta: the taps t >= t_min enter (windows: their
+ * mean t), the pairs come as data says, mu is R12's (bottom region) or
+ * mu_pile (whole pile, a trace recording it), and rho_inf is F1's (the
+ * point's, A1's rules) or a free parameter of the fit. */
+typedef struct ft_mobility_choice {
+    const char *name; /* a word for tables: "A3", "t>=30", ... */
+    double t_min;
+    ft_mobility_data data;
+    int pile, free_rho_inf;
+} ft_mobility_choice;
+
+/* The choices of F6 (A3's first), and their number. */
+FT_EXPORT size_t ft_mobility_choices(const ft_mobility_choice **choices);
+
+/* One choice on one point: the fit on every seed (fit: mu_0, c, beta, and
+ * rho_inf when free; rho_inf: the value used), and the bootstrap over the
+ * seeds of mu_0, c, beta and rho_inf (param[0..4), in that order; rho_inf
+ * is F1's of the resample, or the fit's). */
+typedef struct ft_mobility_estimate {
+    ft_fit_result fit;
+    double rho_inf;
+    size_t points; /* the pairs the fit on every seed took */
+    ft_bootstrap_summary param[4];
+} ft_mobility_estimate;
+
+/* Measures every choice ch[0..n_choices) on the traces tr[0..seeds) of one
+ * point (the same taps each; mu_pile recorded when a choice asks for it),
+ * with `resamples` bootstrap resamples of the seeds drawn from seed
+ * (ft_bootstrap; one resample serves every choice).  est[c] is filled for
+ * every choice; a fit that fails leaves est[c].fit.converged = 0 with its
+ * message, and NaN in the resamples where it fails.  FT_ERR_RANGE (no
+ * seeds, traces of different lengths, a choice needing a column the
+ * traces lack: then est[c].fit.message says which), FT_ERR_NOMEM. */
+FT_EXPORT ft_error ft_mobility_study(const ft_trace *tr, size_t seeds, const ft_mobility_choice *ch,
+                                     size_t n_choices, size_t resamples, unsigned long seed,
+                                     ft_mobility_estimate *est);
 
 /* -------------------------------- sweeps (spec/ANALYSIS.md, `frictris fit`) */
 
@@ -195,6 +275,33 @@ FT_EXPORT ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, F
 FT_EXPORT ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, FILE *out);
 FT_EXPORT ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p,
                                                     FILE *out);
+/* F7's tables: walls.csv (every point: x, R, its h and the laws' R there)
+ * and walls_at_threshold.csv (every box with a w_c*: R and h at w_c = w_c*,
+ * and Janssen's R there with chi_0 = 1).  FT_OK or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *out);
+FT_EXPORT ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a,
+                                                              FILE *out);
+
+/* F6 on point p of an analysis that has run: its replicates (those the
+ * run took: first, count) loaded again through load, then
+ * ft_mobility_study.  Errors as the loader's and ft_mobility_study's, with
+ * diag. */
+FT_EXPORT ft_error ft_sweep_analysis_mobility_study(const ft_sweep_analysis *a, size_t p,
+                                                    size_t first, size_t count,
+                                                    const ft_mobility_choice *ch, size_t n_choices,
+                                                    size_t resamples, unsigned long seed,
+                                                    ft_trace_loader load, void *load_ctx,
+                                                    ft_mobility_estimate *est, ft_diag *diag);
+/* F6's table, mobility-study.csv: a row per point p and choice c, from
+ * est[p * n_choices + c] (estimates made with `resamples` resamples).
+ * FT_OK or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_analysis_write_mobility_study(const ft_sweep_analysis *a,
+                                                          const ft_mobility_choice *ch,
+                                                          size_t n_choices,
+                                                          const ft_mobility_estimate *est,
+                                                          size_t resamples, FILE *out);
+/* x = w_c / w_c* of point p (NaN without a w_c*). */
+FT_EXPORT double ft_sweep_analysis_point_x(const ft_sweep_analysis *a, size_t p);
 
 #ifdef __cplusplus
 }

@@ -147,6 +147,7 @@ FT_EXPORT size_t ft_trace_format_header(unsigned record, char *buf);
 typedef struct ft_trace {
     size_t n;
     double *t, *rho, *mu, *R, *phi;
+    double *N; /* the number of grains, as a double (exact: N <= 2^24) */
 } ft_trace;
 
 /* Parses a trace into *tr (any content replaced, not released: clear it
