@@ -1,12 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
-project(frictris VERSION 1.3.0 LANGUAGES C
+project(frictris VERSION 1.4.0 LANGUAGES C
         DESCRIPTION "Reference implementation of the friction Tetris model of granular compaction")
 
 # The normative documents the code implements (FT_SPEC_VERSION and
 # FT_FORMATS_VERSION of the generated frictris/version.h, from
 # src/include/frictris/version.h.in).
-set(FRICTRIS_SPEC_VERSION 1.2.0)    # spec/MODEL.md
-set(FRICTRIS_FORMATS_VERSION 1.6.0) # spec/FORMATS.md
+set(FRICTRIS_SPEC_VERSION 1.3.0)    # spec/MODEL.md
+set(FRICTRIS_FORMATS_VERSION 1.7.0) # spec/FORMATS.md
 # The shared libraries' ABI version: bumped when an installed interface
 # changes incompatibly.
 set(FRICTRIS_SOVERSION 1)

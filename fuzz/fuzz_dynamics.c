@@ -3,7 +3,8 @@
  * Bytes -> a scene: L in [2, 8], H in [1, 8] with L H <= 16 once L > 2;
  * w_c, q, p_up among their extremes or any (w_c = inf for one input in
  * eight, or from the list); a seed; 0-2 taps; either schedule; any subset
- * of the observables; rain (sometimes capped), ground or a drawn map.
+ * of the observables; rain (sometimes capped, either rain_stop), ground or
+ * a drawn map.
  * Properties: after every placement, fall, move and turn, the grain that
  * changed stands on a site, list and map agree on it, it is not left on
  * the site it came from, R3 holds around it, and N is unchanged (one more
@@ -194,6 +195,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         sc.init = FT_INIT_MAP;
         initial = fdp_config(&p, sc.width, sc.height);
     }
+    /* R8: either rain_stop (drawn last: the corpus's inputs keep full) */
+    sc.rain_stop = fdp_bool(&p) ? FT_RAIN_FIRST_REJECT : FT_RAIN_FULL;
 
     /* R14: the reference, checked step by step, against the fast engine;
      * R13: with w_c = inf, also against w_c = 1e18 (either engine). */

@@ -392,7 +392,7 @@ static void bare_tap(ft_fast *f, const ft_fast_params *p)
 static ft_fast *warmed_fast(int32_t L, const ft_fast_params *p, unsigned warm)
 {
     ft_fast *f = NULL;
-    if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+    if (ft_fast_new(L, L, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL) != FT_OK)
         die("cannot rain");
     ft_fast_clear_candidates(f);
     for (unsigned t = 0; t < warm; t++)
@@ -617,7 +617,8 @@ static run_result rain_fn(const void *arg)
     run_result r = {0, 0, 0, 0, 0};
     ft_fast *f = NULL;
     double t0 = now();
-    if (ft_fast_new(rs->L, rs->H, 1, &f) != FT_OK || ft_fast_rain(f, FT_NO_CAP) != FT_OK)
+    if (ft_fast_new(rs->L, rs->H, 1, &f) != FT_OK ||
+        ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL) != FT_OK)
         die("cannot rain");
     r.seconds = now() - t0;
     r.grains = (double)ft_fast_count(f);

@@ -818,6 +818,10 @@ static const trajectory trajectories[] = {
      "H = 8, p_up = 0.8: relaxations of more than one moving sweep, and falls in the bottom region "
      "(mu)",
      "width = 4\nheight = 8\nw_c = inf\np_up = 0.8\nseed = 74\ntaps = 6\n"},
+    {"rain-first-reject",
+     "rain_stop = first_reject (R8): the rain ends at its first rejected drop, after its two "
+     "draws; a looser pile, then 4 taps, with a draw log",
+     "width = 6\nheight = 6\nw_c = 3\nseed = 51\ntaps = 4\nrain_stop = first_reject\n"},
 };
 
 #define N_TRAJ (sizeof trajectories / sizeof trajectories[0])

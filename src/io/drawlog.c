@@ -27,9 +27,12 @@ static void write_header(FILE *out, const ft_params *p)
         fputs(" w_c=inf", out);
     else
         fprintf(out, " w_c=%.17g", p->w_c);
-    fprintf(out, " p_up=%.17g q=%.17g seed=%lu taps=%llu init=%s schedule=%s\n", p->p_up, p->q,
+    fprintf(out, " p_up=%.17g q=%.17g seed=%lu taps=%llu init=%s schedule=%s", p->p_up, p->q,
             (unsigned long)p->seed, (unsigned long long)p->taps, ft_init_name(p->init),
             ft_schedule_name(p->schedule));
+    if (p->rain_stop != FT_RAIN_FULL) /* R8: as the scene's text, only when not the default */
+        fprintf(out, " rain_stop=%s", ft_rain_stop_name(p->rain_stop));
+    fputc('\n', out);
     fputs("# D index raw primitive purpose tap step grain -> outcome   (one raw output)\n", out);
     fputs("# E what grain -> x y orientation                           (one change)\n", out);
 }

@@ -354,6 +354,8 @@ static const char *precision_name(unsigned k) { return ft_precision_name((ft_pre
 static void set_schedule(ft_params *p, unsigned k) { p->schedule = (ft_schedule)k; }
 static void set_engine(ft_params *p, unsigned k) { p->engine = (ft_engine)k; }
 static void set_precision(ft_params *p, unsigned k) { p->precision = (ft_precision)k; }
+static const char *rain_stop_name(unsigned k) { return ft_rain_stop_name((ft_rain_stop)k); }
+static void set_rain_stop(ft_params *p, unsigned k) { p->rain_stop = (ft_rain_stop)k; }
 
 static const struct enum_key {
     const char *key;
@@ -364,6 +366,7 @@ static const struct enum_key {
     {"schedule", schedule_name, FT_SCHEDULE_COUNT, set_schedule},
     {"engine", engine_name, FT_ENGINE_COUNT, set_engine},
     {"precision", precision_name, FT_PRECISION_COUNT, set_precision},
+    {"rain_stop", rain_stop_name, FT_RAIN_STOP_COUNT, set_rain_stop}, /* R8 */
 };
 
 static ft_error p_enum(ft_scene *sc, const char *key, const char *v, const char *b, const where *w)
@@ -439,11 +442,20 @@ static const struct {
     const char *name;
     key_parser parse;
 } keys[FT_SCENE_KEY_COUNT] = {
-    {"width", p_width},    {"height", p_height}, {"w_c", p_w_c},
-    {"p_up", p_p_up},      {"q", p_q},           {"seed", p_seed},
-    {"taps", p_taps},      {"init", p_init},     {"max_grains", p_max_grains},
-    {"schedule", p_enum},  {"record", p_record}, {"engine", p_enum},
+    {"width", p_width},
+    {"height", p_height},
+    {"w_c", p_w_c},
+    {"p_up", p_p_up},
+    {"q", p_q},
+    {"seed", p_seed},
+    {"taps", p_taps},
+    {"init", p_init},
+    {"max_grains", p_max_grains},
+    {"schedule", p_enum},
+    {"record", p_record},
+    {"engine", p_enum},
     {"precision", p_enum},
+    {"rain_stop", p_enum},
 };
 
 const char *ft_scene_key_name(size_t k) { return k < FT_SCENE_KEY_COUNT ? keys[k].name : NULL; }
@@ -456,7 +468,7 @@ int ft_scene_key_find(const char *name, size_t len)
     return -1;
 }
 
-/* "width, height, ..., precision": the keys, for messages. */
+/* "width, height, ..., rain_stop": the keys, for messages. */
 static const char *known_keys(char *buf, size_t size)
 {
     buf[0] = '\0';
@@ -697,11 +709,13 @@ ft_error ft_scene_write(const ft_scene *scene, FILE *out)
     bad |= fputc('\n', out) == EOF;
     /* The engine changes no output (MODEL.md R14): the default is left out,
      * so a scene's text is the same as before the key existed; likewise
-     * R10's own arithmetic, binary64 (R15). */
+     * R10's own arithmetic, binary64 (R15), and R8's full rain. */
     if (p->engine != FT_ENGINE_REF)
         bad |= fprintf(out, "engine = %s\n", ft_engine_name(p->engine)) < 0;
     if (p->precision != FT_PRECISION_DOUBLE)
         bad |= fprintf(out, "precision = %s\n", ft_precision_name(p->precision)) < 0;
+    if (p->rain_stop != FT_RAIN_FULL)
+        bad |= fprintf(out, "rain_stop = %s\n", ft_rain_stop_name(p->rain_stop)) < 0;
     return bad ? FT_ERR_IO : FT_OK;
 }
 

@@ -48,6 +48,12 @@ static int top_pairs(const ft_config *cfg, int32_t x)
 ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng, ft_step_hook hook,
                          void *hook_ctx)
 {
+    return ft_deposit_rain_until(cfg, max_grains, FT_RAIN_FULL, rng, hook, hook_ctx);
+}
+
+ft_error ft_deposit_rain_until(ft_config *cfg, uint64_t max_grains, ft_rain_stop stop, ft_rng *rng,
+                               ft_step_hook hook, void *hook_ctx)
+{
     int32_t y = cfg->H - 1;
     uint32_t row = (uint32_t)ft_config_row_sites(cfg, y);
     uint64_t drop = 0;
@@ -55,7 +61,8 @@ ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng, ft_st
     for (int32_t x = y & 1; x <= 2 * cfg->L - 2; x += 2)
         admissible_pairs += (size_t)top_pairs(cfg, x);
     for (;;) {
-        /* R8: the two stopping tests come before any draw. */
+        /* R8: the two stopping tests come before any draw (with either
+         * rain_stop). */
         if ((uint64_t)cfg->n == max_grains)
             return FT_OK;
         if (admissible_pairs == 0)
@@ -66,8 +73,13 @@ ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng, ft_st
         ft_orient o = ft_rng_coin(rng) ? FT_A : FT_B; /* then: the orientation */
         drop++;
         int32_t x = (int32_t)(2 * k) + (y & 1); /* k-th site, ascending x */
-        if (!ft_config_admissible(cfg, x, y, o, -1))
-            continue; /* a rejected drop changes nothing */
+        if (!ft_config_admissible(cfg, x, y, o, -1)) {
+            /* R8: a rejected drop changes nothing; rain_stop = first_reject
+             * ends the rain there, its two draws spent. */
+            if (stop == FT_RAIN_FIRST_REJECT)
+                return FT_OK;
+            continue;
+        }
         int before = top_pairs(cfg, x - 2) + top_pairs(cfg, x) + top_pairs(cfg, x + 2);
         /* admissible() has checked that (x, y) is an empty site, the only
          * conditions under which placing can fail. */

@@ -325,7 +325,7 @@ static size_t fall_in_open(ft_fast *f, size_t c, int32_t highest)
     return ft_fast_cell(f, x, y);
 }
 
-ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
+ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains, ft_rain_stop stop)
 {
     int32_t highest = -1; /* the highest row that holds a grain */
     for (size_t i = 0; i < f->n; i++)
@@ -343,8 +343,11 @@ ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
         uint8_t o = ft_rng_coin_quiet(f->rng) ? FT_FAST_A : FT_FAST_B;
         int32_t x = (int32_t)(2 * k) + first;
         size_t c = ft_fast_cell(f, x, y);
-        if (!admits(f, c, o))
+        if (!admits(f, c, o)) {
+            if (stop == FT_RAIN_FIRST_REJECT)
+                return FT_OK; /* R8: rain_stop = first_reject, after its two draws */
             continue;
+        }
         /* the pairs of the top sites this drop can change: its own site and
          * the two beside it (their DL or DR is where it may fall) */
         int before = top_pairs(f, x - 2) + top_pairs(f, x) + top_pairs(f, x + 2);
@@ -610,7 +613,7 @@ static ft_error fast_start(fast_engine *e, const ft_config *initial)
     if (err != FT_OK)
         return err;
     switch (e->p.init) {
-    case FT_INIT_RAIN: err = ft_fast_rain(e->f, e->p.max_grains); break;
+    case FT_INIT_RAIN: err = ft_fast_rain(e->f, e->p.max_grains, e->p.rain_stop); break;
     case FT_INIT_GROUND:
         for (int32_t y = 0; y < e->p.height; y++)
             for (int32_t x = y & 1; x <= 2 * e->p.width - 2; x += 2)

@@ -116,8 +116,8 @@ ft_error ft_fast_keep_links(ft_fast *f);
 ft_error ft_fast_place(ft_fast *f, int32_t x, int32_t y, ft_orient o);
 /* Places cfg's grains (numbers kept). */
 ft_error ft_fast_from_config(ft_fast *f, const ft_config *cfg);
-/* R8 with the grid's stream: the same draws as ft_deposit_rain. */
-ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains);
+/* R8 with the grid's stream: the same draws as ft_deposit_rain_until. */
+ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains, ft_rain_stop stop);
 /* R11(d) with every grain a candidate (init = map). */
 void ft_fast_relax_all(ft_fast *f);
 void ft_fast_clear_candidates(ft_fast *f);

@@ -127,7 +127,8 @@ static ft_error ref_create(const ft_params *p, const ft_config *initial,
     e->hook_ctx = options->hook_ctx;
     ft_error err = ref_allocate(e, initial, options);
     if (err == FT_OK && p->init == FT_INIT_RAIN)
-        err = ft_deposit_rain(e->cfg, p->max_grains, e->rng, e->hook, e->hook_ctx);
+        err = ft_deposit_rain_until(e->cfg, p->max_grains, p->rain_stop, e->rng, e->hook,
+                                    e->hook_ctx);
     if (err != FT_OK) {
         ref_destroy(e);
         return err;

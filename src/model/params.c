@@ -20,6 +20,7 @@ void ft_params_init(ft_params *p)
     p->record = FT_REC_ALL;
     p->engine = FT_ENGINE_REF;
     p->precision = FT_PRECISION_DOUBLE;
+    p->rain_stop = FT_RAIN_FULL;
 }
 
 /* The box: R1 and the caps, with a sentence for each way to miss them. */
@@ -56,7 +57,8 @@ ft_error ft_params_check(const ft_params *p, ft_diag *diag)
         (p->record & ~(unsigned)FT_REC_ALL) != 0 ||
         (p->max_grains != FT_NO_CAP && p->max_grains > FT_MAX_SITES) ||
         (unsigned)p->init >= FT_INIT_COUNT || (unsigned)p->schedule >= FT_SCHEDULE_COUNT ||
-        (unsigned)p->engine >= FT_ENGINE_COUNT || (unsigned)p->precision >= FT_PRECISION_COUNT) {
+        (unsigned)p->engine >= FT_ENGINE_COUNT || (unsigned)p->precision >= FT_PRECISION_COUNT ||
+        (unsigned)p->rain_stop >= FT_RAIN_STOP_COUNT) {
         ft_diag_set(diag, FT_ERR_RANGE, "", 0, 0, "scene value out of range");
         return FT_ERR_RANGE;
     }
@@ -78,7 +80,7 @@ int ft_params_equal(const ft_params *a, const ft_params *b)
            same_double(a->p_up, b->p_up) && same_double(a->q, b->q) && a->seed == b->seed &&
            a->taps == b->taps && a->init == b->init && a->max_grains == b->max_grains &&
            a->schedule == b->schedule && a->record == b->record && a->engine == b->engine &&
-           a->precision == b->precision;
+           a->precision == b->precision && a->rain_stop == b->rain_stop;
 }
 
 const char *ft_init_name(ft_init init)
@@ -91,6 +93,12 @@ const char *ft_schedule_name(ft_schedule s)
 {
     static const char *const names[FT_SCHEDULE_COUNT] = {"tap", "move"};
     return (unsigned)s < FT_SCHEDULE_COUNT ? names[s] : "?";
+}
+
+const char *ft_rain_stop_name(ft_rain_stop s)
+{
+    static const char *const names[FT_RAIN_STOP_COUNT] = {"full", "first_reject"};
+    return (unsigned)s < FT_RAIN_STOP_COUNT ? names[s] : "?";
 }
 
 const char *ft_engine_name(ft_engine e)

@@ -43,6 +43,7 @@ static void random_scene(ts_rand *r, ft_params *sc, ft_config **initial)
         sc->init = FT_INIT_MAP;
         *initial = ts_random_config(r, sc->width, sc->height, ts_unit(r));
     }
+    sc->rain_stop = (ft_rain_stop)ts_below(r, FT_RAIN_STOP_COUNT); /* R8's two readings */
 }
 
 /* Bitwise equality of two observations. */
@@ -74,7 +75,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
      * tap (which makes the fast engine take its loads from a full pass more
      * often: the others leave it its own schedule of passes). */
     static const uint64_t seeds[] = {1, 20261212};
-    size_t taps_compared = 0, moves_schedule = 0, maps = 0, frozen_seen = 0;
+    size_t taps_compared = 0, moves_schedule = 0, maps = 0, frozen_seen = 0, first_reject = 0;
     for (size_t s = 0; s < 2; s++) {
         ts_rand r = {seeds[s]};
         for (int i = 0; i < 300; i++) {
@@ -119,6 +120,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
             free(mb);
             moves_schedule += sc.schedule == FT_SCHEDULE_MOVE;
             maps += sc.init == FT_INIT_MAP;
+            first_reject += sc.init == FT_INIT_RAIN && sc.rain_stop == FT_RAIN_FIRST_REJECT;
             ft_sim_free(ref);
             ft_sim_free(fast);
             ft_config_free(initial);
@@ -129,6 +131,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
     ck_assert_uint_gt(moves_schedule, 200);
     ck_assert_uint_gt(maps, 100);
     ck_assert_uint_gt(frozen_seen, 100);
+    ck_assert_uint_gt(first_reject, 150); /* R8's rain_stop = first_reject rains */
 }
 END_TEST
 
@@ -222,7 +225,8 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
             ck_assert_int_eq(ft_fast_from_config(f, cfg), FT_OK);
             ft_config_free(cfg);
         } else {
-            ck_assert_int_eq(ft_fast_rain(f, ts_below(&r, 3) ? FT_NO_CAP : ts_below(&r, 200)),
+            ck_assert_int_eq(ft_fast_rain(f, ts_below(&r, 3) ? FT_NO_CAP : ts_below(&r, 200),
+                                          (ft_rain_stop)ts_below(&r, 2)),
                              FT_OK);
         }
         ft_fast_clear_candidates(f);
@@ -251,7 +255,7 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
         ft_fast *f = NULL;
         ck_assert_int_eq(ft_fast_new(50, 50, (uint32_t)(k + 9), &f), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(f), FT_OK);
-        ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(f);
         ft_fast_params p = {c.w_c, c.q, 0.5, true, true};
         for (int t = 0; t < 3; t++)
@@ -273,7 +277,7 @@ START_TEST(R14_compare_loads_can_fail)
      * in their frozen flags. */
     ft_fast *f = NULL;
     ck_assert_int_eq(ft_fast_new(10, 10, 5, &f), FT_OK);
-    ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP), FT_OK);
+    ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
     ft_fast_compute_loads(f, 2.0, 0.5);
     ck_assert_uint_eq(ts_fast_compare_loads(f, 2.0, 0.5), 0);
     ck_assert_uint_gt(ts_fast_compare_loads(f, INFINITY, 0.5), 10);
@@ -284,25 +288,28 @@ END_TEST
 
 START_TEST(R14_fast_rain_equals_ref_rain)
 {
-    /* R8 on wide, narrow and shallow boxes, with and without caps. */
+    /* R8 on wide, narrow and shallow boxes, with and without caps, with
+     * either rain_stop. */
     static const struct {
         int32_t L, H;
         uint64_t cap;
     } cases[] = {{2, 1, FT_NO_CAP}, {2, 50, FT_NO_CAP}, {3, 1, 1},           {500, 3, FT_NO_CAP},
                  {17, 9, 0},        {17, 9, 40},        {80, 80, FT_NO_CAP}, {5, 200, 300}};
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    for (size_t k = 0; k < 2 * (sizeof cases / sizeof cases[0]); k++) {
         ft_params sc;
         ft_params_init(&sc);
-        sc.width = cases[k].L;
-        sc.height = cases[k].H;
-        sc.max_grains = cases[k].cap;
+        sc.width = cases[k / 2].L;
+        sc.height = cases[k / 2].H;
+        sc.max_grains = cases[k / 2].cap;
         sc.taps = 0;
-        sc.seed = (uint32_t)(100 + k);
+        sc.seed = (uint32_t)(100 + k / 2);
+        sc.rain_stop = (ft_rain_stop)(k % 2);
         char *a = NULL, *b = NULL;
         free(ts_run_scene(&sc, NULL, &a));
         sc.engine = FT_ENGINE_FAST;
         free(ts_run_scene(&sc, NULL, &b));
-        ck_assert_msg(strcmp(a, b) == 0, "case %zu: rain differs", k);
+        ck_assert_msg(strcmp(a, b) == 0, "case %zu, rain_stop = %s: rain differs", k / 2,
+                      ft_rain_stop_name(sc.rain_stop));
         free(a);
         free(b);
     }
@@ -323,8 +330,8 @@ START_TEST(R14_move_without_links_equals_move_with_links)
         ck_assert_int_eq(ft_fast_new(L, L, seed, &b), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(a), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(a), FT_OK); /* twice is once */
-        ck_assert_int_eq(ft_fast_rain(a, FT_NO_CAP), FT_OK);
-        ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(a, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(a);
         ft_fast_clear_candidates(b);
         ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true};

@@ -680,6 +680,35 @@ START_TEST(formats8_run_names_are_file_names)
 }
 END_TEST
 
+START_TEST(R8_sweep_lists_rain_stop)
+{
+    /* FORMATS 8: rain_stop = full first_reject makes two points, named by
+     * the rule of run names, each scene with its rain_stop; a value the
+     * key refuses is refused at its column. */
+    const char *text = "width = 10\nrain_stop = full first_reject\nseeds = 2\n";
+    ft_sweep *sw = NULL;
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_parse(text, strlen(text), "s.sweep", NULL, &sw, &d), FT_OK);
+    ck_assert_uint_eq(ft_sweep_runs(sw), 4);
+    char name[256];
+    ft_sweep_name(sw, 2, name, sizeof name);
+    ck_assert_str_eq(name, "width=10_rain_stop=first_reject_seed=1");
+    SCENE(base);
+    SCENE(run);
+    ts_scene_reset(&base);
+    ck_assert_int_eq(ft_sweep_scene(sw, 1, &base, &run, &d), FT_OK);
+    ck_assert_int_eq(run.params.rain_stop, FT_RAIN_FULL);
+    ck_assert_int_eq(ft_sweep_scene(sw, 3, &base, &run, &d), FT_OK);
+    ck_assert_int_eq(run.params.rain_stop, FT_RAIN_FIRST_REJECT);
+    ft_sweep_free(sw);
+    text = "rain_stop = full first\n";
+    ck_assert_int_eq(ft_sweep_parse(text, strlen(text), "s.sweep", NULL, &sw, &d), FT_ERR_SYNTAX);
+    ck_assert_uint_eq(d.line, 1);
+    ck_assert_uint_eq(d.column, 18);
+    ck_assert_ptr_nonnull(strstr(d.text, "expected full or first_reject"));
+}
+END_TEST
+
 /* -------------------------------------------------- the scene's map path */
 
 START_TEST(formats1_scene_owns_its_map_path)
@@ -944,6 +973,7 @@ int main(void)
     tcase_add_test(tc, formats8_index_refusals_and_quoting);
     tcase_add_test(tc, formats8_paths_too_long_are_refused);
     tcase_add_test(tc, formats8_run_names_are_file_names);
+    tcase_add_test(tc, R8_sweep_lists_rain_stop);
     tcase_add_test(tc, formats1_scene_owns_its_map_path);
     tcase_add_test(tc, formats7_draw_log_empty_box_and_u3_spelling);
     tcase_add_test(tc, formats11_checkpoint_round_trip);

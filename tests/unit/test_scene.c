@@ -291,6 +291,24 @@ START_TEST(formats1_schedule_values)
 }
 END_TEST
 
+START_TEST(R8_rain_stop_key_values)
+{
+    /* FORMATS 1: rain_stop = full (the default) or first_reject; accepted
+     * with every init (it acts with init = rain only). */
+    SCENE(sc);
+    ts_scene_reset(&sc);
+    ck_assert_int_eq(sc.params.rain_stop, FT_RAIN_FULL);
+    parse_ok(&sc, "rain_stop = first_reject\n");
+    ck_assert_int_eq(sc.params.rain_stop, FT_RAIN_FIRST_REJECT);
+    ck_assert_uint_eq(given, FT_KEY_RAIN_STOP);
+    parse_ok(&sc, "rain_stop = full\n");
+    ck_assert_int_eq(sc.params.rain_stop, FT_RAIN_FULL);
+    parse_ok(&sc, "init = ground\nrain_stop = first_reject\n");
+    ck_assert_int_eq(sc.params.rain_stop, FT_RAIN_FIRST_REJECT);
+    ck_assert_int_eq(sc.params.init, FT_INIT_GROUND);
+}
+END_TEST
+
 START_TEST(formats1_init_values_and_base_dir)
 {
     SCENE(sc);
@@ -533,6 +551,8 @@ START_TEST(formats1_refuse_words)
 {
     REFUSED("schedule = foo\n", FT_ERR_SYNTAX, 1, 12, "expected tap or move");
     REFUSED("schedule = Tap\n", FT_ERR_SYNTAX, 1, 12, "expected tap or move");
+    REFUSED("rain_stop = first\n", FT_ERR_SYNTAX, 1, 13, "expected full or first_reject");
+    REFUSED("rain_stop = Full\n", FT_ERR_SYNTAX, 1, 13, "expected full or first_reject");
     REFUSED("init = foo\n", FT_ERR_SYNTAX, 1, 8, "expected rain, ground or map:PATH");
     REFUSED("init = map\n", FT_ERR_SYNTAX, 1, 8, "expected rain, ground or map:PATH");
     REFUSED("init = map:\n", FT_ERR_SYNTAX, 1, 12, "missing path");
@@ -782,7 +802,7 @@ START_TEST(formats1_equal_sees_every_key)
     SCENE(a);
     SCENE(b);
     ts_scene_reset(&a);
-    for (int k = 0; k < 14; k++) {
+    for (int k = 0; k < 15; k++) {
         ck_assert_int_eq(ft_scene_copy(&b, &a), FT_OK);
         switch (k) {
         case 0: b.params.width++; break;
@@ -805,6 +825,7 @@ START_TEST(formats1_equal_sees_every_key)
             ck_assert_int_eq(ft_scene_set_map(&b, "b.map"), FT_OK);
             break;
         case 13: b.params.engine = FT_ENGINE_FAST; break;
+        case 14: b.params.rain_stop = FT_RAIN_FIRST_REJECT; break;
         }
         ck_assert_msg(!ft_scene_equal(&a, &b), "change %d not seen", k);
         ts_scene_reset(&a);
@@ -865,6 +886,12 @@ START_TEST(formats1_write_default_scene_text)
     sc.params.record = FT_REC_N | FT_REC_MU; /* always in the order of FORMATS 3 */
     t = scene_text(&sc);
     ck_assert_ptr_nonnull(strstr(t, "\nrecord = mu,N\n"));
+    free(t);
+    /* rain_stop: written only when not full, after engine and precision */
+    sc.params.rain_stop = FT_RAIN_FIRST_REJECT;
+    sc.params.engine = FT_ENGINE_FAST;
+    t = scene_text(&sc);
+    ck_assert_ptr_nonnull(strstr(t, "\nrecord = mu,N\nengine = fast\nrain_stop = first_reject\n"));
     free(t);
 }
 END_TEST
@@ -960,6 +987,7 @@ static void random_scene(ts_rand *r, ft_scene *sc)
     sc->params.schedule = ts_below(r, 2) ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
     sc->params.record = (unsigned)ts_below(r, FT_REC_ALL + 1);
     sc->params.engine = ts_below(r, 2) ? FT_ENGINE_FAST : FT_ENGINE_REF;
+    sc->params.rain_stop = (ft_rain_stop)ts_below(r, FT_RAIN_STOP_COUNT);
 }
 
 START_TEST(formats1_write_then_parse_is_identity)
@@ -972,12 +1000,13 @@ START_TEST(formats1_write_then_parse_is_identity)
             SCENE(back);
             random_scene(&r, &sc);
             char *t = scene_text(&sc);
-            /* every key spelled out: 11 lines, and engine only when it is
-             * fast (the default is left out: FORMATS 1) */
+            /* every key spelled out: 11 lines, and engine and rain_stop
+             * only when they are not their defaults (FORMATS 1) */
             size_t lines = 0;
             for (const char *c = t; *c; c++)
                 lines += *c == '\n';
-            ck_assert_msg(lines == (sc.params.engine == FT_ENGINE_FAST ? 12u : 11u),
+            ck_assert_msg(lines == 11u + (sc.params.engine == FT_ENGINE_FAST) +
+                                       (sc.params.rain_stop != FT_RAIN_FULL),
                           "seed %llu case %d: %zu lines", (unsigned long long)seeds[s], i, lines);
             ft_diag diag;
             ts_scene_reset(&back);
@@ -1098,6 +1127,7 @@ int main(void)
     tcase_add_test(tc, formats1_integers_and_ranges_accepted);
     tcase_add_test(tc, formats1_record_lists);
     tcase_add_test(tc, formats1_schedule_values);
+    tcase_add_test(tc, R8_rain_stop_key_values);
     tcase_add_test(tc, formats1_init_values_and_base_dir);
     tcase_add_test(tc, formats1_map_path_length_limit);
     tcase_add_test(tc, formats1_comments_blank_lines_spaces);

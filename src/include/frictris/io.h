@@ -57,9 +57,10 @@ enum {
     FT_KEY_SCHEDULE = 1u << 9,
     FT_KEY_RECORD = 1u << 10,
     FT_KEY_ENGINE = 1u << 11,
-    FT_KEY_PRECISION = 1u << 12
+    FT_KEY_PRECISION = 1u << 12,
+    FT_KEY_RAIN_STOP = 1u << 13
 };
-#define FT_SCENE_KEY_COUNT 13
+#define FT_SCENE_KEY_COUNT 14
 /* The name of key k (its bit is 1u << k); NULL for k >= FT_SCENE_KEY_COUNT. */
 FT_EXPORT const char *ft_scene_key_name(size_t k);
 /* The k of the key spelled name[0 .. len), or -1. */

@@ -267,11 +267,22 @@ typedef void (*ft_step_hook)(void *ctx, const ft_config *cfg, ft_step what, int6
  * returns the moves made.  hook may be NULL. */
 FT_EXPORT size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
                                  void *hook_ctx);
+/* R8's two readings of when the rain stops: rain_stop = full (the default)
+ * rains until the top row admits no grain; rain_stop = first_reject ends at
+ * the first drop that is not admissible, after its two draws. */
+typedef enum ft_rain_stop { FT_RAIN_FULL = 0, FT_RAIN_FIRST_REJECT } ft_rain_stop;
+#define FT_RAIN_STOP_COUNT 2
+/* "full", "first_reject"; "?" outside the enum. */
+FT_EXPORT const char *ft_rain_stop_name(ft_rain_stop s);
+
 /* R8: rain into cfg (normally empty) until the top row admits no grain or N
  * reaches max_grains (FT_NO_CAP: no cap).  Cannot fail on a configuration
- * of ft_config_new (FT_OK). */
+ * of ft_config_new (FT_OK).  rain_stop = full. */
 FT_EXPORT ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
                                    ft_step_hook hook, void *hook_ctx);
+/* R8 with either reading of its stop (ft_deposit_rain is FT_RAIN_FULL). */
+FT_EXPORT ft_error ft_deposit_rain_until(ft_config *cfg, uint64_t max_grains, ft_rain_stop stop,
+                                         ft_rng *rng, ft_step_hook hook, void *hook_ctx);
 
 /* ---------------------------------------------------------- loads (R10) */
 
@@ -429,11 +440,12 @@ typedef struct ft_params {
     unsigned record; /* FT_REC_* bits */
     ft_engine engine;
     ft_precision precision; /* anything but DOUBLE needs engine = ref */
+    ft_rain_stop rain_stop; /* R8's stop (init = rain only) */
 } ft_params;
 
 /* The defaults of spec/MODEL.md: L = H = 40, w_c = 12, p_up = q = 0.5,
  * seed = 1, taps = 1000, init = rain, no cap, schedule = tap, every
- * observable, engine = ref, precision = double. */
+ * observable, engine = ref, precision = double, rain_stop = full. */
 FT_EXPORT void ft_params_init(ft_params *p);
 
 /* Checks every parameter's range, the box against the caps and that a

@@ -340,8 +340,9 @@ class Model:
         """R8's stopping test: is some (s, o) of row H-1 admissible(s, o, no grain)?"""
         return any(self.admissible(s, o, NO_GRAIN) for s in self.rows[-1] for o in (A, B))
 
-    def rain(self, max_grains):
-        """R8: drops into the top row; grains are numbered in placement order."""
+    def rain(self, max_grains, rain_stop="full"):
+        """R8: drops into the top row; grains are numbered in placement order.
+        rain_stop = first_reject ends the rain at the first rejected drop."""
         top = self.rows[-1]
         open_pair = self.top_row_open()
         drop = 0
@@ -362,6 +363,8 @@ class Model:
                 # Only an accepted drop changes the box, so only then can
                 # the stopping test change.
                 open_pair = self.top_row_open()
+            elif rain_stop == "first_reject":
+                return             # after the rejected drop's two draws
             drop += 1              # (a rejected drop spends its two draws)
 
     # -- R9 Obstacles -------------------------------------------------------
@@ -599,7 +602,8 @@ def map_text(model):
 
 DEFAULTS = {"width": 40, "height": 40, "w_c": 12.0, "p_up": 0.5, "q": 0.5, "seed": 1,
             "taps": 1000, "init": "rain", "max_grains": None, "schedule": "tap",
-            "record": ["rho", "mu", "R", "phi", "N"], "engine": "ref", "precision": "double"}
+            "record": ["rho", "mu", "R", "phi", "N"], "engine": "ref", "precision": "double",
+            "rain_stop": "full"}
 OBSERVABLES = ["rho", "mu", "R", "phi", "N"]
 
 
@@ -661,6 +665,10 @@ def value_of(key, value, where, folder):
     if key == "engine":                   # R14: selects frictris's engine only
         if value not in ("ref", "fast"):
             refuse(where, f"engine = {value}: must be ref or fast")
+        return value
+    if key == "rain_stop":                # R8: when the rain ends
+        if value not in ("full", "first_reject"):
+            refuse(where, f"rain_stop = {value}: must be full or first_reject")
         return value
     if key == "precision":                # R15 is not part of this example
         if value != "double":
@@ -728,7 +736,7 @@ def run(scene, draws_file):
     if draws_file:
         draws_file.write("# frictris draw log (tests/conform/python/frictris.py), FORMATS.md section 7\n")
     if scene["init"] == "rain":
-        model.rain(scene["max_grains"])                  # R8
+        model.rain(scene["max_grains"], scene["rain_stop"])  # R8
     elif scene["init"] == "ground":
         model.ground()                                   # R5
     else:
