@@ -3,8 +3,8 @@
  * Bytes -> a scene: L in [2, 8], H in [1, 8] with L H <= 16 once L > 2;
  * w_c, q, p_up among their extremes or any (w_c = inf for one input in
  * eight, or from the list); a seed; 0-2 taps; either schedule; any subset
- * of the observables; rain (sometimes capped, either rain_stop), ground or
- * a drawn map.
+ * of the observables (mu_pile sometimes); rain (sometimes capped, either
+ * rain_stop), ground or a drawn map.
  * Properties: after every placement, fall, move and turn, the grain that
  * changed stands on a site, list and map agree on it, it is not left on
  * the site it came from, R3 holds around it, and N is unchanged (one more
@@ -104,7 +104,8 @@ static ft_obs observe(ft_sim *sim, uint64_t t, size_t n)
 {
     ft_obs o = *ft_sim_observe(sim);
     FUZZ_ASSERT(o.rho >= 0 && o.rho <= 1 && o.mu >= 0 && o.mu <= 1 && o.R >= 0 && o.R <= 1 &&
-                    o.phi >= 0 && o.phi <= 1 && o.N == n && o.t == t,
+                    o.phi >= 0 && o.phi <= 1 && o.mu_pile >= 0 && o.mu_pile <= 1 && o.N == n &&
+                    o.t == t,
                 "observables at t = %llu", (unsigned long long)t);
     return o;
 }
@@ -118,7 +119,7 @@ static void compare(ft_sim *a, ft_sim *b, uint64_t t, size_t n, const char *what
 {
     ft_obs u = observe(a, t, n), v = observe(b, t, n);
     FUZZ_ASSERT(same_bits(u.rho, v.rho) && same_bits(u.mu, v.mu) && same_bits(u.R, v.R) &&
-                    same_bits(u.phi, v.phi),
+                    same_bits(u.phi, v.phi) && same_bits(u.mu_pile, v.mu_pile),
                 "%s: the observables of t = %llu differ", what, (unsigned long long)t);
     FUZZ_ASSERT(ft_config_equal(ft_sim_config(a), ft_sim_config(b)),
                 "%s: the configurations after tap %llu differ", what, (unsigned long long)t);
@@ -195,8 +196,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         sc.init = FT_INIT_MAP;
         initial = fdp_config(&p, sc.width, sc.height);
     }
-    /* R8: either rain_stop (drawn last: the corpus's inputs keep full) */
+    /* R8: either rain_stop; R12: mu_pile recorded sometimes (drawn last:
+     * the corpus's inputs keep full and the default record) */
     sc.rain_stop = fdp_bool(&p) ? FT_RAIN_FIRST_REJECT : FT_RAIN_FULL;
+    if (fdp_bool(&p))
+        sc.record |= FT_REC_MU_PILE;
 
     /* R14: the reference, checked step by step, against the fast engine;
      * R13: with w_c = inf, also against w_c = 1e18 (either engine). */

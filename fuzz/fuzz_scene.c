@@ -26,7 +26,7 @@ static void check_ranges(const ft_scene *scene)
     FUZZ_ASSERT(sc->seed >= 1, "seed 0");
     FUZZ_ASSERT(sc->taps <= FT_MAX_TAPS, "taps %llu", (unsigned long long)sc->taps);
     FUZZ_ASSERT(sc->max_grains == FT_NO_CAP || sc->max_grains <= FT_MAX_SITES, "max_grains");
-    FUZZ_ASSERT((sc->record & ~(unsigned)FT_REC_ALL) == 0, "record %u", sc->record);
+    FUZZ_ASSERT((sc->record & ~(unsigned)FT_REC_KNOWN) == 0, "record %u", sc->record);
     FUZZ_ASSERT(sc->init == FT_INIT_RAIN || sc->init == FT_INIT_GROUND || sc->init == FT_INIT_MAP,
                 "init");
     FUZZ_ASSERT(sc->schedule == FT_SCHEDULE_TAP || sc->schedule == FT_SCHEDULE_MOVE, "schedule");

@@ -407,7 +407,7 @@ typedef struct move_counts {
 static move_counts count_move(int32_t L, int quick)
 {
     move_counts mc = {0, 0, 0, 0, 0};
-    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true};
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, true, false};
     int taps = quick ? 2 : 20;
     ft_fast *f = warmed_fast(L, &p, quick ? 2u : 10u);
     double t0 = now();
@@ -483,7 +483,7 @@ static size_work work_of_size(int32_t L, int quick)
     ft_fast_stats d = {0, 0, 0, 0};
     uint64_t raws = 0;
     for (uint64_t r = 0; r < reps; r++) {
-        ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
+        ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, false};
         ft_fast *f = warmed_fast(L, &p, quick ? 3u : WARM);
         ft_fast_stats a = ft_fast_get_stats(f);
         uint64_t r0 = ft_rng_count(f->rng);
@@ -524,7 +524,7 @@ typedef struct late_work {
 static late_work late_of(int32_t L, unsigned warm, int quick)
 {
     late_work lw = {0, 0, 0, 0};
-    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, false};
     ft_fast *f = warmed_fast(L, &p, warm);
     lw.grains = (double)ft_fast_count(f);
     uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / lw.grains);
@@ -564,7 +564,7 @@ typedef struct phases {
 static phases phases_of(int32_t L, unsigned warm, int quick)
 {
     phases ph = {0, 0, 0, 0, 0, 0};
-    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false};
+    ft_fast_params p = {0.45 * L, 0.5, 0.5, false, false, false};
     ft_fast *f = warmed_fast(L, &p, warm);
     uint64_t falls0 = ft_fast_get_stats(f).fall_steps;
     uint64_t taps = (uint64_t)ceil(grain_taps_budget(quick, FT_ENGINE_FAST) / 4 /

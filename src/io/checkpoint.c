@@ -39,6 +39,7 @@ void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim)
     snprintf(c->program, sizeof c->program, "%s", FT_VERSION);
     snprintf(c->spec, sizeof c->spec, "%s", FT_SPEC_VERSION);
     c->last = *ft_sim_observe(sim);
+    c->record = ft_sim_params(sim)->record;
     ft_rng_get_state(ft_sim_rng(sim), &c->rng);
 }
 
@@ -87,7 +88,10 @@ ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out)
         c->spec);
     put(&h, "tap %" PRIu64 "\n", o->t);
     /* the observation as the trace spells it: "%.17g" reads back exactly */
-    put(&h, "last %.17g %.17g %.17g %.17g %zu\n", o->rho, o->mu, o->R, o->phi, o->N);
+    put(&h, "last %.17g %.17g %.17g %.17g %zu", o->rho, o->mu, o->R, o->phi, o->N);
+    if (c->record & FT_REC_MU_PILE) /* only then: every other checkpoint as before */
+        put(&h, " %.17g", o->mu_pile);
+    put(&h, "\n");
     put(&h, "rng %" PRIu32 " %" PRIu64 "\n", c->rng.index, c->rng.count);
     for (size_t k = 0; k < FT_RNG_WORDS; k += WORDS_PER_LINE) {
         char line[WORDS_PER_LINE * 9 + 1];
@@ -119,8 +123,9 @@ typedef struct reader {
     const char *file;
     ft_diag *diag;
     ft_text_line ln;
-    size_t n_column; /* where the last observation's N stands */
-    size_t map_line; /* the map's first line */
+    size_t n_column;    /* where the last observation's N stands */
+    size_t last_fields; /* its fields: 6 with mu_pile */
+    size_t map_line;    /* the map's first line */
 } reader;
 
 static ft_error fail(reader *r, ft_error code, size_t column, const char *what)
@@ -237,8 +242,9 @@ static ft_error hex_field(reader *r, const char *f, size_t flen, size_t digits, 
     return FT_OK;
 }
 
-/* A line "key A B ..." of exactly n fields. */
-static ft_error fields(reader *r, const char *key, size_t n, const char **f, size_t *flen)
+/* A line "key A B ..." of lo to n fields; *got learns how many. */
+static ft_error fields_of(reader *r, const char *key, size_t lo, size_t n, const char **f,
+                          size_t *flen, size_t *got_out)
 {
     const char *rest = NULL;
     size_t rest_len = 0;
@@ -250,13 +256,24 @@ static ft_error fields(reader *r, const char *key, size_t n, const char **f, siz
         if (flen[k] == 0)
             return fail(r, FT_ERR_SYNTAX, (size_t)(f[k] - r->ln.start) + 1,
                         "fields are separated by exactly one space");
-    if (got != n) {
+    if (got < lo || got > n) {
         char what[96];
-        snprintf(what, sizeof what, "'%s' takes %zu field%s, found %zu", key, n, n > 1 ? "s" : "",
-                 got);
+        if (lo == n)
+            snprintf(what, sizeof what, "'%s' takes %zu field%s, found %zu", key, n,
+                     n > 1 ? "s" : "", got);
+        else
+            snprintf(what, sizeof what, "'%s' takes %zu or %zu fields, found %zu", key, lo, n, got);
         return fail(r, FT_ERR_SYNTAX, r->ln.len + 1, what);
     }
+    *got_out = got;
     return FT_OK;
+}
+
+/* A line "key A B ..." of exactly n fields. */
+static ft_error fields(reader *r, const char *key, size_t n, const char **f, size_t *flen)
+{
+    size_t got = 0;
+    return fields_of(r, key, n, n, f, flen, &got);
 }
 
 /* The first line: the format and its version. */
@@ -363,7 +380,7 @@ static ft_error read_numbers(reader *r, ft_checkpoint *c)
     if (err == FT_OK)
         err = uint_field(r, f[0], fl[0], FT_MAX_TAPS, "tap", &c->last.t);
     if (err == FT_OK)
-        err = fields(r, "last", 5, f, fl);
+        err = fields_of(r, "last", 5, 6, f, fl, &r->last_fields); /* mu_pile: 6 */
     double *reals[4] = {&c->last.rho, &c->last.mu, &c->last.R, &c->last.phi};
     static const char *const names[4] = {"rho", "mu", "R", "phi"};
     for (int k = 0; k < 4 && err == FT_OK; k++)
@@ -372,6 +389,8 @@ static ft_error read_numbers(reader *r, ft_checkpoint *c)
         c->last.N = (size_t)v[0];
         r->n_column = (size_t)(f[4] - r->ln.start) + 1;
     }
+    if (err == FT_OK && r->last_fields == 6)
+        err = real_field(r, f[5], fl[5], "mu_pile", &c->last.mu_pile);
     if (err == FT_OK)
         err = fields(r, "rng", 2, f, fl);
     if (err == FT_OK &&
@@ -460,7 +479,7 @@ static ft_error read_texts(reader *r, ft_checkpoint *c)
 /* The fields that must agree with each other: the tap with the scene's
  * taps, the map's box with the scene's (unless the map defines it), N
  * with the map's grains. */
-static ft_error read_agreement(reader *r, const ft_checkpoint *c)
+static ft_error read_agreement(reader *r, ft_checkpoint *c)
 {
     const ft_params *p = &c->scene.params;
     int32_t L = ft_config_width(c->cfg), H = ft_config_height(c->cfg);
@@ -477,6 +496,15 @@ static ft_error read_agreement(reader *r, const ft_checkpoint *c)
                     (long)L, (long)H, (long)p->width, (long)p->height);
         return FT_ERR_RANGE;
     }
+    /* FORMATS.md section 11: mu_pile in last exactly when it is recorded */
+    bool pile = (p->record & FT_REC_MU_PILE) != 0;
+    if (pile != (r->last_fields == 6)) {
+        ft_diag_set(r->diag, FT_ERR_SYNTAX, r->file, 5, 1,
+                    "the last observation has %zu fields, the scene %s mu_pile: it takes %d",
+                    r->last_fields, pile ? "records" : "does not record", pile ? 6 : 5);
+        return FT_ERR_SYNTAX;
+    }
+    c->record = p->record;
     if (c->last.N != ft_config_grain_count(c->cfg)) {
         ft_diag_set(r->diag, FT_ERR_SYNTAX, r->file, 5, r->n_column,
                     "N = %zu: the last observation's N is not the map's number of grains (%zu)",
@@ -490,7 +518,7 @@ ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file, ft_
                              ft_diag *diag)
 {
     ft_diag_clear(diag);
-    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, 0, 0};
+    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, 0, 0, 0};
     ft_error err = read_format(&r);
     if (err == FT_OK)
         err = read_sum(&r);

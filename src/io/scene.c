@@ -413,9 +413,10 @@ static ft_error p_record(ft_scene *sc, const char *key, const char *v, const cha
         while (v[i] == ' ')
             i++;
         if (len == 0 || found < 0) {
-            ft_diag_set(w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + start,
-                        "%s = %s: expected a comma-separated list of rho, mu, R, phi, N (or none)",
-                        key, v);
+            ft_diag_set(
+                w->diag, FT_ERR_SYNTAX, w->file, w->line, w->column + start,
+                "%s = %s: expected a comma-separated list of rho, mu, R, phi, N, mu_pile (or none)",
+                key, v);
             return FT_ERR_SYNTAX;
         }
         if (bits & (1u << found)) {

@@ -32,7 +32,8 @@ ft_error ft_trace_write_header(unsigned record, FILE *out)
 size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
 {
     /* "%.17g" reads back to the same binary64 (FORMATS.md section 3): at
-     * most 24 bytes a real, 20 an integer, so 5 * 25 + 21 + 1 < 160. */
+     * most 24 bytes a real; t <= 10^12 (13 digits), N <= 2^24 (8): so
+     * 13 + 5 * 25 + 9 + 2 = 149 < 160. */
     double v[4] = {obs->rho, obs->mu, obs->R, obs->phi};
     int n = snprintf(buf, FT_TRACE_LINE_MAX, "%" PRIu64, obs->t);
     for (int k = 0; k < 4; k++)
@@ -40,6 +41,8 @@ size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
             n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", v[k]);
     if (record & FT_REC_N)
         n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%zu", obs->N);
+    if (record & FT_REC_MU_PILE) /* R12: last, after N */
+        n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", obs->mu_pile);
     buf[n++] = '\n';
     buf[n] = '\0';
     return (size_t)n;
@@ -61,6 +64,7 @@ void ft_trace_clear(ft_trace *tr)
     free(tr->mu);
     free(tr->R);
     free(tr->phi);
+    free(tr->mu_pile);
     memset(tr, 0, sizeof *tr);
 }
 
@@ -135,8 +139,8 @@ static ft_error grow(ft_trace *tr, size_t *cap)
     if (tr->n < *cap)
         return FT_OK;
     size_t next = *cap ? *cap * 2 : 1024;
-    double **col[5] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi};
-    for (int c = 0; c < 5; c++) {
+    double **col[6] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi, &tr->mu_pile};
+    for (int c = 0; c < 6; c++) {
         double *bigger = next > SIZE_MAX / sizeof **col[c]
                              ? NULL
                              : realloc(*col[c], next * sizeof **col[c]);
@@ -201,7 +205,7 @@ static ft_error read_data_line(ft_trace_reader *r)
                     "blank line: a trace has one line per tap and no blank lines");
         return FT_ERR_SYNTAX;
     }
-    double v[6] = {NAN, NAN, NAN, NAN, NAN, NAN};
+    double v[FT_OBS_COUNT + 1] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
     int k = 0;
     size_t extra = r->len + 1; /* the column of the first value too many, or past the end */
     for (const char *q = p;; k++) {
@@ -227,10 +231,11 @@ static ft_error read_data_line(ft_trace_reader *r)
     if (err != FT_OK)
         return err;
     size_t i = r->tr.n++;
-    double *col[4] = {r->tr.rho, r->tr.mu, r->tr.R, r->tr.phi};
+    double *col[FT_OBS_COUNT] = {r->tr.rho, r->tr.mu, r->tr.R, r->tr.phi, NULL, r->tr.mu_pile};
     r->tr.t[i] = v[0];
-    for (int c = 0; c < 4; c++)
-        col[c][i] = r->col_of[c] > 0 ? v[r->col_of[c]] : NAN;
+    for (int c = 0; c < FT_OBS_COUNT; c++)
+        if (col[c] != NULL) /* N is not kept */
+            col[c][i] = r->col_of[c] > 0 ? v[r->col_of[c]] : NAN;
     return FT_OK;
 }
 

@@ -20,8 +20,9 @@ typedef struct ft_engine_ops {
     void (*destroy)(void *state);
     /* R11: tap number t; *in_region receives the grains that started the
      * tap in the bottom region, *moved those of them that moved or turned
-     * (only when mu is recorded; else 0). */
-    void (*tap)(void *state, uint64_t t, size_t *in_region, size_t *moved);
+     * (only when mu is recorded; else 0), *moved_pile every grain that
+     * moved or turned (only when mu_pile is recorded; else 0). */
+    void (*tap)(void *state, uint64_t t, size_t *in_region, size_t *moved, size_t *moved_pile);
     size_t (*grain_count)(const void *state);
     /* R12's rho of the configuration as it stands. */
     double (*bottom_density)(const void *state);

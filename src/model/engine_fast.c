@@ -551,11 +551,15 @@ void ft_fast_tap_end(ft_fast *f, size_t *in_region, size_t *moved)
         if (relax(f) > 0)
             f->loads_valid = false;
     }
-    size_t mobile = 0;
+    size_t mobile = 0, pile = 0;
     for (size_t i = 0; f->tap.track_moves && i < f->tap_region; i++)
         mobile += f->moved[i];
+    /* R12's mu_pile: the moved flags of every grain */
+    for (size_t i = 0; f->tap.track_pile && i < f->n; i++)
+        pile += f->moved[i];
     *in_region = f->tap_region;
     *moved = mobile;
+    f->tap_moved_pile = pile;
 }
 
 void ft_fast_tap(ft_fast *f, const ft_fast_params *p, size_t *in_region, size_t *moved)
@@ -567,6 +571,7 @@ void ft_fast_tap(ft_fast *f, const ft_fast_params *p, size_t *in_region, size_t 
 }
 
 size_t ft_fast_count(const ft_fast *f) { return f->n; }
+size_t ft_fast_moved_pile(const ft_fast *f) { return f->tap_moved_pile; }
 ft_fast_stats ft_fast_get_stats(const ft_fast *f) { return f->stats; }
 
 double ft_fast_bottom_density(const ft_fast *f)
@@ -654,13 +659,19 @@ static ft_error fast_create(const ft_params *p, const ft_config *initial,
     return FT_OK;
 }
 
-static void fast_tap(void *state, uint64_t t, size_t *in_region, size_t *moved)
+static void fast_tap(void *state, uint64_t t, size_t *in_region, size_t *moved, size_t *moved_pile)
 {
     (void)t;
     fast_engine *e = state;
-    ft_fast_params fp = {e->p.w_c, e->p.q, e->p.p_up, e->p.schedule == FT_SCHEDULE_MOVE,
-                         (e->p.record & FT_REC_MU) != 0};
+    bool pile = (e->p.record & FT_REC_MU_PILE) != 0;
+    ft_fast_params fp = {e->p.w_c,
+                         e->p.q,
+                         e->p.p_up,
+                         e->p.schedule == FT_SCHEDULE_MOVE,
+                         (e->p.record & FT_REC_MU) != 0 || pile,
+                         pile};
     ft_fast_tap(e->f, &fp, in_region, moved);
+    *moved_pile = ft_fast_moved_pile(e->f);
     e->cfg_stale = true;
     e->loads_copied = false;
 }

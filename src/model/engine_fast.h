@@ -34,7 +34,8 @@ typedef struct ft_fast_stats {
 typedef struct ft_fast_params {
     double w_c, q, p_up;
     bool move_schedule;
-    bool track_moves; /* mu recorded: keep the moved flags */
+    bool track_moves; /* mu or mu_pile recorded: keep the moved flags */
+    bool track_pile;  /* mu_pile recorded: count them over every grain */
 } ft_fast_params;
 
 typedef struct ft_fast {
@@ -77,6 +78,7 @@ typedef struct ft_fast {
     ft_fast_params tap;
     ft_index_divisor pick; /* I(N) of the tap's picks, N fixed for the tap */
     size_t tap_region;
+    size_t tap_moved_pile; /* R12: the last tap's grains that moved (track_pile) */
     bool tap_changed;
 } ft_fast;
 
@@ -130,6 +132,9 @@ void ft_fast_tap(ft_fast *f, const ft_fast_params *p, size_t *in_region, size_t 
 size_t ft_fast_tap_begin(ft_fast *f, const ft_fast_params *p);
 bool ft_fast_tap_step(ft_fast *f);
 void ft_fast_tap_end(ft_fast *f, size_t *in_region, size_t *moved);
+/* R12's mu_pile count of the last tap: every grain that moved or turned
+ * (0 unless the tap's track_pile). */
+size_t ft_fast_moved_pile(const ft_fast *f);
 
 /* Writes the grid into cfg, a box of the same size, replacing what it held:
  * grains in site order.  Cannot fail. */

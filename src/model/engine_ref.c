@@ -208,7 +208,7 @@ static void excite(ref_engine *e, uint64_t t, size_t step)
 }
 
 /* R11: one tap. */
-static void ref_tap(void *state, uint64_t t, size_t *in_region, size_t *moved)
+static void ref_tap(void *state, uint64_t t, size_t *in_region, size_t *moved, size_t *moved_pile)
 {
     ref_engine *e = state;
     ft_config *cfg = e->cfg;
@@ -236,8 +236,13 @@ static void ref_tap(void *state, uint64_t t, size_t *in_region, size_t *moved)
     size_t mobile = 0;
     for (size_t i = 0; (e->p.record & FT_REC_MU) && i < region; i++)
         mobile += e->moved[i];
+    /* R12's mu_pile: every grain that moved (counted when it is recorded) */
+    size_t pile = 0;
+    for (size_t i = 0; (e->p.record & FT_REC_MU_PILE) && i < n; i++)
+        pile += e->moved[i];
     *in_region = region;
     *moved = mobile;
+    *moved_pile = pile;
 }
 
 static size_t ref_grain_count(const void *state) { return ((const ref_engine *)state)->cfg->n; }

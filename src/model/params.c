@@ -54,7 +54,7 @@ ft_error ft_params_check(const ft_params *p, ft_diag *diag)
         return err;
     if (p->seed == 0 || !(p->w_c >= 0.0) || !(p->p_up >= 0.0 && p->p_up <= 1.0) ||
         !(p->q >= 0.0 && p->q <= 1.0) || p->taps > FT_MAX_TAPS ||
-        (p->record & ~(unsigned)FT_REC_ALL) != 0 ||
+        (p->record & ~(unsigned)FT_REC_KNOWN) != 0 ||
         (p->max_grains != FT_NO_CAP && p->max_grains > FT_MAX_SITES) ||
         (unsigned)p->init >= FT_INIT_COUNT || (unsigned)p->schedule >= FT_SCHEDULE_COUNT ||
         (unsigned)p->engine >= FT_ENGINE_COUNT || (unsigned)p->precision >= FT_PRECISION_COUNT ||

@@ -18,7 +18,7 @@ int32_t ft_obs_region_rows(int32_t height) { return ft_rule_region_rows(height);
 
 const char *ft_obs_name(size_t k)
 {
-    static const char *const names[FT_OBS_COUNT] = {"rho", "mu", "R", "phi", "N"};
+    static const char *const names[FT_OBS_COUNT] = {"rho", "mu", "R", "phi", "N", "mu_pile"};
     return k < FT_OBS_COUNT ? names[k] : NULL;
 }
 

@@ -38,12 +38,12 @@ static ft_error supported(const ft_params *p, const ft_sim_options *options)
     return FT_OK;
 }
 
-/* R12 for the configuration as it stands, at tap t with mobility mu.  R13:
- * the loads only when a recorded observable needs them. */
-static void observe(ft_sim *sim, uint64_t t, double mu)
+/* R12 for the configuration as it stands, at tap t with mobilities mu and
+ * mu_pile.  R13: the loads only when a recorded observable needs them. */
+static void observe(ft_sim *sim, uint64_t t, double mu, double mu_pile)
 {
     size_t n = sim->ops->grain_count(sim->state);
-    ft_obs obs = {t, sim->ops->bottom_density(sim->state), mu, 0.0, 0.0, n};
+    ft_obs obs = {t, sim->ops->bottom_density(sim->state), mu, 0.0, 0.0, n, mu_pile};
     if (n > 0 && (sim->p.record & (FT_REC_R | FT_REC_PHI))) {
         const ft_totals *tot = sim->ops->totals(sim->state);
         obs.R = (tot->WL + tot->WR) / (double)n;
@@ -99,12 +99,13 @@ ft_error ft_sim_new(const ft_params *p, const ft_config *initial, const ft_sim_o
     }
     ft_error err = sim_create(&run, &run, initial, options, out);
     if (err == FT_OK)
-        observe(*out, 0, 0.0); /* R12: t = 0, mu = 0 */
+        observe(*out, 0, 0.0, 0.0); /* R12: t = 0, mu = mu_pile = 0 */
     return err;
 }
 
 /* The observables of a resumed state are those its saver recorded, bit
- * for bit (what R12 computes from the configuration; mu is not). */
+ * for bit (what R12 computes from the configuration; mu and mu_pile are
+ * not). */
 static bool same_obs(const ft_obs *a, const ft_obs *b, unsigned record)
 {
     bool loads = a->N > 0 && (record & (FT_REC_R | FT_REC_PHI));
@@ -143,7 +144,7 @@ ft_error ft_sim_resume(const ft_params *p, const ft_config *cfg, const ft_rng_st
     if (err != FT_OK)
         return err;
     (void)ft_rng_set_state(sim->ops->rng(sim->state), rng); /* its index is checked */
-    observe(sim, last->t, last->mu);
+    observe(sim, last->t, last->mu, last->mu_pile);
     if (!same_obs(&sim->obs, last, sim->p.record)) {
         ft_sim_free(sim);
         return FT_ERR_STATE;
@@ -168,11 +169,14 @@ ft_error ft_sim_set_hook(ft_sim *sim, ft_step_hook fn, void *ctx)
 void ft_sim_tap(ft_sim *sim)
 {
     uint64_t t = sim->obs.t + 1;
-    size_t in_region = 0, moved = 0;
-    sim->ops->tap(sim->state, t, &in_region, &moved);
-    /* R12: mu over the grains that started the tap in the bottom region. */
+    size_t in_region = 0, moved = 0, moved_pile = 0;
+    sim->ops->tap(sim->state, t, &in_region, &moved, &moved_pile);
+    /* R12: mu over the grains that started the tap in the bottom region;
+     * mu_pile over every grain (0 if N = 0). */
     bool track_mu = (sim->p.record & FT_REC_MU) != 0;
-    observe(sim, t, track_mu && in_region > 0 ? (double)moved / (double)in_region : 0.0);
+    size_t n = sim->ops->grain_count(sim->state);
+    observe(sim, t, track_mu && in_region > 0 ? (double)moved / (double)in_region : 0.0,
+            n > 0 ? (double)moved_pile / (double)n : 0.0);
 }
 
 const ft_obs *ft_sim_observe(const ft_sim *sim) { return &sim->obs; }

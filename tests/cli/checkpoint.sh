@@ -43,7 +43,7 @@ same() { # same A B: the run's three outputs are byte-identical
 scenes=(
     "--set width=40 --set height=40 --set taps=10000 --set engine=ref --set w_c=10"
     "--set width=40 --set height=40 --set taps=20000 --set engine=fast --set w_c=20"
-    "--set width=16 --set height=16 --set taps=15000 --set engine=ref --set schedule=move"
+    "--set width=16 --set height=16 --set taps=15000 --set engine=ref --set schedule=move --set record=rho,mu,R,phi,N,mu_pile"
     "--set width=24 --set height=24 --set taps=8000 --set engine=fast --set schedule=move --set q=0.3"
 )
 kills=0

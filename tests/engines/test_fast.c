@@ -32,7 +32,7 @@ static void random_scene(ts_rand *r, ft_params *sc, ft_config **initial)
     sc->seed = (uint32_t)(1 + ts_below(r, UINT32_MAX));
     sc->taps = ts_below(r, 26);
     sc->schedule = ts_below(r, 2) ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
-    sc->record = (unsigned)ts_below(r, FT_REC_ALL + 1);
+    sc->record = (unsigned)ts_below(r, FT_REC_KNOWN + 1); /* mu_pile too (R12) */
     if (ts_below(r, 4) == 0)
         sc->max_grains = ts_below(r, 80);
     *initial = NULL;
@@ -51,7 +51,8 @@ static int same_obs(const ft_obs *a, const ft_obs *b)
 {
     return a->t == b->t && a->N == b->N && memcmp(&a->rho, &b->rho, sizeof a->rho) == 0 &&
            memcmp(&a->mu, &b->mu, sizeof a->mu) == 0 && memcmp(&a->R, &b->R, sizeof a->R) == 0 &&
-           memcmp(&a->phi, &b->phi, sizeof a->phi) == 0;
+           memcmp(&a->phi, &b->phi, sizeof a->phi) == 0 &&
+           memcmp(&a->mu_pile, &b->mu_pile, sizeof a->mu_pile) == 0;
 }
 
 /* Loads and totals equal bit for bit; returns the first differing site or
@@ -76,6 +77,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
      * often: the others leave it its own schedule of passes). */
     static const uint64_t seeds[] = {1, 20261212};
     size_t taps_compared = 0, moves_schedule = 0, maps = 0, frozen_seen = 0, first_reject = 0;
+    size_t pile_moves = 0;
     for (size_t s = 0; s < 2; s++) {
         ts_rand r = {seeds[s]};
         for (int i = 0; i < 300; i++) {
@@ -92,10 +94,11 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
                 ft_obs a = *ft_sim_observe(ref), b = *ft_sim_observe(fast);
                 ck_assert_msg(same_obs(&a, &b),
                               "seed %llu case %d tap %llu: rho %.17g/%.17g mu %.17g/%.17g R "
-                              "%.17g/%.17g phi %.17g/%.17g N %zu/%zu",
+                              "%.17g/%.17g phi %.17g/%.17g N %zu/%zu mu_pile %.17g/%.17g",
                               (unsigned long long)seeds[s], i, (unsigned long long)t, a.rho, b.rho,
-                              a.mu, b.mu, a.R, b.R, a.phi, b.phi, a.N, b.N);
+                              a.mu, b.mu, a.R, b.R, a.phi, b.phi, a.N, b.N, a.mu_pile, b.mu_pile);
                 taps_compared++;
+                pile_moves += a.mu_pile > 0.0; /* R12: mu_pile recorded and not 0 */
                 if (every_tap || t == sc.taps) {
                     long d = loads_differ(ft_sim_loads(ref), ft_sim_loads(fast));
                     ck_assert_msg(d == -1, "seed %llu case %d tap %llu: loads differ at %ld",
@@ -132,6 +135,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
     ck_assert_uint_gt(maps, 100);
     ck_assert_uint_gt(frozen_seen, 100);
     ck_assert_uint_gt(first_reject, 150); /* R8's rain_stop = first_reject rains */
+    ck_assert_uint_gt(pile_moves, 1000);  /* R12's mu_pile compared where it is not 0 */
 }
 END_TEST
 
@@ -230,7 +234,7 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
                              FT_OK);
         }
         ft_fast_clear_candidates(f);
-        ft_fast_params p = {c.w_c, c.q, ts_below(&r, 2) ? 0.5 : ts_unit(&r), true, true};
+        ft_fast_params p = {c.w_c, c.q, ts_below(&r, 2) ? 0.5 : ts_unit(&r), true, true, false};
         for (int t = 0; t < 10; t++) {
             size_t before = 0;
             ft_fast_compute_loads(f, c.w_c, c.q);
@@ -257,7 +261,7 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
         ck_assert_int_eq(ft_fast_keep_links(f), FT_OK);
         ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(f);
-        ft_fast_params p = {c.w_c, c.q, 0.5, true, true};
+        ft_fast_params p = {c.w_c, c.q, 0.5, true, true, false};
         for (int t = 0; t < 3; t++)
             checked_tap(f, &p, &c);
         ck_assert_msg(c.bad == 0, "deep case %zu: %zu loads differ, first at check %zu", k, c.bad,
@@ -334,7 +338,7 @@ START_TEST(R14_move_without_links_equals_move_with_links)
         ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(a);
         ft_fast_clear_candidates(b);
-        ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true};
+        ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true, false};
         for (int t = 0; t < 4; t++) {
             size_t ra = 0, ma = 0, rb = 0, mb = 0;
             ft_fast_tap(a, &p, &ra, &ma);
@@ -476,7 +480,7 @@ START_TEST(R14_resume_in_either_engine)
      * random engine gives the uninterrupted run's observations at every
      * tap and its final map, bit for bit. */
     ts_rand r = {1222};
-    size_t resumed = 0, crossed = 0, through_text = 0;
+    size_t resumed = 0, crossed = 0, through_text = 0, piles = 0;
     for (int i = 0; i < 400; i++) {
         ft_params p;
         ft_config *initial;
@@ -496,6 +500,7 @@ START_TEST(R14_resume_in_either_engine)
             ft_checkpoint c;
             through_checkpoint(first, &c);
             ck_assert_int_eq(ft_sim_resume(&q, c.cfg, &c.rng, &c.last, NULL, &rest), FT_OK);
+            piles += (p.record & FT_REC_MU_PILE) != 0 && c.last.mu_pile > 0.0; /* its 6th field */
             ft_checkpoint_clear(&c);
             through_text++;
         } else {
@@ -528,6 +533,7 @@ START_TEST(R14_resume_in_either_engine)
     }
     ck_assert_uint_gt(crossed, 150);
     ck_assert_uint_gt(through_text, 150);
+    ck_assert_uint_gt(piles, 20); /* R12: mu_pile kept by the checkpoint's last line */
     ck_assert_uint_eq(resumed, 400);
 }
 END_TEST
@@ -570,7 +576,7 @@ START_TEST(R14_resume_refuses_inconsistent_states)
     ft_params small = p;
     small.width = 4;
     small.height = 3;
-    ft_obs zero = {0, 0.0, 0.0, 0.0, 0.0, 1};
+    ft_obs zero = {0, 0.0, 0.0, 0.0, 0.0, 1, 0.0};
     ck_assert_int_eq(ft_sim_resume(&small, lifted, &st, &zero, NULL, &out), FT_ERR_STATE);
     ck_assert_ptr_null(out);
     ft_config_free(lifted);

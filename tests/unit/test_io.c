@@ -171,9 +171,10 @@ END_TEST
 
 START_TEST(formats3_trace_round_trip_is_exact)
 {
-    /* every record set; values that %.17g must carry exactly */
+    /* every record set, mu_pile's too (R12); values that %.17g must carry
+     * exactly */
     static const double vals[] = {0.1, 1.0 / 3.0, 0x1p-1074, 0x1.fffffffffffffp-1, 0.0, 1e-300};
-    for (unsigned record = 0; record <= FT_REC_ALL; record++) {
+    for (unsigned record = 0; record <= FT_REC_KNOWN; record++) {
         mem_out m;
         mem_open(&m);
         ck_assert_int_eq(ft_trace_write_header(record, m.f), FT_OK);
@@ -183,7 +184,8 @@ START_TEST(formats3_trace_round_trip_is_exact)
                         vals[(t + 1) % 6],
                         vals[(t + 2) % 6],
                         vals[(t + 3) % 6],
-                        (size_t)(40 + t)};
+                        (size_t)(40 + t),
+                        vals[(t + 4) % 6]};
             ck_assert_int_eq(ft_trace_write_line(record, &o, m.f), FT_OK);
         }
         mem_close(&m);
@@ -192,11 +194,13 @@ START_TEST(formats3_trace_round_trip_is_exact)
         ck_assert_msg(ft_trace_parse(m.text, m.len, "t.csv", &tr, &d) == FT_OK, "record %u: %s",
                       record, d.text);
         ck_assert_uint_eq(tr.n, 6);
-        double *col[4] = {tr.rho, tr.mu, tr.R, tr.phi};
+        double *col[6] = {tr.rho, tr.mu, tr.R, tr.phi, NULL, tr.mu_pile};
         for (size_t t = 0; t < 6; t++) {
             ck_assert(tr.t[t] == (double)t);
-            for (unsigned k = 0; k < 4; k++) {
-                double want = vals[(t + k) % 6];
+            for (unsigned k = 0; k < 6; k++) {
+                double want = vals[(t + (k == 5 ? 4 : k)) % 6];
+                if (k == 4) /* N is not kept */
+                    continue;
                 if (record & (1u << k))
                     ck_assert_msg(memcmp(&col[k][t], &want, sizeof want) == 0,
                                   "record %u t %zu column %u: %a != %a", record, t, k, col[k][t],
@@ -209,6 +213,52 @@ START_TEST(formats3_trace_round_trip_is_exact)
         ft_trace_clear(&tr); /* cleared twice: harmless */
         free(m.text);
     }
+}
+END_TEST
+
+START_TEST(R12_mu_pile_trace_round_trip)
+{
+    /* a run recording mu_pile: its trace has the column last, after N, and
+     * reads back to the run's values bit for bit */
+    ft_params p;
+    ft_params_init(&p);
+    p.width = p.height = 12;
+    p.seed = 9;
+    p.record = FT_REC_KNOWN;
+    ft_sim *sim = NULL;
+    ck_assert_int_eq(ft_sim_new(&p, NULL, NULL, &sim), FT_OK);
+    mem_out m;
+    mem_open(&m);
+    ck_assert_int_eq(ft_trace_write_header(p.record, m.f), FT_OK);
+    double want[8];
+    for (int t = 0; t < 8; t++) {
+        if (t > 0)
+            ft_sim_tap(sim);
+        want[t] = ft_sim_observe(sim)->mu_pile;
+        ck_assert_int_eq(ft_trace_write_line(p.record, ft_sim_observe(sim), m.f), FT_OK);
+    }
+    mem_close(&m);
+    ck_assert_int_eq(strncmp(m.text, "t,rho,mu,R,phi,N,mu_pile\n", 25), 0);
+    ft_trace tr;
+    ft_diag d;
+    ck_assert_int_eq(ft_trace_parse(m.text, m.len, "t.csv", &tr, &d), FT_OK);
+    ck_assert_uint_eq(tr.n, 8);
+    ck_assert(tr.mu_pile[0] == 0.0);
+    size_t moved = 0;
+    for (int t = 0; t < 8; t++) {
+        ck_assert_int_eq(memcmp(&tr.mu_pile[t], &want[t], sizeof want[t]), 0);
+        moved += want[t] > 0.0;
+    }
+    ck_assert_uint_gt(moved, 3);
+    ft_trace_clear(&tr);
+    free(m.text);
+    /* and the reader's range: mu_pile in [0, 1] */
+    const char *bad = "t,N,mu_pile\n0,3,0\n1,3,1.5\n";
+    ck_assert_int_eq(ft_trace_parse(bad, strlen(bad), "b.csv", &tr, &d), FT_ERR_RANGE);
+    ck_assert_uint_eq(d.line, 3);
+    ck_assert_uint_eq(d.column, 5);
+    ck_assert_ptr_nonnull(strstr(d.text, "mu_pile = 1.5: out of range"));
+    ft_sim_free(sim);
 }
 END_TEST
 
@@ -850,6 +900,20 @@ static char *edited(const char *text, const char *from, const char *to, int resu
     return out;
 }
 
+/* c written again gives the len bytes of text. */
+static void writes_back(const ft_checkpoint *c, const char *text, size_t len)
+{
+    FILE *f = tmpfile();
+    ck_assert_int_eq(ft_checkpoint_write(c, f), FT_OK);
+    ck_assert_uint_eq((size_t)ftell(f), len);
+    rewind(f);
+    char *again = malloc(len);
+    ck_assert_uint_eq(fread(again, 1, len, f), len);
+    ck_assert_int_eq(memcmp(again, text, len), 0);
+    fclose(f);
+    free(again);
+}
+
 START_TEST(formats11_checkpoint_round_trip)
 {
     size_t len = 0;
@@ -867,16 +931,7 @@ START_TEST(formats11_checkpoint_round_trip)
     ck_assert_uint_eq(c.seconds, 60);
     ck_assert_int_eq(c.scene.params.seed, 3);
     ck_assert_uint_eq(ft_config_grain_count(c.cfg), c.last.N);
-    /* written again, the same bytes */
-    FILE *f = tmpfile();
-    ck_assert_int_eq(ft_checkpoint_write(&c, f), FT_OK);
-    ck_assert_uint_eq((size_t)ftell(f), len);
-    rewind(f);
-    char *again = malloc(len);
-    ck_assert_uint_eq(fread(again, 1, len, f), len);
-    ck_assert_int_eq(memcmp(again, text, len), 0);
-    fclose(f);
-    free(again);
+    writes_back(&c, text, len); /* written again, the same bytes */
     ft_checkpoint_clear(&c);
     free(text);
 }
@@ -921,6 +976,11 @@ START_TEST(formats11_checkpoint_refusals)
         {"\nseed = 3\n", "\nseed = 0\n", 1, FT_ERR_RANGE, 0, 0, "seed"},
         {"\nmap\n", "\nmapp\n", 1, FT_ERR_SYNTAX, 0, 1, "expected the line 'map'"},
         {"\nwidth 6\n", "\nwidth 7\n", 1, FT_ERR_SYNTAX, 0, 0, ""},
+        /* R12's mu_pile in last exactly when the scene records it */
+        {"\nrng ", " 0.5\nrng ", 1, FT_ERR_SYNTAX, 5, 1,
+         "the last observation has 6 fields, the scene does not record mu_pile: it takes 5"},
+        {"\nrng ", " 0.5 0.5\nrng ", 1, FT_ERR_SYNTAX, 5, 0, "'last' takes 5 or 6 fields, found 7"},
+        {"\nrng ", " x\nrng ", 1, FT_ERR_SYNTAX, 5, 0, "mu_pile: expected a real"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         size_t n = 0;
@@ -941,6 +1001,29 @@ START_TEST(formats11_checkpoint_refusals)
         ft_checkpoint_clear(&c);
         free(bad);
     }
+    /* a scene that records mu_pile needs it in last: 5 fields are refused,
+     * 6 read back, and written again the same bytes */
+    size_t n1 = 0, n2 = 0;
+    char *a = edited(text, "\ntaps = 9\n", "\ntaps = 9\nrecord = rho,mu_pile\n", 0, &n1);
+    char *b = edited(a, "\nscene 4\n", "\nscene 5\n", 1, &n2);
+    ft_checkpoint pc;
+    ft_checkpoint_init(&pc);
+    ft_diag pd;
+    ck_assert_int_eq(ft_checkpoint_parse(b, n2, "pc.ckpt", &pc, &pd), FT_ERR_SYNTAX);
+    ck_assert_uint_eq(pd.line, 5);
+    ck_assert_str_eq(pd.text,
+                     "the last observation has 5 fields, the scene records mu_pile: it takes 6");
+    ft_checkpoint_clear(&pc);
+    free(a);
+    a = edited(b, "\nrng ", " 0.25\nrng ", 1, &n1);
+    ft_checkpoint_init(&pc);
+    ck_assert_int_eq(ft_checkpoint_parse(a, n1, "pc.ckpt", &pc, &pd), FT_OK);
+    ck_assert(pc.last.mu_pile == 0.25);
+    ck_assert_uint_eq(pc.record, FT_REC_RHO | FT_REC_MU_PILE);
+    writes_back(&pc, a, n1);
+    ft_checkpoint_clear(&pc);
+    free(a);
+    free(b);
     /* cut anywhere: truncated or corrupt, never accepted */
     for (size_t cut = 0; cut < len; cut += 37) {
         ft_checkpoint c;
@@ -974,6 +1057,7 @@ int main(void)
     tcase_add_test(tc, formats8_paths_too_long_are_refused);
     tcase_add_test(tc, formats8_run_names_are_file_names);
     tcase_add_test(tc, R8_sweep_lists_rain_stop);
+    tcase_add_test(tc, R12_mu_pile_trace_round_trip);
     tcase_add_test(tc, formats1_scene_owns_its_map_path);
     tcase_add_test(tc, formats7_draw_log_empty_box_and_u3_spelling);
     tcase_add_test(tc, formats11_checkpoint_round_trip);

@@ -539,8 +539,8 @@ static char *trace_text(unsigned record, const ft_obs *obs, size_t n_obs)
 START_TEST(formats3_trace_header_and_lines)
 {
     const ft_obs obs[2] = {
-        {0, 0.74489795918367352, 0.0, 0.051522714120370371, 0.46464646464646464, 297},
-        {1000000000000ull, 1.0, 1.0 / 3.0, 0x1p-1074, 0.1, 0},
+        {0, 0.74489795918367352, 0.0, 0.051522714120370371, 0.46464646464646464, 297, 0.0},
+        {1000000000000ull, 1.0, 1.0 / 3.0, 0x1p-1074, 0.1, 0, 0.75},
     };
     static const struct {
         unsigned record;
@@ -557,6 +557,13 @@ START_TEST(formats3_trace_header_and_lines)
         {FT_REC_MU | FT_REC_PHI, "t,mu,phi\n0,0,0.46464646464646464\n1000000000000,0."
                                  "33333333333333331,0.10000000000000001\n"},
         {FT_REC_R, "t,R\n0,0.051522714120370371\n1000000000000,4.9406564584124654e-324\n"},
+        /* R12: mu_pile only when listed, after N */
+        {FT_REC_MU_PILE, "t,mu_pile\n0,0\n1000000000000,0.75\n"},
+        {FT_REC_KNOWN,
+         "t,rho,mu,R,phi,N,mu_pile\n"
+         "0,0.74489795918367352,0,0.051522714120370371,0.46464646464646464,297,0\n"
+         "1000000000000,1,0.33333333333333331,4.9406564584124654e-324,0.10000000000000001,0,0."
+         "75\n"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         char *t = trace_text(cases[k].record, obs, 2);
@@ -578,7 +585,7 @@ START_TEST(formats3_trace_write_reports_io_error)
     if (f == NULL)
         return;
     setvbuf(f, NULL, _IONBF, 0);
-    ft_obs obs = {0, 0.5, 0, 0, 0, 3};
+    ft_obs obs = {0, 0.5, 0, 0, 0, 3, 0};
     ck_assert_int_eq(ft_trace_write_header(FT_REC_ALL, f), FT_ERR_IO);
     ck_assert_int_eq(ft_trace_write_line(FT_REC_ALL, &obs, f), FT_ERR_IO);
     ck_assert_int_eq(ft_trace_write_line(0, &obs, f), FT_ERR_IO);

@@ -267,6 +267,8 @@ START_TEST(formats1_record_lists)
         {"rho , mu", FT_REC_RHO | FT_REC_MU},
         {"  phi  ,N   ", FT_REC_PHI | FT_REC_N},
         {"mu,R", FT_REC_MU | FT_REC_R},
+        {"mu_pile", FT_REC_MU_PILE}, /* R12: only when listed */
+        {"mu_pile,rho,mu,R,phi,N", FT_REC_KNOWN},
         {"none", 0},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
@@ -783,7 +785,7 @@ START_TEST(formats1_validate_combined)
     sc.params.taps = FT_MAX_TAPS + 1;
     ck_assert_int_eq(ft_scene_check(&sc, &diag), FT_ERR_RANGE);
     ts_scene_reset(&sc);
-    sc.params.record = FT_REC_ALL + 1;
+    sc.params.record = FT_REC_KNOWN + 1;
     ck_assert_int_eq(ft_scene_check(&sc, &diag), FT_ERR_RANGE);
     ts_scene_reset(&sc);
     sc.params.max_grains = FT_MAX_SITES + 1ull;
@@ -887,6 +889,11 @@ START_TEST(formats1_write_default_scene_text)
     t = scene_text(&sc);
     ck_assert_ptr_nonnull(strstr(t, "\nrecord = mu,N\n"));
     free(t);
+    sc.params.record = FT_REC_KNOWN; /* mu_pile last, as its trace column */
+    t = scene_text(&sc);
+    ck_assert_ptr_nonnull(strstr(t, "\nrecord = rho,mu,R,phi,N,mu_pile\n"));
+    free(t);
+    sc.params.record = FT_REC_N | FT_REC_MU;
     /* rain_stop: written only when not full, after engine and precision */
     sc.params.rain_stop = FT_RAIN_FIRST_REJECT;
     sc.params.engine = FT_ENGINE_FAST;
@@ -985,7 +992,7 @@ static void random_scene(ts_rand *r, ft_scene *sc)
                             : k == 1 ? FT_MAX_SITES
                                      : ts_below(r, FT_MAX_SITES + 1);
     sc->params.schedule = ts_below(r, 2) ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
-    sc->params.record = (unsigned)ts_below(r, FT_REC_ALL + 1);
+    sc->params.record = (unsigned)ts_below(r, FT_REC_KNOWN + 1);
     sc->params.engine = ts_below(r, 2) ? FT_ENGINE_FAST : FT_ENGINE_REF;
     sc->params.rain_stop = (ft_rain_stop)ts_below(r, FT_RAIN_STOP_COUNT);
 }

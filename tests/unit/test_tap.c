@@ -319,6 +319,98 @@ START_TEST(R12_R_and_phi_from_the_loads)
 }
 END_TEST
 
+/* The grains that moved during a tap, seen by the step hook: a move or a
+ * turn of the excitation, a fall of the relaxation (grains numbered in
+ * site order at the tap's start, R11(a)). */
+typedef struct pile_seen {
+    uint8_t moved[4096];
+} pile_seen;
+
+static void see_pile_move(void *ctx, const ft_config *cfg, ft_step what, int64_t grain)
+{
+    (void)cfg;
+    pile_seen *m = ctx;
+    if (what == FT_STEP_MOVE || what == FT_STEP_TURN || what == FT_STEP_FALL)
+        m->moved[grain] = 1;
+}
+
+START_TEST(R12_mu_pile_counts_every_grain_that_moved)
+{
+    /* mu_pile(t) = the grains that moved or turned at least once during tap
+     * t (excitation or relaxation) over N, counted here from the steps;
+     * mu counts those of them that started the tap in the bottom region,
+     * so mu_pile N >= mu n_region.  mu_pile(0) = 0.  Both schedules, w_c
+     * from 2 to inf; recording mu_pile alone gives the same values. */
+    static const double wcs[] = {2.0, 4.0, 8.0, INFINITY};
+    size_t taps = 0, above = 0;
+    for (uint32_t k = 0; k < 8; k++) {
+        ft_params sc = scene_of((int32_t)(8 + k), (int32_t)(8 + 2 * k), wcs[k % 4], 30 + k);
+        sc.schedule = k % 2 ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
+        sc.record = FT_REC_KNOWN;
+        ft_params alone = sc;
+        alone.record = FT_REC_MU_PILE;
+        pile_seen seen;
+        ft_sim_options opt = {see_pile_move, &seen, NULL, NULL, NULL};
+        ft_sim *sim = NULL, *only = NULL;
+        ck_assert_int_eq(ft_sim_new(&sc, NULL, &opt, &sim), FT_OK);
+        ck_assert_int_eq(ft_sim_new(&alone, NULL, NULL, &only), FT_OK);
+        ck_assert(ft_sim_observe(sim)->mu_pile == 0.0);
+        int32_t rows = ft_obs_region_rows(sc.height);
+        for (int t = 1; t <= 12; t++) {
+            const ft_config *cfg = ft_sim_config(sim);
+            size_t n = ft_config_grain_count(cfg), region = 0;
+            ck_assert_uint_le(n, sizeof seen.moved);
+            for (size_t i = 0; i < n; i++)
+                region += ft_config_grain(cfg, i).y < rows;
+            memset(seen.moved, 0, sizeof seen.moved);
+            ft_sim_tap(sim);
+            ft_sim_tap(only);
+            size_t all = 0, in_region = 0;
+            for (size_t i = 0; i < n; i++) {
+                all += seen.moved[i];
+                in_region += i < region && seen.moved[i];
+            }
+            const ft_obs *o = ft_sim_observe(sim);
+            ck_assert_msg(o->mu_pile == (double)all / (double)n, "case %u tap %d: %.17g != %zu/%zu",
+                          k, t, o->mu_pile, all, n);
+            ck_assert(o->mu == (region ? (double)in_region / (double)region : 0.0));
+            ck_assert(o->mu_pile * (double)n >= o->mu * (double)region);
+            ck_assert(o->mu_pile >= 0.0 && o->mu_pile <= 1.0);
+            ck_assert(ft_sim_observe(only)->mu_pile == o->mu_pile);
+            ck_assert(ft_sim_observe(only)->mu == 0.0); /* not recorded */
+            taps++;
+            above += all > in_region;
+        }
+        ft_sim_free(sim);
+        ft_sim_free(only);
+    }
+    ck_assert_uint_eq(taps, 96);
+    ck_assert_uint_gt(above, 40); /* grains above the region move too */
+}
+END_TEST
+
+START_TEST(R12_mu_pile_zero_when_nothing_can_move)
+{
+    /* w_c <= 1 freezes every grain (R13's note): no move, no turn, no
+     * fall; an empty box (N = 0) has mu_pile = 0 too; and without mu_pile
+     * in the record it is 0 (w_c = inf: grains do move). */
+    static const double wcs[] = {1.0, 0.5, 0.0, INFINITY, INFINITY};
+    for (int k = 0; k < 5; k++) {
+        ft_params sc = scene_of(10, 10, wcs[k], (uint32_t)(5 + k));
+        sc.record = k == 4 ? FT_REC_ALL : FT_REC_KNOWN;
+        if (k == 3)
+            sc.max_grains = 0;
+        ft_sim *sim = NULL;
+        ck_assert_int_eq(ft_sim_new(&sc, NULL, NULL, &sim), FT_OK);
+        for (int t = 0; t < 10; t++) {
+            ft_sim_tap(sim);
+            ck_assert_msg(ft_sim_observe(sim)->mu_pile == 0.0, "case %d tap %d", k, t + 1);
+        }
+        ft_sim_free(sim);
+    }
+}
+END_TEST
+
 START_TEST(R13_no_loads_when_nothing_needs_them)
 {
     ft_params sc = scene_of(10, 10, INFINITY, 4);
@@ -355,6 +447,8 @@ int main(void)
     tcase_add_test(tc, R11d_map_initial_packing_is_relaxed);
     tcase_add_test(tc, R12_region_rho_and_ground);
     tcase_add_test(tc, R12_R_and_phi_from_the_loads);
+    tcase_add_test(tc, R12_mu_pile_counts_every_grain_that_moved);
+    tcase_add_test(tc, R12_mu_pile_zero_when_nothing_can_move);
     tcase_add_test(tc, R13_no_loads_when_nothing_needs_them);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);

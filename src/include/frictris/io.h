@@ -148,6 +148,7 @@ FT_EXPORT size_t ft_trace_format_header(unsigned record, char *buf);
 typedef struct ft_trace {
     size_t n;
     double *t, *rho, *mu, *R, *phi;
+    double *mu_pile; /* NAN where not recorded, as the others */
 } ft_trace;
 
 /* Parses a trace into *tr (any content replaced, not released: clear it
@@ -389,19 +390,21 @@ typedef struct ft_checkpoint {
     char *scene_text;     /* the scene, as ft_scene_write writes it (malloc'ed) */
     ft_scene scene;       /* the same, parsed (ft_checkpoint_parse fills it) */
     ft_config *cfg;       /* the configuration after that tap (owned) */
+    unsigned record;      /* the scene's FT_REC_*: last holds mu_pile when it has FT_REC_MU_PILE */
 } ft_checkpoint;
 
 FT_EXPORT void ft_checkpoint_init(ft_checkpoint *c);
 FT_EXPORT void ft_checkpoint_clear(ft_checkpoint *c);
 
 /* c's program and spec (this library's versions, FT_VERSION and
- * FT_SPEC_VERSION), its last observation and its stream from sim as it
- * stands; c's scene, configuration, trace and intervals are the caller's
+ * FT_SPEC_VERSION), its last observation, its record and its stream from
+ * sim as it stands; c's scene, configuration, trace and intervals are the caller's
  * (the configuration is ft_sim_config(sim), borrowed or copied). */
 FT_EXPORT void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim);
 
 /* Writes c (its scene_text, cfg and numbers; program and spec as they
- * are) with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM. */
+ * are; last's mu_pile as a sixth field when c->record has FT_REC_MU_PILE)
+ * with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM. */
 FT_EXPORT ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out);
 
 /* Reads a checkpoint from len bytes: the first line (another format

@@ -407,19 +407,24 @@ typedef enum ft_engine { FT_ENGINE_REF = 0, FT_ENGINE_FAST } ft_engine;
 /* "ref", "fast"; "?" outside the enum. */
 FT_EXPORT const char *ft_engine_name(ft_engine e);
 
-/* The observables a trace records (R12); t is always recorded. */
+/* The observables a trace records (R12); t is always recorded.  FT_REC_ALL
+ * is the default record list, every observable but mu_pile, which is
+ * recorded only when a scene lists it; FT_REC_KNOWN is every observable. */
 enum {
     FT_REC_RHO = 1u << 0,
     FT_REC_MU = 1u << 1,
     FT_REC_R = 1u << 2,
     FT_REC_PHI = 1u << 3,
     FT_REC_N = 1u << 4,
-    FT_REC_ALL = FT_REC_RHO | FT_REC_MU | FT_REC_R | FT_REC_PHI | FT_REC_N
+    FT_REC_MU_PILE = 1u << 5,
+    FT_REC_ALL = FT_REC_RHO | FT_REC_MU | FT_REC_R | FT_REC_PHI | FT_REC_N,
+    FT_REC_KNOWN = FT_REC_ALL | FT_REC_MU_PILE
 };
 
-#define FT_OBS_COUNT 5
+#define FT_OBS_COUNT 6
 /* The name of observable k, whose bit is 1u << k: "rho", "mu", "R", "phi",
- * "N" (the trace's columns, FORMATS.md section 3); NULL for k >= 5. */
+ * "N", "mu_pile" (the trace's columns, FORMATS.md section 3); NULL for
+ * k >= 6. */
 FT_EXPORT const char *ft_obs_name(size_t k);
 
 #define FT_NO_CAP UINT64_MAX /* max_grains: no cap */
@@ -469,6 +474,7 @@ typedef struct ft_obs {
     uint64_t t;
     double rho, mu, R, phi;
     size_t N;
+    double mu_pile; /* R12: the whole pile's mobility (0 unless recorded) */
 } ft_obs;
 
 /* ---------------------------------------------------- runs (R11-R14) */
