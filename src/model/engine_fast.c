@@ -325,7 +325,7 @@ static size_t fall_in_open(ft_fast *f, size_t c, int32_t highest)
     return ft_fast_cell(f, x, y);
 }
 
-ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
+ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains, ft_rain_stop stop)
 {
     int32_t highest = -1; /* the highest row that holds a grain */
     for (size_t i = 0; i < f->n; i++)
@@ -343,8 +343,11 @@ ft_error ft_fast_rain(ft_fast *f, uint64_t max_grains)
         uint8_t o = ft_rng_coin_quiet(f->rng) ? FT_FAST_A : FT_FAST_B;
         int32_t x = (int32_t)(2 * k) + first;
         size_t c = ft_fast_cell(f, x, y);
-        if (!admits(f, c, o))
+        if (!admits(f, c, o)) {
+            if (stop == FT_RAIN_FIRST_REJECT)
+                return FT_OK; /* R8: rain_stop = first_reject, after its two draws */
             continue;
+        }
         /* the pairs of the top sites this drop can change: its own site and
          * the two beside it (their DL or DR is where it may fall) */
         int before = top_pairs(f, x - 2) + top_pairs(f, x) + top_pairs(f, x + 2);
@@ -548,11 +551,15 @@ void ft_fast_tap_end(ft_fast *f, size_t *in_region, size_t *moved)
         if (relax(f) > 0)
             f->loads_valid = false;
     }
-    size_t mobile = 0;
+    size_t mobile = 0, pile = 0;
     for (size_t i = 0; f->tap.track_moves && i < f->tap_region; i++)
         mobile += f->moved[i];
+    /* R12's mu_pile: the moved flags of every grain */
+    for (size_t i = 0; f->tap.track_pile && i < f->n; i++)
+        pile += f->moved[i];
     *in_region = f->tap_region;
     *moved = mobile;
+    f->tap_moved_pile = pile;
 }
 
 void ft_fast_tap(ft_fast *f, const ft_fast_params *p, size_t *in_region, size_t *moved)
@@ -564,6 +571,7 @@ void ft_fast_tap(ft_fast *f, const ft_fast_params *p, size_t *in_region, size_t 
 }
 
 size_t ft_fast_count(const ft_fast *f) { return f->n; }
+size_t ft_fast_moved_pile(const ft_fast *f) { return f->tap_moved_pile; }
 ft_fast_stats ft_fast_get_stats(const ft_fast *f) { return f->stats; }
 
 double ft_fast_bottom_density(const ft_fast *f)
@@ -610,7 +618,7 @@ static ft_error fast_start(fast_engine *e, const ft_config *initial)
     if (err != FT_OK)
         return err;
     switch (e->p.init) {
-    case FT_INIT_RAIN: err = ft_fast_rain(e->f, e->p.max_grains); break;
+    case FT_INIT_RAIN: err = ft_fast_rain(e->f, e->p.max_grains, e->p.rain_stop); break;
     case FT_INIT_GROUND:
         for (int32_t y = 0; y < e->p.height; y++)
             for (int32_t x = y & 1; x <= 2 * e->p.width - 2; x += 2)
@@ -651,13 +659,19 @@ static ft_error fast_create(const ft_params *p, const ft_config *initial,
     return FT_OK;
 }
 
-static void fast_tap(void *state, uint64_t t, size_t *in_region, size_t *moved)
+static void fast_tap(void *state, uint64_t t, size_t *in_region, size_t *moved, size_t *moved_pile)
 {
     (void)t;
     fast_engine *e = state;
-    ft_fast_params fp = {e->p.w_c, e->p.q, e->p.p_up, e->p.schedule == FT_SCHEDULE_MOVE,
-                         (e->p.record & FT_REC_MU) != 0};
+    bool pile = (e->p.record & FT_REC_MU_PILE) != 0;
+    ft_fast_params fp = {e->p.w_c,
+                         e->p.q,
+                         e->p.p_up,
+                         e->p.schedule == FT_SCHEDULE_MOVE,
+                         (e->p.record & FT_REC_MU) != 0 || pile,
+                         pile};
     ft_fast_tap(e->f, &fp, in_region, moved);
+    *moved_pile = ft_fast_moved_pile(e->f);
     e->cfg_stale = true;
     e->loads_copied = false;
 }

@@ -32,7 +32,7 @@ static void random_scene(ts_rand *r, ft_params *sc, ft_config **initial)
     sc->seed = (uint32_t)(1 + ts_below(r, UINT32_MAX));
     sc->taps = ts_below(r, 26);
     sc->schedule = ts_below(r, 2) ? FT_SCHEDULE_MOVE : FT_SCHEDULE_TAP;
-    sc->record = (unsigned)ts_below(r, FT_REC_ALL + 1);
+    sc->record = (unsigned)ts_below(r, FT_REC_KNOWN + 1); /* mu_pile too (R12) */
     if (ts_below(r, 4) == 0)
         sc->max_grains = ts_below(r, 80);
     *initial = NULL;
@@ -43,6 +43,7 @@ static void random_scene(ts_rand *r, ft_params *sc, ft_config **initial)
         sc->init = FT_INIT_MAP;
         *initial = ts_random_config(r, sc->width, sc->height, ts_unit(r));
     }
+    sc->rain_stop = (ft_rain_stop)ts_below(r, FT_RAIN_STOP_COUNT); /* R8's two readings */
 }
 
 /* Bitwise equality of two observations. */
@@ -50,7 +51,8 @@ static int same_obs(const ft_obs *a, const ft_obs *b)
 {
     return a->t == b->t && a->N == b->N && memcmp(&a->rho, &b->rho, sizeof a->rho) == 0 &&
            memcmp(&a->mu, &b->mu, sizeof a->mu) == 0 && memcmp(&a->R, &b->R, sizeof a->R) == 0 &&
-           memcmp(&a->phi, &b->phi, sizeof a->phi) == 0;
+           memcmp(&a->phi, &b->phi, sizeof a->phi) == 0 &&
+           memcmp(&a->mu_pile, &b->mu_pile, sizeof a->mu_pile) == 0;
 }
 
 /* Loads and totals equal bit for bit; returns the first differing site or
@@ -74,7 +76,8 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
      * tap (which makes the fast engine take its loads from a full pass more
      * often: the others leave it its own schedule of passes). */
     static const uint64_t seeds[] = {1, 20261212};
-    size_t taps_compared = 0, moves_schedule = 0, maps = 0, frozen_seen = 0;
+    size_t taps_compared = 0, moves_schedule = 0, maps = 0, frozen_seen = 0, first_reject = 0;
+    size_t pile_moves = 0;
     for (size_t s = 0; s < 2; s++) {
         ts_rand r = {seeds[s]};
         for (int i = 0; i < 300; i++) {
@@ -91,10 +94,11 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
                 ft_obs a = *ft_sim_observe(ref), b = *ft_sim_observe(fast);
                 ck_assert_msg(same_obs(&a, &b),
                               "seed %llu case %d tap %llu: rho %.17g/%.17g mu %.17g/%.17g R "
-                              "%.17g/%.17g phi %.17g/%.17g N %zu/%zu",
+                              "%.17g/%.17g phi %.17g/%.17g N %zu/%zu mu_pile %.17g/%.17g",
                               (unsigned long long)seeds[s], i, (unsigned long long)t, a.rho, b.rho,
-                              a.mu, b.mu, a.R, b.R, a.phi, b.phi, a.N, b.N);
+                              a.mu, b.mu, a.R, b.R, a.phi, b.phi, a.N, b.N, a.mu_pile, b.mu_pile);
                 taps_compared++;
+                pile_moves += a.mu_pile > 0.0; /* R12: mu_pile recorded and not 0 */
                 if (every_tap || t == sc.taps) {
                     long d = loads_differ(ft_sim_loads(ref), ft_sim_loads(fast));
                     ck_assert_msg(d == -1, "seed %llu case %d tap %llu: loads differ at %ld",
@@ -119,6 +123,7 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
             free(mb);
             moves_schedule += sc.schedule == FT_SCHEDULE_MOVE;
             maps += sc.init == FT_INIT_MAP;
+            first_reject += sc.init == FT_INIT_RAIN && sc.rain_stop == FT_RAIN_FIRST_REJECT;
             ft_sim_free(ref);
             ft_sim_free(fast);
             ft_config_free(initial);
@@ -129,6 +134,8 @@ START_TEST(R14_fast_equals_ref_on_random_scenes)
     ck_assert_uint_gt(moves_schedule, 200);
     ck_assert_uint_gt(maps, 100);
     ck_assert_uint_gt(frozen_seen, 100);
+    ck_assert_uint_gt(first_reject, 150); /* R8's rain_stop = first_reject rains */
+    ck_assert_uint_gt(pile_moves, 1000);  /* R12's mu_pile compared where it is not 0 */
 }
 END_TEST
 
@@ -222,11 +229,12 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
             ck_assert_int_eq(ft_fast_from_config(f, cfg), FT_OK);
             ft_config_free(cfg);
         } else {
-            ck_assert_int_eq(ft_fast_rain(f, ts_below(&r, 3) ? FT_NO_CAP : ts_below(&r, 200)),
+            ck_assert_int_eq(ft_fast_rain(f, ts_below(&r, 3) ? FT_NO_CAP : ts_below(&r, 200),
+                                          (ft_rain_stop)ts_below(&r, 2)),
                              FT_OK);
         }
         ft_fast_clear_candidates(f);
-        ft_fast_params p = {c.w_c, c.q, ts_below(&r, 2) ? 0.5 : ts_unit(&r), true, true};
+        ft_fast_params p = {c.w_c, c.q, ts_below(&r, 2) ? 0.5 : ts_unit(&r), true, true, false};
         for (int t = 0; t < 10; t++) {
             size_t before = 0;
             ft_fast_compute_loads(f, c.w_c, c.q);
@@ -251,9 +259,9 @@ START_TEST(R14_incremental_loads_equal_the_full_pass)
         ft_fast *f = NULL;
         ck_assert_int_eq(ft_fast_new(50, 50, (uint32_t)(k + 9), &f), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(f), FT_OK);
-        ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(f);
-        ft_fast_params p = {c.w_c, c.q, 0.5, true, true};
+        ft_fast_params p = {c.w_c, c.q, 0.5, true, true, false};
         for (int t = 0; t < 3; t++)
             checked_tap(f, &p, &c);
         ck_assert_msg(c.bad == 0, "deep case %zu: %zu loads differ, first at check %zu", k, c.bad,
@@ -273,7 +281,7 @@ START_TEST(R14_compare_loads_can_fail)
      * in their frozen flags. */
     ft_fast *f = NULL;
     ck_assert_int_eq(ft_fast_new(10, 10, 5, &f), FT_OK);
-    ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP), FT_OK);
+    ck_assert_int_eq(ft_fast_rain(f, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
     ft_fast_compute_loads(f, 2.0, 0.5);
     ck_assert_uint_eq(ts_fast_compare_loads(f, 2.0, 0.5), 0);
     ck_assert_uint_gt(ts_fast_compare_loads(f, INFINITY, 0.5), 10);
@@ -284,25 +292,28 @@ END_TEST
 
 START_TEST(R14_fast_rain_equals_ref_rain)
 {
-    /* R8 on wide, narrow and shallow boxes, with and without caps. */
+    /* R8 on wide, narrow and shallow boxes, with and without caps, with
+     * either rain_stop. */
     static const struct {
         int32_t L, H;
         uint64_t cap;
     } cases[] = {{2, 1, FT_NO_CAP}, {2, 50, FT_NO_CAP}, {3, 1, 1},           {500, 3, FT_NO_CAP},
                  {17, 9, 0},        {17, 9, 40},        {80, 80, FT_NO_CAP}, {5, 200, 300}};
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    for (size_t k = 0; k < 2 * (sizeof cases / sizeof cases[0]); k++) {
         ft_params sc;
         ft_params_init(&sc);
-        sc.width = cases[k].L;
-        sc.height = cases[k].H;
-        sc.max_grains = cases[k].cap;
+        sc.width = cases[k / 2].L;
+        sc.height = cases[k / 2].H;
+        sc.max_grains = cases[k / 2].cap;
         sc.taps = 0;
-        sc.seed = (uint32_t)(100 + k);
+        sc.seed = (uint32_t)(100 + k / 2);
+        sc.rain_stop = (ft_rain_stop)(k % 2);
         char *a = NULL, *b = NULL;
         free(ts_run_scene(&sc, NULL, &a));
         sc.engine = FT_ENGINE_FAST;
         free(ts_run_scene(&sc, NULL, &b));
-        ck_assert_msg(strcmp(a, b) == 0, "case %zu: rain differs", k);
+        ck_assert_msg(strcmp(a, b) == 0, "case %zu, rain_stop = %s: rain differs", k / 2,
+                      ft_rain_stop_name(sc.rain_stop));
         free(a);
         free(b);
     }
@@ -323,11 +334,11 @@ START_TEST(R14_move_without_links_equals_move_with_links)
         ck_assert_int_eq(ft_fast_new(L, L, seed, &b), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(a), FT_OK);
         ck_assert_int_eq(ft_fast_keep_links(a), FT_OK); /* twice is once */
-        ck_assert_int_eq(ft_fast_rain(a, FT_NO_CAP), FT_OK);
-        ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(a, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
+        ck_assert_int_eq(ft_fast_rain(b, FT_NO_CAP, FT_RAIN_FULL), FT_OK);
         ft_fast_clear_candidates(a);
         ft_fast_clear_candidates(b);
-        ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true};
+        ft_fast_params p = {0.3 * L, seed % 2 ? 0.5 : 0.3, 0.5, true, true, false};
         for (int t = 0; t < 4; t++) {
             size_t ra = 0, ma = 0, rb = 0, mb = 0;
             ft_fast_tap(a, &p, &ra, &ma);
@@ -469,7 +480,7 @@ START_TEST(R14_resume_in_either_engine)
      * random engine gives the uninterrupted run's observations at every
      * tap and its final map, bit for bit. */
     ts_rand r = {1222};
-    size_t resumed = 0, crossed = 0, through_text = 0;
+    size_t resumed = 0, crossed = 0, through_text = 0, piles = 0;
     for (int i = 0; i < 400; i++) {
         ft_params p;
         ft_config *initial;
@@ -489,6 +500,7 @@ START_TEST(R14_resume_in_either_engine)
             ft_checkpoint c;
             through_checkpoint(first, &c);
             ck_assert_int_eq(ft_sim_resume(&q, c.cfg, &c.rng, &c.last, NULL, &rest), FT_OK);
+            piles += (p.record & FT_REC_MU_PILE) != 0 && c.last.mu_pile > 0.0; /* its 6th field */
             ft_checkpoint_clear(&c);
             through_text++;
         } else {
@@ -521,6 +533,7 @@ START_TEST(R14_resume_in_either_engine)
     }
     ck_assert_uint_gt(crossed, 150);
     ck_assert_uint_gt(through_text, 150);
+    ck_assert_uint_gt(piles, 20); /* R12: mu_pile kept by the checkpoint's last line */
     ck_assert_uint_eq(resumed, 400);
 }
 END_TEST
@@ -563,7 +576,7 @@ START_TEST(R14_resume_refuses_inconsistent_states)
     ft_params small = p;
     small.width = 4;
     small.height = 3;
-    ft_obs zero = {0, 0.0, 0.0, 0.0, 0.0, 1};
+    ft_obs zero = {0, 0.0, 0.0, 0.0, 0.0, 1, 0.0};
     ck_assert_int_eq(ft_sim_resume(&small, lifted, &st, &zero, NULL, &out), FT_ERR_STATE);
     ck_assert_ptr_null(out);
     ft_config_free(lifted);

@@ -267,11 +267,22 @@ typedef void (*ft_step_hook)(void *ctx, const ft_config *cfg, ft_step what, int6
  * returns the moves made.  hook may be NULL. */
 FT_EXPORT size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
                                  void *hook_ctx);
+/* R8's two readings of when the rain stops: rain_stop = full (the default)
+ * rains until the top row admits no grain; rain_stop = first_reject ends at
+ * the first drop that is not admissible, after its two draws. */
+typedef enum ft_rain_stop { FT_RAIN_FULL = 0, FT_RAIN_FIRST_REJECT } ft_rain_stop;
+#define FT_RAIN_STOP_COUNT 2
+/* "full", "first_reject"; "?" outside the enum. */
+FT_EXPORT const char *ft_rain_stop_name(ft_rain_stop s);
+
 /* R8: rain into cfg (normally empty) until the top row admits no grain or N
  * reaches max_grains (FT_NO_CAP: no cap).  Cannot fail on a configuration
- * of ft_config_new (FT_OK). */
+ * of ft_config_new (FT_OK).  rain_stop = full. */
 FT_EXPORT ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
                                    ft_step_hook hook, void *hook_ctx);
+/* R8 with either reading of its stop (ft_deposit_rain is FT_RAIN_FULL). */
+FT_EXPORT ft_error ft_deposit_rain_until(ft_config *cfg, uint64_t max_grains, ft_rain_stop stop,
+                                         ft_rng *rng, ft_step_hook hook, void *hook_ctx);
 
 /* ---------------------------------------------------------- loads (R10) */
 
@@ -396,19 +407,24 @@ typedef enum ft_engine { FT_ENGINE_REF = 0, FT_ENGINE_FAST } ft_engine;
 /* "ref", "fast"; "?" outside the enum. */
 FT_EXPORT const char *ft_engine_name(ft_engine e);
 
-/* The observables a trace records (R12); t is always recorded. */
+/* The observables a trace records (R12); t is always recorded.  FT_REC_ALL
+ * is the default record list, every observable but mu_pile, which is
+ * recorded only when a scene lists it; FT_REC_KNOWN is every observable. */
 enum {
     FT_REC_RHO = 1u << 0,
     FT_REC_MU = 1u << 1,
     FT_REC_R = 1u << 2,
     FT_REC_PHI = 1u << 3,
     FT_REC_N = 1u << 4,
-    FT_REC_ALL = FT_REC_RHO | FT_REC_MU | FT_REC_R | FT_REC_PHI | FT_REC_N
+    FT_REC_MU_PILE = 1u << 5,
+    FT_REC_ALL = FT_REC_RHO | FT_REC_MU | FT_REC_R | FT_REC_PHI | FT_REC_N,
+    FT_REC_KNOWN = FT_REC_ALL | FT_REC_MU_PILE
 };
 
-#define FT_OBS_COUNT 5
+#define FT_OBS_COUNT 6
 /* The name of observable k, whose bit is 1u << k: "rho", "mu", "R", "phi",
- * "N" (the trace's columns, FORMATS.md section 3); NULL for k >= 5. */
+ * "N", "mu_pile" (the trace's columns, FORMATS.md section 3); NULL for
+ * k >= 6. */
 FT_EXPORT const char *ft_obs_name(size_t k);
 
 #define FT_NO_CAP UINT64_MAX /* max_grains: no cap */
@@ -429,11 +445,12 @@ typedef struct ft_params {
     unsigned record; /* FT_REC_* bits */
     ft_engine engine;
     ft_precision precision; /* anything but DOUBLE needs engine = ref */
+    ft_rain_stop rain_stop; /* R8's stop (init = rain only) */
 } ft_params;
 
 /* The defaults of spec/MODEL.md: L = H = 40, w_c = 12, p_up = q = 0.5,
  * seed = 1, taps = 1000, init = rain, no cap, schedule = tap, every
- * observable, engine = ref, precision = double. */
+ * observable, engine = ref, precision = double, rain_stop = full. */
 FT_EXPORT void ft_params_init(ft_params *p);
 
 /* Checks every parameter's range, the box against the caps and that a
@@ -457,6 +474,7 @@ typedef struct ft_obs {
     uint64_t t;
     double rho, mu, R, phi;
     size_t N;
+    double mu_pile; /* R12: the whole pile's mobility (0 unless recorded) */
 } ft_obs;
 
 /* ---------------------------------------------------- runs (R11-R14) */
