@@ -15,11 +15,13 @@
 #include <string.h>
 #include <unistd.h>
 
-static const paper_preset QUICK = {"quick", {20, 40, 60}, 3, 5000, 3, 60, 0.6, 40, 10000, ""};
-static const paper_preset FULL = {
-    "full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40, 10000, " --full"};
+static const paper_preset QUICK = {"quick", {20, 40, 60}, 3, 5000, 3, 60, 0.6, 40, 10000, "",
+                                   {40, 60},  200};
+static const paper_preset FULL = {"full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40,
+                                  10000,  " --full", {60, 100}, 200};
 /* a smoke test of the whole chain in seconds (tests/cli/paper.sh), not physics */
-static const paper_preset TINY = {"tiny", {12, 16, 20}, 3, 400, 2, 20, 0.2, 12, 300, ""};
+static const paper_preset TINY = {"tiny", {12, 16, 20}, 3, 400, 2, 20, 0.2, 12, 300, "",
+                                  {16, 20},   20};
 static const double FRACTIONS[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 3.0};
 static const int FIG3_WC[] = {32, 38, 44, 50, 56, 64, 6400};
 const int PAPER_FIG2_WC[6] = {2, 4, 12, 16, 32, 64};
@@ -188,8 +190,9 @@ static int write_box_sweep(const char *sweeps, const paper_preset *p, int L)
     return cli_output_close(&t, true);
 }
 
-/* Figure 3's sweep (also figures 8, 9) and figure 2's. */
-static int write_figure_sweeps(const char *sweeps, const paper_preset *p)
+/* Figure 3's sweep (also figures 8, 9) and figure 2's (not for the second
+ * reading). */
+static int write_figure_sweeps(const char *sweeps, const paper_preset *p, bool second)
 {
     cli_output t;
     int st = cli_output_open_in(&t, sweeps, "fig3.sweep", "paper");
@@ -203,7 +206,7 @@ static int write_figure_sweeps(const char *sweeps, const paper_preset *p)
     for (size_t k = 0; k < sizeof FIG3_WC / sizeof FIG3_WC[0]; k++)
         fprintf(t.f, " %ld", lround(FIG3_WC[k] * p->fig3_scale));
     fprintf(t.f, "\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
-    if ((st = cli_output_close(&t, true)) != 0)
+    if ((st = cli_output_close(&t, true)) != 0 || second)
         return st;
     if ((st = cli_output_open_in(&t, sweeps, "fig2.sweep", "paper")) != 0)
         return st;
@@ -217,21 +220,27 @@ static int write_figure_sweeps(const char *sweeps, const paper_preset *p)
     return cli_output_close(&t, true);
 }
 
-static int write_sweeps(const char *dir, const paper_preset *p)
+/* The sweeps of one reading of the rain (second: rain_stop =
+ * first_reject, without figure 2's). */
+static int write_sweeps(const char *dir, const paper_preset *p, bool second)
 {
     char sweeps[PATH_MAX + 16];
     snprintf(sweeps, sizeof sweeps, "%s/sweeps", dir);
     int st = cli_mkdirs(sweeps);
     /* every sweep starts from base.scene: the fast engine, whose results are
-     * those of the reference path bit for bit (MODEL.md R14) */
+     * those of the reference path bit for bit (MODEL.md R14), and every
+     * observable with mu_pile, which F6 compares with mu */
     cli_output b;
     if (st == 0 && (st = cli_output_open_in(&b, sweeps, "base.scene", "paper")) == 0) {
-        fputs("# frictris paper: the scene every sweep starts from\nengine = fast\n", b.f);
+        fprintf(b.f,
+                "# frictris paper: the scene every sweep starts from\nengine = fast\n"
+                "record = rho,mu,R,phi,N,mu_pile\n%s",
+                second ? "rain_stop = first_reject\n" : "");
         st = cli_output_close(&b, true);
     }
     for (size_t k = 0; k < p->n_boxes && st == 0; k++)
         st = write_box_sweep(sweeps, p, p->boxes[k]);
-    return st == 0 ? write_figure_sweeps(sweeps, p) : st;
+    return st == 0 ? write_figure_sweeps(sweeps, p, second) : st;
 }
 
 static int run_sweep(const char *dir, const char *name, const char *jobs, const char *log)
@@ -244,7 +253,8 @@ static int run_sweep(const char *dir, const char *name, const char *jobs, const 
     return run_quiet(cmd_sweep, argv, log);
 }
 
-static int run_sweeps(const char *dir, const paper_preset *p, const char *jobs, const char *log)
+static int run_sweeps(const char *dir, const paper_preset *p, const char *jobs, const char *log,
+                      bool second)
 {
     int st = 0;
     for (size_t b = 0; b < p->n_boxes && st == 0; b++) {
@@ -254,14 +264,14 @@ static int run_sweeps(const char *dir, const paper_preset *p, const char *jobs, 
     }
     if (st == 0)
         st = run_sweep(dir, "fig3.sweep", jobs, log);
-    if (st == 0)
+    if (st == 0 && !second)
         st = run_sweep(dir, "fig2.sweep", jobs, log);
     return st;
 }
 
-/* fit --sweep of every box's sweep into analysis/, and of figure 3's into
- * analysis-fig3/. */
-static int run_fits(const char *dir, const paper_preset *p, const char *log)
+/* fit --sweep of every box's sweep into analysis/, of figure 3's into
+ * analysis-fig3/, and F6 of the study's boxes into analysis-mobility/. */
+static int run_fits(const char *dir, const paper_preset *p, const char *jobs, const char *log)
 {
     fprintf(stderr, "frictris: paper: fits\n");
     char a0[] = "frictris", a1[] = "fit", as[] = "--sweep", ao[] = "--out";
@@ -284,7 +294,17 @@ static int run_fits(const char *dir, const paper_preset *p, const char *log)
     snprintf(r3, sizeof r3, "%s/runs/fig3", dir);
     snprintf(a3, sizeof a3, "%s/analysis-fig3", dir);
     char *argv3[] = {a0, a1, as, r3, ao, a3, NULL};
-    return st == 0 ? run_quiet(cmd_fit, argv3, log) : st;
+    if (st == 0)
+        st = run_quiet(cmd_fit, argv3, log);
+    /* F6 on the study's boxes (their F2 again, from the same runs) */
+    char s1[PATH_MAX + 32], s2[PATH_MAX + 32], am[PATH_MAX + 32], res[16];
+    snprintf(s1, sizeof s1, "%s/runs/L%d", dir, p->study[0]);
+    snprintf(s2, sizeof s2, "%s/runs/L%d", dir, p->study[1]);
+    snprintf(am, sizeof am, "%s/analysis-mobility", dir);
+    snprintf(res, sizeof res, "%u", p->resamples);
+    char am_opt[] = "--mobility-study", aj[] = "-j";
+    char *argvm[] = {a0, a1, as, s1, as, s2, am_opt, res, aj, (char *)jobs, ao, am, NULL};
+    return st == 0 ? run_quiet(cmd_fit, argvm, log) : st;
 }
 
 /* ------------------------------------------------------------ command */
@@ -368,30 +388,43 @@ int cmd_paper(int argc, char **argv)
              : p == &TINY ? "paper-tiny"
                           : "paper-quick");
     double start = cli_now();
-    char fig[PATH_MAX + 16], log[PATH_MAX + 16];
+    char fig[PATH_MAX + 16], log[PATH_MAX + 16], dir2[PATH_MAX], log2[PATH_MAX + 16];
     snprintf(fig, sizeof fig, "%s/figures", dir);
     snprintf(log, sizeof log, "%s/log.txt", dir);
+    snprintf(dir2, sizeof dir2, "%.*s/%s", PATH_MAX - 16, dir, PAPER_SECOND);
+    snprintf(log2, sizeof log2, "%s/log.txt", dir2);
     st = cli_mkdirs(fig);
     if (st == 0)
-        st = write_sweeps(dir, p);
-    if (st == 0)
-        st = run_sweeps(dir, p, jobs, log);
-    if (st == 0)
-        st = run_fits(dir, p, log);
-    double fill = NAN, fill_sd = NAN;
+        st = cli_mkdirs(dir2);
+    for (int second = 0; second < 2 && st == 0; second++) {
+        const char *d = second ? dir2 : dir, *l = second ? log2 : log;
+        fprintf(stderr, "frictris: paper: rain_stop = %s\n", second ? "first_reject" : "full");
+        st = write_sweeps(d, p, second);
+        if (st == 0)
+            st = run_sweeps(d, p, jobs, l, second);
+        if (st == 0)
+            st = run_fits(d, p, jobs, l);
+    }
+    paper_fill fills[2];
     char note[64] = "";
     if (st == 0) {
         fprintf(stderr, "frictris: paper: figures\n");
-        st = paper_figure1(fig, &fill, &fill_sd);
+        st = paper_figure1(fig);
     }
+    for (int second = 0; second < 2 && st == 0; second++)
+        st = paper_fill_of(second, &fills[second]);
     if (st == 0)
         st = paper_figure2(dir, fig, p);
     if (st == 0)
         st = paper_plots(dir, fig, p, note, sizeof note);
     if (st == 0)
+        st = paper_figure7(dir, fig, p);
+    if (st == 0)
+        st = paper_figure10(dir, fig, p);
+    if (st == 0)
         st = paper_gnuplot(fig);
     if (st == 0)
-        st = paper_report(dir, p, fill, fill_sd, add_seconds(dir, cli_now() - start), note);
+        st = paper_report(dir, p, fills, add_seconds(dir, cli_now() - start), note);
     if (st == 0)
         printf("report: %s/report.md (%.0f s)\n", dir, cli_now() - start);
     return st;

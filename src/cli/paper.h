@@ -19,7 +19,21 @@ typedef struct paper_preset {
     int fig2_box;
     unsigned fig2_taps;
     const char *option; /* " --full", or "" */
+    int study[2];       /* F6's boxes (spec/ANALYSIS.md) */
+    unsigned resamples; /* A4's resamples */
 } paper_preset;
+
+/* The rain's two readings (MODEL.md R8): rain_stop = full in DIR, and
+ * rain_stop = first_reject in DIR/PAPER_SECOND. */
+#define PAPER_SECOND "first_reject"
+
+/* The rain's fill fraction N / sites and the bottom region's rho(0) at
+ * L = 40 over seeds 1-5 (mean, sd), for rain_stop = first_reject when
+ * first_reject. */
+typedef struct paper_fill {
+    double fill, fill_sd, rho0, rho0_sd;
+} paper_fill;
+int paper_fill_of(int first_reject, paper_fill *out);
 
 extern const int PAPER_FIG2_WC[6]; /* figure 2's thresholds */
 
@@ -49,18 +63,24 @@ void paper_read_summary(const char *dir, const char *const *keys, double *vals, 
 /* The figures: 1 (the rain, and its fill fraction over 5 seeds), 2 (the
  * configurations of fig2's sweep), 3-9 (data and scripts; note: "L = ..."
  * of figures 3, 8, 9), and the plots drawn by gnuplot. */
-int paper_figure1(const char *fig, double *fill, double *fill_sd);
+int paper_figure1(const char *fig);
 int paper_figure2(const char *dir, const char *fig, const paper_preset *p);
 int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *note, size_t size);
 int paper_gnuplot(const char *fig);
 
-/* DIR/report.md. */
-int paper_report(const char *dir, const paper_preset *p, double fill, double fill_sd,
-                 double seconds, const char *fig3_note);
+/* Figures 7 (the walls: data, F4, F7 and Janssen with chi_0 = 1) and 10
+ * (F6: beta against w_c / w_c* for every choice, one plot per study box),
+ * from DIR/analysis and DIR/analysis-mobility. */
+int paper_figure7(const char *dir, const char *fig, const paper_preset *p);
+int paper_figure10(const char *dir, const char *fig, const paper_preset *p);
+
+/* DIR/report.md; fills: [0] the first reading's, [1] the second's. */
+int paper_report(const char *dir, const paper_preset *p, const paper_fill *fills, double seconds,
+                 const char *fig3_note);
 
 /* The gnuplot templates (paper/NAME.gp, embedded by embed.cmake). */
 extern const char paper_gp_head[], paper_gp_fig3_rho_t[], paper_gp_fig4_rho_inf[],
     paper_gp_fig5_wcstar[], paper_gp_fig6_collapse[], paper_gp_fig7_janssen[],
-    paper_gp_fig8_mobility[], paper_gp_fig9_beta[];
+    paper_gp_fig8_mobility[], paper_gp_fig9_beta[], paper_gp_fig10_beta_study[];
 
 #endif /* FT_CLI_PAPER_H */

@@ -31,27 +31,41 @@ static int render_to(const char *dir, const char *name, const ft_config *cfg, ft
     return cli_output_close(&o, err == FT_OK) | (err != FT_OK ? EXIT_RUNTIME : 0);
 }
 
-/* The rain's fill fraction N / sites over seeds 1-5 (mean, sd). */
-static int fill_fraction(ft_params *p, double *fill, double *fill_sd)
+/* Mean and sd of v[0..5). */
+static void mean_sd5(const double *v, double *mean, double *sd)
 {
     double s = 0, s2 = 0;
+    for (int k = 0; k < 5; k++)
+        s += v[k];
+    *mean = s / 5;
+    for (int k = 0; k < 5; k++)
+        s2 += (v[k] - *mean) * (v[k] - *mean);
+    *sd = sqrt(s2 / 4);
+}
+
+int paper_fill_of(int first_reject, paper_fill *out)
+{
+    ft_params p;
+    ft_params_init(&p);
+    p.taps = 0;
+    p.rain_stop = first_reject ? FT_RAIN_FIRST_REJECT : FT_RAIN_FULL;
+    double fill[5], rho0[5];
     for (uint32_t seed = 1; seed <= 5; seed++) {
-        p->seed = seed;
+        p.seed = seed;
         ft_sim *sim = NULL;
-        if (ft_sim_new(p, NULL, NULL, &sim) != FT_OK)
+        if (ft_sim_new(&p, NULL, NULL, &sim) != FT_OK)
             return EXIT_RUNTIME;
         const ft_config *cfg = ft_sim_config(sim);
-        double v = (double)ft_config_grain_count(cfg) / (double)ft_config_site_count(cfg);
-        s += v;
-        s2 += v * v;
+        fill[seed - 1] = (double)ft_config_grain_count(cfg) / (double)ft_config_site_count(cfg);
+        rho0[seed - 1] = ft_config_bottom_density(cfg);
         ft_sim_free(sim);
     }
-    *fill = s / 5;
-    *fill_sd = sqrt((s2 / 5 - *fill * *fill) * 5 / 4);
+    mean_sd5(fill, &out->fill, &out->fill_sd);
+    mean_sd5(rho0, &out->rho0, &out->rho0_sd);
     return 0;
 }
 
-int paper_figure1(const char *fig, double *fill, double *fill_sd)
+int paper_figure1(const char *fig)
 {
     /* the initial rain of L = 40, seed 1; its frozen grains for w_c = 12 */
     ft_params p;
@@ -70,7 +84,7 @@ int paper_figure1(const char *fig, double *fill, double *fill_sd)
         st = cli_output_close(&t, true);
     }
     ft_sim_free(sim);
-    return st == 0 ? fill_fraction(&p, fill, fill_sd) : st;
+    return st;
 }
 
 int paper_figure2(const char *dir, const char *fig, const paper_preset *p)
@@ -359,35 +373,117 @@ static int figure5(const char *dir, const char *fig, const paper_table *th)
     return write_script(fig, "fig5-wcstar.gp", paper_gp_fig5_wcstar, vars, 1);
 }
 
-/* Figure 7: R against w_c / w_c* with F4's curve for each box. */
-static int figure7(const char *dir, const char *fig, const paper_preset *p, const paper_table *pts)
+/* The mean of column `col` over the rows of tab whose width is L. */
+static double box_mean(const paper_table *tab, int L, const char *col)
 {
-    static const char *const keys[1] = {"F4_chi0"};
-    double chi0;
-    paper_read_summary(dir, keys, &chi0, 1);
-    static const data_col cols[4] = {{"L", "width", "%g"},
+    int c_w = paper_col(tab, "width"), c = paper_col(tab, col);
+    double s = 0;
+    size_t n = 0;
+    for (size_t r = 0; r < tab->n_rows; r++)
+        if (paper_num(tab, r, c_w) == L && isfinite(paper_num(tab, r, c))) {
+            s += paper_num(tab, r, c);
+            n++;
+        }
+    return n ? s / (double)n : NAN;
+}
+
+/* Figure 7: R against w_c / w_c* (R > 0, log axes) for every box, with
+ * Janssen's law for chi_0 = 1 and for F4's chi_0, and F7's small-R line,
+ * each at the box's mean pile height h (analysis/walls.csv). */
+int paper_figure7(const char *dir, const char *fig, const paper_preset *p)
+{
+    static const char *const keys[2] = {"F4_chi0", "F7_chi0"};
+    double chi0[2];
+    paper_read_summary(dir, keys, chi0, 2);
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%s/analysis/walls.csv", dir);
+    paper_table w;
+    int st = paper_table_read(path, &w);
+    static const data_col cols[5] = {{"L", "width", "%g"},
                                      {"x", "x", "%.6g"},
                                      {"R", "R_late", "%.6g"},
-                                     {"R_err", "R_late_err", "%.4g"}};
-    static const char *const need[2] = {"x", NULL};
-    int st = data_table(fig, "fig7-data.csv", pts, cols, 4, need);
-    if (st != 0)
-        return st;
+                                     {"R_err", "R_late_err", "%.4g"},
+                                     {"h", "h", "%.6g"}};
+    static const char *const need[3] = {"x", "R_late", NULL};
+    if (st == 0)
+        st = data_table(fig, "fig7-data.csv", &w, cols, 5, need);
     text plot;
-    if (text_open(&plot) != 0)
-        return EXIT_RUNTIME;
+    if (st == 0 && text_open(&plot) != 0)
+        st = EXIT_RUNTIME;
+    if (st != 0) {
+        paper_table_free(&w);
+        return st;
+    }
     for (size_t b = 0; b < p->n_boxes; b++)
         fprintf(plot.f,
-                "%s'fig7-data.csv' using ($1==%d?$2:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L "
-                "= %d'",
+                "%s'fig7-data.csv' using ($1==%d&&$3>0?$2:1/0):3:4 with yerrorbars pt 7 lc %zu "
+                "title 'L = %d'",
                 b ? ", \\\n     " : "", p->boxes[b], b + 1, p->boxes[b]);
-    for (size_t b = 0; isfinite(chi0) && b < p->n_boxes; b++)
-        fprintf(plot.f, ", \\\n     [1:3] R(x, %d) with lines lc %zu notitle", p->boxes[b], b + 1);
-    char c[32];
-    snprintf(c, sizeof c, "%.6g", isfinite(chi0) ? chi0 : 1.0);
-    var vars[2] = {{"CHI0", c}, {"PLOT", text_close(&plot)}};
-    st = write_script(fig, "fig7-janssen.gp", paper_gp_fig7_janssen, vars, 2);
+    for (size_t b = 0; b < p->n_boxes; b++) {
+        double h = box_mean(&w, p->boxes[b], "h");
+        if (!isfinite(h))
+            continue;
+        fprintf(plot.f, ", \\\n     J(x, %.6g, 1) with lines dt 3 lc %zu %s", h, b + 1,
+                b ? "notitle" : "title 'Janssen, chi_0 = 1'");
+        if (isfinite(chi0[0]))
+            fprintf(plot.f, ", \\\n     [1:3] J(x, %.6g, %.6g) with lines dt 2 lc %zu %s", h,
+                    chi0[0], b + 1, b ? "notitle" : "title 'F4 (fitted chi_0)'");
+        if (isfinite(chi0[1]))
+            fprintf(plot.f, ", \\\n     [1:*] %.6g / (2 * %.6g * x) with lines dt 4 lc %zu %s", h,
+                    chi0[1], b + 1, b ? "notitle" : "title 'F7: h / (2 chi_0 x)'");
+    }
+    var vars[1] = {{"PLOT", text_close(&plot)}};
+    st = write_script(fig, "fig7-janssen.gp", paper_gp_fig7_janssen, vars, 1);
     free(plot.s);
+    paper_table_free(&w);
+    return st;
+}
+
+/* Figure 10: F6's beta (bootstrap median, 16-84%) against w_c / w_c* for
+ * every choice, a panel per study box (analysis-mobility/). */
+int paper_figure10(const char *dir, const char *fig, const paper_preset *p)
+{
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%s/analysis-mobility/mobility-study.csv", dir);
+    paper_table m;
+    int st = paper_table_read(path, &m);
+    static const data_col cols[6] = {{"L", "width", "%g"},
+                                     {"x", "x", "%.6g"},
+                                     {"choice", "choice", "%s"},
+                                     {"beta", "beta_median", "%.6g"},
+                                     {"beta_lo", "beta_lo", "%.6g"},
+                                     {"beta_hi", "beta_hi", "%.6g"}};
+    static const char *const need[3] = {"x", "beta_median", NULL};
+    if (st == 0)
+        st = data_table(fig, "fig10-data.csv", &m, cols, 6, need);
+    paper_table_free(&m);
+    const ft_mobility_choice *ch;
+    size_t nc = ft_mobility_choices(&ch);
+    text plot[2];
+    for (int k = 0; k < 2 && st == 0; k++) {
+        if (text_open(&plot[k]) != 0) {
+            st = EXIT_RUNTIME;
+            break;
+        }
+        /* each choice a little to the right of the one before, so that the
+         * bands do not hide each other */
+        for (size_t c = 0; c < nc; c++)
+            fprintf(plot[k].f,
+                    "%s'fig10-data.csv' using ($1==%d&&strcol(3) eq '%s'?$2*%.4f:1/0):4:5:6 with "
+                    "yerrorlines pt %zu lc %zu title '%s'",
+                    c ? ", \\\n     " : "", p->study[k], ch[c].name, 1.0 + 0.025 * (double)c,
+                    c + 4, c + 1, ch[c].name);
+        text_close(&plot[k]);
+    }
+    if (st == 0) {
+        char b1[16], b2[16];
+        snprintf(b1, sizeof b1, "%d", p->study[0]);
+        snprintf(b2, sizeof b2, "%d", p->study[1]);
+        var vars[4] = {{"BOX1", b1}, {"BOX2", b2}, {"PLOT1", plot[0].s}, {"PLOT2", plot[1].s}};
+        st = write_script(fig, "fig10-beta-study.gp", paper_gp_fig10_beta_study, vars, 4);
+    }
+    free(plot[0].s);
+    free(plot[1].s);
     return st;
 }
 
@@ -421,8 +517,6 @@ int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *n
     if (st == 0)
         st = figure5(dir, fig, &th);
     if (st == 0)
-        st = figure7(dir, fig, p, &pts);
-    if (st == 0)
         st = figure_points(dir, fig, &p3, p->fig3_box, "fig8-mobility.gp", paper_gp_fig8_mobility,
                            "fig8", "mobility", "1:2:3", "1:4");
     if (st == 0)
@@ -437,7 +531,7 @@ int paper_gnuplot(const char *fig)
 {
     static const char *const scripts[] = {"fig3-rho-t.gp",    "fig4-rho-inf.gp", "fig5-wcstar.gp",
                                           "fig6-collapse.gp", "fig7-janssen.gp", "fig8-mobility.gp",
-                                          "fig9-beta.gp"};
+                                          "fig9-beta.gp",     "fig10-beta-study.gp"};
     if (!cli_on_path("gnuplot")) {
         cli_say("error: gnuplot not found (install Debian's gnuplot-nox); the plots' data and "
                 "scripts are in %s",

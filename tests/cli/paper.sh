@@ -17,16 +17,16 @@ st=$?
 fig=$tmp/p/figures
 png_sig=$(printf '\211PNG\r\n\032\n' | od -An -c | tr -d ' \n')
 for f in fig1-rain-grains fig1-rain-frozen-wc12 fig2-wc2 fig2-wc64 fig2-wc12-frozen fig3-rho-t \
-         fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta; do
+         fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta fig10-beta-study; do
     if [ -s "$fig/$f.png" ] && [ "$(head -c 8 "$fig/$f.png" | od -An -c | tr -d ' \n')" = "$png_sig" ]; then
         ok "$f.png is a PNG"
     else
         fail "$f.png missing or not a PNG"
     fi
 done
-for gp in fig3-rho-t fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta; do
+for gp in fig3-rho-t fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen fig8-mobility fig9-beta fig10-beta-study; do
     [ -s "$fig/$gp.gp" ] || fail "$gp.gp missing"
-    for data in $(grep -o "'fig[0-9]-[a-z0-9-]*\.csv'" "$fig/$gp.gp" | tr -d "'" | sort -u); do
+    for data in $(grep -o "'fig[0-9]*-[a-z0-9-]*\.csv'" "$fig/$gp.gp" | tr -d "'" | sort -u); do
         [ -s "$fig/$data" ] || fail "$gp.gp plots $data, which is missing"
     done
 done
@@ -39,18 +39,34 @@ fi
 r=$tmp/p/report.md
 grep -q '^| fill fraction of the rain' "$r" && grep -q '^| w_c\* / L (F3' "$r" && grep -q '^| beta above' "$r" &&
     ok "report.md has the comparison table" || fail "report.md lacks rows of its table"
+# both readings of the rain (MODEL.md R8), F6's table and sentence, F7's table
+grep -q '^| quantity | rain_stop = full | rain_stop = first_reject |' "$r" &&
+    grep -qx 'rain_stop = first_reject' "$tmp/p/first_reject/sweeps/base.scene" &&
+    ! grep -q 'rain_stop' "$tmp/p/sweeps/base.scene" &&
+    ok "report.md sets the two readings of the rain side by side" || fail "the second reading"
+grep -q "^| the bottom quarter's rho(0) .* identical" "$r" && ok "the bottom's rho(0) is the same in both readings" ||
+    fail "rho(0): $(grep "rho(0)" "$r")"
+[ "$(grep -cE '^\| [A-Za-z0-9_>=-]+ \| (16|20) \| ' "$r")" = 18 ] && grep -q "^\*\*The paper's order" "$r" &&
+    ok "F6: 9 choices x 2 boxes, and the sentence on the paper's order" || fail "F6's table"
+grep -q '^| L | w_c\* | R at w_c\* | h (rows) | Janssen, chi_0 = 1 |' "$r" && ok "F7's table at w_c*" || fail "F7's table"
+for t in mobility-study.csv; do
+    [ -s "$tmp/p/analysis-mobility/$t" ] && [ -s "$tmp/p/first_reject/analysis-mobility/$t" ] || fail "$t missing"
+done
+[ "$(wc -l <"$tmp/p/analysis-mobility/mobility-study.csv" | tr -d ' ')" -gt 100 ] && ok "mobility-study.csv: a row per point and choice" ||
+    fail "mobility-study.csv rows"
 for f in $(grep -o 'figures/[a-z0-9-]*\.png' "$r" | sort -u); do
     [ -s "$tmp/p/$f" ] || fail "report.md shows $f, which is missing"
 done
 ok "every figure the report shows exists"
-for t in points.csv thresholds.csv summary.txt; do
+for t in points.csv thresholds.csv summary.txt walls.csv walls_at_threshold.csv; do
     [ -s "$tmp/p/analysis/$t" ] || fail "analysis/$t missing"
 done
 # the sweeps run with engine = fast (sweeps/base.scene); a run redone alone
 # with the reference engine gives the same trace (MODEL.md R14)
 grep -qx 'engine = fast' "$tmp/p/sweeps/base.scene" && grep -qx 'scene = base.scene' "$tmp/p/sweeps/L12.sweep" &&
     ok "the sweeps start from base.scene, engine = fast" || fail "base.scene"
-"$F" run --set width=12 --set height=12 --set w_c=1 --set taps=400 --set seed=2 >"$tmp/alone.csv" 2>/dev/null
+"$F" run --set width=12 --set height=12 --set w_c=1 --set taps=400 --set seed=2 \
+    --set record=rho,mu,R,phi,N,mu_pile >"$tmp/alone.csv" 2>/dev/null
 cmp -s "$tmp/alone.csv" "$tmp/p/runs/L12/runs/width=12_height=12_w_c=1_taps=400_seed=2.csv" &&
     ok "a paper run redone alone with engine = ref is identical" || fail "engine = ref differs from the paper's run"
 # a second run resumes: no run redone, the same tables
