@@ -13,6 +13,15 @@
 # error that S seeds of T taps achieve (measured, not modelled); it is
 # printed beside the median of the fits' own error bars, with the number of
 # groups it rests on (its own relative uncertainty is about 1/sqrt(2(G-1))).
+#
+# The same rows, machine-readable, go to OUT/accuracy.csv (spec/ANALYSIS.md,
+# "Planning"; `frictris plan` embeds the committed copy): one row per
+# quantity, point, T and S with columns L, quantity (rho_inf or wc_star),
+# point (near, below, inf or star), w_c (the point's; empty for w_c*), T, S,
+# G, n (the groups whose fit gave a value), sd (their scatter; empty when
+# n < 2), fit_error (the median of the fits' own error
+# bars; empty if none), estimates (the groups' values, space-separated),
+# core_seconds (one run of run_taps taps at L, core-seconds) and run_taps.
 set -euo pipefail
 F=$1
 OUT=$2
@@ -26,6 +35,8 @@ fi
 
 fracs="0.05 0.1 0.2 0.3 0.4 0.5 0.6 0.8 1 1.5 3"
 declare -A run_seconds
+CSV="$OUT/accuracy.csv"
+echo "L,quantity,point,w_c,T,S,G,n,sd,fit_error,estimates,core_seconds,run_taps" >"$CSV.tmp"
 for L in $boxes; do
     wcs=""
     for f in $fracs; do wcs="$wcs $(awk -v L="$L" -v f="$f" 'BEGIN { v = int(L * f + 0.5); if (v < 1) v = 1; print v }')"; done
@@ -92,10 +103,12 @@ for L in $boxes; do
     echo
     echo "| quantity | T taps | S seeds | G | SD over groups | mean fit error |"
     echo "|---|---|---|---|---|---|"
-    for item in "$near:rho_inf at w_c = $near (near w_c*)" "$below:rho_inf at w_c = $below (below w_c*)" \
-                "inf:rho_inf at w_c = inf" "star:w_c* (F2)"; do
+    for item in "$near:near:rho_inf at w_c = $near (near w_c*)" "$below:below:rho_inf at w_c = $below (below w_c*)" \
+                "inf:inf:rho_inf at w_c = inf" "star:star:w_c* (F2)"; do
         wc=${item%%:*}
-        what=${item#*:}
+        rest=${item#*:}
+        point=${rest%%:*}
+        what=${rest#*:}
         for T in $tlist; do
             for S in $slist; do
                 G=$((smax / S))
@@ -109,14 +122,18 @@ for L in $boxes; do
                     fi
                     vals="$vals $v"
                 done
-                echo "$vals" | tr ' ' '\n' | awk -F, -v q="$what" -v T="$T" -v S="$S" -v G="$G" '
-                    NF == 2 && $1 != "nan" && $1 != "" { n++; s += $1; ss += $1 * $1; if ($2 != "nan" && $2 != "") e[++ne] = $2 + 0 }
+                echo "$vals" | tr ' ' '\n' | awk -F, -v q="$what" -v T="$T" -v S="$S" -v G="$G" \
+                    -v csv="$CSV.tmp" -v L="$L" -v point="$point" -v wc="$wc" -v per="${run_seconds[$L]}" -v full="$taps" '
+                    NF == 2 && $1 != "nan" && $1 != "" { n++; s += $1; ss += $1 * $1; est = est (n > 1 ? " " : "") $1; if ($2 != "nan" && $2 != "") e[++ne] = $2 + 0 }
                     END {
                         sd = (n > 1) ? sqrt((ss - s * s / n) / (n - 1)) : -1
                         for (i = 2; i <= ne; i++) { v = e[i]; for (j = i - 1; j >= 1 && e[j] > v; j--) e[j + 1] = e[j]; e[j + 1] = v }
                         med = ne == 0 ? -1 : (ne % 2 ? e[(ne + 1) / 2] : (e[ne / 2] + e[ne / 2 + 1]) / 2)
                         printf "| %s | %d | %d | %d | %s | %s |\n", q, T, S, G,
                             (sd >= 0 ? sprintf("%.2g", sd) : "n/a"), (med >= 0 ? sprintf("%.2g", med) : "n/a")
+                        printf "%d,%s,%s,%s,%d,%d,%d,%d,%s,%s,%s,%s,%d\n", L, (point == "star" ? "wc_star" : "rho_inf"),
+                            point, (point == "star" ? "" : wc), T, S, G, n, (sd >= 0 ? sprintf("%.6g", sd) : ""),
+                            (med >= 0 ? sprintf("%.6g", med) : ""), est, per, full >> csv
                     }'
             done
         done
@@ -168,3 +185,4 @@ echo
 echo "The last column's cost is the compute only; the error of a point's rho_inf is set by the late"
 echo "taps (F1 extrapolates), so more taps lower c(T) where rho(t) still compacts, and do nothing for"
 echo "a frozen pile (below w_c*: rho_inf is the late mean)."
+mv "$CSV.tmp" "$CSV"
