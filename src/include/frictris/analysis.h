@@ -196,6 +196,98 @@ FT_EXPORT ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, s
 FT_EXPORT ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p,
                                                     FILE *out);
 
+/* ---------------------- planning: seeds x taps for an error (ANALYSIS.md) */
+
+/* The law of a standard error against seeds S and taps T (spec/ANALYSIS.md,
+ * "Planning"): SE(S, T) = a S^-alpha (T / 10^4)^-gamma, fitted to measured
+ * standard errors (tests/accuracy.sh: the scatter, sd, of n groups of S
+ * seeds x T taps) as a weighted straight line in logs.  SE, a and sd are
+ * in the unit of the quantity (rho_inf: a fraction; w_c*: load units); T
+ * in taps.  No function here prints, aborts, allocates or calls GSL. */
+
+/* One measurement: the sd of n >= 2 groups' estimates, each of S seeds x T
+ * taps (rows with n < 2 or sd <= 0 carry no scatter: they are skipped). */
+typedef struct ft_plan_row {
+    double seeds, taps; /* S >= 1, T >= 1 */
+    double groups;      /* n, the estimates the sd rests on */
+    double sd;          /* their sample standard deviation (n - 1 in the divisor) */
+} ft_plan_row;
+
+/* How ln sd scatters about ln SE for n groups:
+ * FT_PLAN_LOGNORMAL: unbiased, variance 1 / (2 (n - 1)) (large-n);
+ * FT_PLAN_CHI: exact for normal estimates, (n - 1) sd^2 / SE^2 is chi^2 with
+ * n - 1 degrees: mean (psi((n-1)/2) + ln(2/(n-1))) / 2, variance
+ * psi'((n-1)/2) / 4, which the fit removes and weights by. */
+typedef enum ft_plan_noise { FT_PLAN_LOGNORMAL = 0, FT_PLAN_CHI = 1 } ft_plan_noise;
+
+/* A fitted law.  Parameters theta = (ln a, alpha, gamma); alpha is fitted
+ * or fixed at 1/2 (alpha_fitted = 0: its row and column of cov are 0).
+ * cov is the covariance from the weights alone; chi2 over dof = rows -
+ * parameters; predictions inflate cov by scale = max(1, chi2 / dof) (1
+ * when dof = 0), the data's lack of fit.  taps_min/max, seeds_min/max: the
+ * range of the rows used. */
+typedef struct ft_plan_law {
+    int alpha_fitted;
+    double theta[3];
+    double cov[3][3];
+    double chi2, scale;
+    size_t rows, dof;
+    double taps_min, taps_max, seeds_min, seeds_max;
+} ft_plan_law;
+
+/* Fits the law to rows[0 .. n) (those with groups >= 2 and sd > 0).
+ * FT_ERR_ARG (NULL), FT_ERR_RANGE: a row with a non-finite or
+ * out-of-range value, fewer usable rows than parameters + 1 or data that
+ * do not determine them (one T, or one S with alpha fitted). */
+FT_EXPORT ft_error ft_plan_fit(const ft_plan_row *rows, size_t n, int fit_alpha,
+                               ft_plan_noise noise, ft_plan_law *law);
+
+/* The prediction at S seeds x T taps of laws lo and hi (measured at two
+ * widths) mixed at u in [0, 1]: ln SE = (1 - u) ln SE_lo + u ln SE_hi
+ * (hi may be lo, u = 0: one law).  *se, and *sigma_ln, the standard error of
+ * ln SE: the delta method from each law's scaled covariance, mixed as
+ * (1 - u) sigma_lo + u sigma_hi (errors taken as fully correlated: the
+ * mixture is an assumption, and must not look better measured than either
+ * end); SE is then uncertain by a factor exp(+-sigma_ln).
+ * FT_ERR_ARG (NULL), FT_ERR_RANGE (S or T not finite and >= 1, u outside
+ * [0, 1]). */
+FT_EXPORT ft_error ft_plan_predict(const ft_plan_law *lo, const ft_plan_law *hi, double u,
+                                   double seeds, double taps, double *se, double *sigma_ln);
+
+/* Where width lies between the measured widths w_lo < w_hi, in ln L: u =
+ * ln(L / w_lo) / ln(w_hi / w_lo); a width equal to one of them gives 0 or 1,
+ * and w_lo = w_hi = width gives 0.  FT_ERR_RANGE outside [w_lo, w_hi] (the
+ * laws are not extrapolated) or for widths not finite and > 0. */
+FT_EXPORT ft_error ft_plan_width_weight(double width, double w_lo, double w_hi, double *u);
+
+/* Core-seconds per tap at width from the measured c_lo at w_lo and c_hi at
+ * w_hi: the cost per site per tap c / L^2 interpolated in ln L (at u as
+ * ft_plan_width_weight gives it).  FT_ERR_RANGE as ft_plan_width_weight, or
+ * a cost not finite and > 0. */
+FT_EXPORT ft_error ft_plan_cost_per_tap(double width, double w_lo, double c_lo, double w_hi,
+                                        double c_hi, double *cost);
+
+/* A plan: S seeds x T taps, the least S * T whose predicted SE is <= the
+ * target, with S an integer >= 2 and T a whole multiple of 100 taps in
+ * [taps_min, taps_max] (both laws' range; T = taps_min when the law has
+ * gamma <= 0).  se, sigma_ln: the prediction there (ft_plan_predict);
+ * seeds_needed: the seeds (not rounded) that reach the target at T, and
+ * sigma_seeds_ln the standard error of its log (sigma_ln / alpha). */
+typedef struct ft_plan {
+    double seeds, taps;
+    double se, sigma_ln;
+    double seeds_needed, sigma_seeds_ln;
+} ft_plan;
+
+/* Plans for target (> 0, the quantity's unit) with laws lo and hi at u (as
+ * ft_plan_predict); taps = 0 chooses T by the rule above, taps > 0 fixes T
+ * (any whole or fractional number in both laws' [taps_min, taps_max]) and
+ * plans the seeds alone.  FT_ERR_ARG (NULL), FT_ERR_RANGE: a target not
+ * finite and > 0, u outside [0, 1], a law with alpha <= 0, taps outside
+ * the range, or a plan of more than 10^9 seeds. */
+FT_EXPORT ft_error ft_plan_solve(const ft_plan_law *lo, const ft_plan_law *hi, double u,
+                                 double target, double taps, ft_plan *plan);
+
 #ifdef __cplusplus
 }
 #endif
