@@ -141,6 +141,7 @@ frictris_script_test(cli/sweep cli 600 ${T}/cli/sweep.sh)
 frictris_script_test(cli/sweep-integrity cli 300 ${T}/cli/sweep_integrity.sh)
 frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
 frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
+frictris_script_test(cli/plan cli 60 ${T}/cli/plan.sh)
 frictris_script_test(cli/exact-memory cli 300 ${T}/cli/exact_memory.sh)
 frictris_script_test(cli/help cli 60 ${T}/cli/help.sh)
 frictris_script_test(cli/checkpoint cli 600 ${T}/cli/checkpoint.sh

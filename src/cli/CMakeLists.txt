@@ -16,13 +16,23 @@ add_custom_command(
   DEPENDS ${paper_templates} ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
   COMMENT "Embedding the gnuplot templates of frictris paper" VERBATIM)
 
+# The accuracy measurements of frictris plan, embedded (embed_accuracy.cmake).
+set(plan_csv_name spec/reports/bench/accuracy-2026-12-23.csv)
+set(plan_csv ${PROJECT_SOURCE_DIR}/${plan_csv_name})
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plan_data.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/plan_data.c -DCSV=${plan_csv}
+          -DNAME=${plan_csv_name} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_accuracy.cmake
+  DEPENDS ${plan_csv} ${CMAKE_CURRENT_SOURCE_DIR}/embed_accuracy.cmake
+  COMMENT "Embedding the accuracy measurements of frictris plan" VERBATIM)
+
 add_library(frictris_cli STATIC
   cli.c message.c files.c options.c scene_load.c exact_guard.c
   cmd_run.c checkpoint.c cmd_map.c cmd_render.c cmd_verify.c
   cmd_conform.c conform_case.c conform_junit.c spawn.c
   sweepdir.c lock.c cmd_sweep.c sweep_slurm.c cmd_merge.c cmd_fit.c
-  cmd_paper.c paper_figures.c paper_report.c gnuplot.c
-  ${CMAKE_CURRENT_BINARY_DIR}/paper_templates.c)
+  cmd_paper.c paper_figures.c paper_report.c gnuplot.c cmd_plan.c
+  ${CMAKE_CURRENT_BINARY_DIR}/paper_templates.c ${CMAKE_CURRENT_BINARY_DIR}/plan_data.c)
 frictris_target(frictris_cli)
 target_include_directories(frictris_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictris_cli PUBLIC frictris_model frictris_exact frictris_io

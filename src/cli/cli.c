@@ -79,6 +79,14 @@ static const command commands[] = {
      "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
      "        of a sweep with F1-F5, tables in DIR/analysis; --seeds and --taps\n"
      "        take some replicates and the first T taps only.\n"},
+    {"plan", cmd_plan,
+     "plan --target rho_inf:E|wc_star:E --width L [--wc W|inf] [--taps T]\n"
+     "      [--fit-alpha]\n",
+     "        The seeds x taps that reach a standard error E of rho_inf (at\n"
+     "        w_c = W; default near w_c*, round(0.5 L)) or of w_c*, and the CPU\n"
+     "        time on this machine, from the accuracy measurements built in\n"
+     "        (spec/ANALYSIS.md, \"Planning\"); --taps fixes T, --fit-alpha\n"
+     "        fits the exponent of S (default 1/2).\n"},
     {"paper", cmd_paper, "paper [--quick | --full] [--out DIR] [-j N]\n",
      "        Reproduce the paper's nine figures and numbers: sweeps, fits,\n"
      "        pictures, plots and DIR/report.md (spec/ANALYSIS.md).\n"},

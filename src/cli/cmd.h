@@ -17,5 +17,6 @@ int cmd_sweep(int argc, char **argv);   /* cmd_sweep.c */
 int cmd_merge(int argc, char **argv);   /* cmd_merge.c */
 int cmd_fit(int argc, char **argv);     /* cmd_fit.c */
 int cmd_paper(int argc, char **argv);   /* cmd_paper.c */
+int cmd_plan(int argc, char **argv);    /* cmd_plan.c */
 
 #endif /* FT_CLI_CMD_H */

@@ -59,6 +59,16 @@ bool cli_parse_uint(const char *text, size_t len, uint64_t lo, uint64_t hi, uint
     return true;
 }
 
+bool cli_parse_real(const char *text, size_t len, double lo, double hi, double *out)
+{
+    double v = 0.0;
+    size_t stop = 0;
+    if (text == NULL || ft_number_real(text, len, &v, &stop) != FT_NUMBER_OK || v < lo || v > hi)
+        return false;
+    *out = v;
+    return true;
+}
+
 /* "option '--trace'", for messages. */
 static const char *option_label(const char *name)
 {

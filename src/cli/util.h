@@ -178,6 +178,11 @@ typedef struct cli_options {
  * every format (ft_number_uint: decimal digits only, no sign, space or 0x),
  * in [lo, hi].  false: the caller reports its usage. */
 bool cli_parse_uint(const char *text, size_t len, uint64_t lo, uint64_t hi, uint64_t *out);
+/* The one reader of the program's real options (plan's --target and --wc):
+ * text[0 .. len) as a whole by the real grammar of every format
+ * (ft_number_real: no sign, "inf" or "nan"), in [lo, hi]; false: the caller
+ * reports its usage. */
+bool cli_parse_real(const char *text, size_t len, double lo, double hi, double *out);
 /* argv[first..]: at most one positional argument and the options named in
  * allowed (space-separated: set trace final-map final-loads draws map
  * loads vectors progress).  An option other than --set given twice is

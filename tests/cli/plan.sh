@@ -1,0 +1,59 @@
+#!/bin/sh
+# plan.sh FRICTRIS - frictris plan (spec/ANALYSIS.md, "Planning") on the
+# accuracy measurements built in: every point and quantity gives a plan
+# (exit 0, nothing on stderr) whose predicted standard error is at most the
+# target, the default point is near w_c* (round(0.5 L)), a width between
+# the measured ones mixes their laws, and --fit-alpha fits S's exponent.
+# The refusals are in tests/bad-inputs/CATALOGUE.
+set -u
+F=$1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/frictris-plan.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+ok() { echo "ok: $*"; }
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# plan_ok NAME TARGET ARGS...: exit 0, empty stderr, the plan's lines, and
+# the predicted standard error <= the target
+plan_ok() {
+    name=$1 target=$2
+    shift 2
+    "$F" plan "$@" >"$tmp/out" 2>"$tmp/err"
+    st=$?
+    if [ $st -ne 0 ] || [ -s "$tmp/err" ]; then
+        fail "$name: exit $st, $(cat "$tmp/err")"
+        return
+    fi
+    for line in '^target: ' '^plan: [0-9]* seeds x [0-9]*00 taps$' '^predicted standard error: ' \
+        '^seeds needed at ' '^CPU time: .* core-seconds +- .* s wall at -j ' \
+        '^CPU time the target needs: ' '^law at L = ' '^data: spec/reports/bench/accuracy-'; do
+        grep -q "$line" "$tmp/out" || fail "$name: no line $line"
+    done
+    se=$(sed -n 's/^predicted standard error: \([^ ]*\) .*/\1/p' "$tmp/out")
+    awk -v se="$se" -v t="$target" 'BEGIN { exit !(se + 0 > 0 && se + 0 <= t + 0) }' &&
+        ok "$name: $(grep '^plan:' "$tmp/out"), SE $se <= $target" || fail "$name: SE $se > $target"
+}
+
+plan_ok near-100 0.01 --target rho_inf:0.01 --width 100
+grep -q 'w_c = 50 (near w_c\*: round(0.5 L))' "$tmp/out" && ok "the default point is near w_c*" ||
+    fail "default point: $(head -n 1 "$tmp/out")"
+"$F" plan --width 100 --wc 50 --target rho_inf:0.01 | cmp -s - "$tmp/out" &&
+    ok "--wc 50 at L = 100 is the default" || fail "--wc 50 differs from the default"
+plan_ok near-100-tight 0.005 --target rho_inf:0.005 --width 100
+plan_ok below-100 0.01 --target rho_inf:0.01 --width 100 --wc 20
+grep -q 'below w_c\*' "$tmp/out" && ok "--wc 20: below w_c*" || fail "--wc 20: $(head -n 1 "$tmp/out")"
+plan_ok below-100-near-fraction 0.01 --target rho_inf:0.01 --width 100 --wc 24
+plan_ok inf-40 0.01 --target rho_inf:0.01 --width 40 --wc inf
+grep -q 'w_c = inf$' "$tmp/out" && ok "--wc inf" || fail "--wc inf: $(head -n 1 "$tmp/out")"
+plan_ok star-100 1 --target wc_star:1 --width 100
+grep -q '(F2)$' "$tmp/out" && ok "wc_star: F2" || fail "wc_star: $(head -n 1 "$tmp/out")"
+plan_ok fit-alpha 0.01 --target rho_inf:0.01 --width 100 --fit-alpha
+grep -q 'alpha = [0-9.]* +- ' "$tmp/out" && ok "--fit-alpha: alpha fitted" || fail "--fit-alpha: no alpha"
+plan_ok mixed-60 0.01 --target rho_inf:0.01 --width 60
+[ "$(grep -c '^law at L = ' "$tmp/out")" = 2 ] && grep -q '^L = 60: ln SE mixed in ln L, 0.443 of the way' "$tmp/out" &&
+    ok "L = 60: the laws of 40 and 100 mixed" || fail "L = 60: $(cat "$tmp/out")"
+plan_ok one-law-40 0.02 --target rho_inf:0.02 --width 40
+[ "$(grep -c '^law at L = ' "$tmp/out")" = 1 ] && ok "L = 40: one law" || fail "L = 40: laws"
+
+[ "$fails" -eq 0 ] && echo "plan: all passed" || echo "plan: $fails failed"
+[ "$fails" -eq 0 ]
