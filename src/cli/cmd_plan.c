@@ -46,8 +46,8 @@ static int parse_target(const char *v, plan_args *pa)
         pa->quantity = "rho_inf";
     else if (colon != NULL && n == 7 && strncmp(v, "wc_star", 7) == 0)
         pa->quantity = "wc_star";
-    if (pa->quantity == NULL || !cli_parse_real(colon + 1, strlen(colon + 1), 0.0, 1e6, &pa->target) ||
-        !(pa->target > 0.0))
+    if (pa->quantity == NULL ||
+        !cli_parse_real(colon + 1, strlen(colon + 1), 0.0, 1e6, &pa->target) || !(pa->target > 0.0))
         return cli_usage_error("--target %s: expected rho_inf:E or wc_star:E, E > 0 the standard "
                                "error wanted (e.g. rho_inf:0.005)",
                                v);
@@ -66,9 +66,9 @@ static int choose_point(plan_args *pa)
         return 0;
     }
     double L = (double)pa->width, w = 0.0;
-    if (pa->wc == NULL || (strcmp(pa->wc, "inf") != 0 &&
-                           cli_parse_real(pa->wc, strlen(pa->wc), 1e-300, 1e12, &w) &&
-                           fabs(w / L - 0.5) <= 0.05))
+    if (pa->wc == NULL ||
+        (strcmp(pa->wc, "inf") != 0 && cli_parse_real(pa->wc, strlen(pa->wc), 1e-300, 1e12, &w) &&
+         fabs(w / L - 0.5) <= 0.05))
         pa->point = "near";
     else if (strcmp(pa->wc, "inf") == 0)
         pa->point = "inf";
@@ -185,6 +185,10 @@ static void print_plan(FILE *f, const plan_args *pa, const plan_width *lo, const
     }
     fprintf(f, "data: %s (tests/accuracy.sh), %s, %s; %.3g core-seconds per tap at L = %.0f\n",
             plan_data_file, pa->quantity, pa->point, cost, L);
+    if (strcmp(pa->point, "near") == 0)
+        fputs("caution: near w_c* new runs scattered 2 to 4 times the predicted standard error "
+              "(spec/reports/bench/plan-2026-12-23.md)\n",
+              f);
 }
 
 /* One option with its value; *i moves to the value. */
@@ -196,7 +200,7 @@ static int parse_option(int argc, char **argv, int *i, plan_args *pa)
     const char *v = argv[++*i];
     bool target = strcmp(opt, "--target") == 0, width = strcmp(opt, "--width") == 0;
     bool taps = strcmp(opt, "--taps") == 0;
-    bool given = target ? pa->quantity != NULL
+    bool given = target  ? pa->quantity != NULL
                  : width ? pa->width != 0
                  : taps  ? pa->taps != 0
                          : pa->wc != NULL;
@@ -241,15 +245,16 @@ int cmd_plan(int argc, char **argv)
         st = fit_widths(&pa, &lo, &hi, &u);
     if (st != 0)
         return st;
-    double t_min = fmax(lo.law.taps_min, hi.law.taps_min), t_max = fmin(lo.law.taps_max, hi.law.taps_max);
+    double t_min = fmax(lo.law.taps_min, hi.law.taps_min),
+           t_max = fmin(lo.law.taps_max, hi.law.taps_max);
     if (pa.taps != 0 && !((double)pa.taps >= t_min && (double)pa.taps <= t_max))
         return cli_usage_error("--taps %llu: the accuracy data have T = %.0f to %.0f taps, and the "
                                "planner does not extrapolate",
                                (unsigned long long)pa.taps, t_min, t_max);
     ft_plan plan;
     if (ft_plan_solve(&lo.law, &hi.law, u, pa.target, (double)pa.taps, &plan) != FT_OK) {
-        cli_say("error: plan: %s:%g at L = %llu needs more than 10^9 seeds", pa.quantity,
-                pa.target, (unsigned long long)pa.width);
+        cli_say("error: plan: %s:%g at L = %llu needs more than 10^9 seeds", pa.quantity, pa.target,
+                (unsigned long long)pa.width);
         return EXIT_INPUT;
     }
     cli_output out;
