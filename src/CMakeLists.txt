@@ -83,8 +83,8 @@ list(APPEND FRICTRIS_LIBRARIES io)
 # --------------------------------------- analysis (ANALYSIS.md: GSL)
 if(FRICTRIS_ANALYSIS)
   find_package(GSL REQUIRED)
-  frictris_layer(analysis analysis/bootstrap.c analysis/fit.c analysis/mobility.c analysis/point.c
-                 analysis/sweep_analysis.c)
+  frictris_layer(analysis analysis/bootstrap.c analysis/fit.c analysis/mobility.c analysis/plan.c
+                 analysis/point.c analysis/sweep_analysis.c)
   target_link_libraries(frictris_analysis PUBLIC frictris_io PRIVATE GSL::gsl)
   list(APPEND FRICTRIS_LIBRARIES analysis)
 endif()
