@@ -687,6 +687,53 @@ static ft_error fit_mobility_free(const double *rho, const double *mu, const dou
     return verdict(r);
 }
 
+/* ------------------------------------------------------------ F7 */
+
+ft_error ft_fit_walls(const double *x, const double *R, const double *R_err, const double *h,
+                      size_t n, ft_fit_result *slope, ft_fit_result *chi0, double *birge)
+{
+    memset(slope, 0, sizeof *slope);
+    memset(chi0, 0, sizeof *chi0);
+    *birge = NAN;
+    if (n < 3) {
+        snprintf(slope->message, sizeof slope->message,
+                 "%zu points above w_c* with R > 0: too few for F7", n);
+        snprintf(chi0->message, sizeof chi0->message, "%s", slope->message);
+        return FT_ERR_RANGE;
+    }
+    double *buf = malloc(5 * n * sizeof *buf);
+    if (buf == NULL)
+        return out_of_memory(slope), out_of_memory(chi0);
+    double *lx = buf, *lr = buf + n, *le = buf + 2 * n, *X = buf + 3 * n, *Re = buf + 4 * n;
+    int with_err = R_err != NULL;
+    for (size_t i = 0; i < n; i++) {
+        lx[i] = log(x[i]);
+        lr[i] = log(R[i]);
+        Re[i] = R_err ? R_err[i] : NAN;
+        le[i] = Re[i] / R[i]; /* the error of ln R */
+        X[i] = h[i] / (2.0 * x[i]);
+        with_err &= Re[i] > 0 && isfinite(Re[i]);
+    }
+    ft_error e1 = ft_fit_line(lx, lr, with_err ? le : NULL, n, 0, slope);
+    ft_error e2 = ft_fit_line(X, R, with_err ? Re : NULL, n, 1, chi0);
+    free(buf);
+    if (e2 == FT_OK && chi0->value[0] > 0) {
+        /* R = k h / (2 x) with k = 1 / chi_0; without data errors the fit's
+         * errors are scaled by the residuals already */
+        double scale = with_err && chi0->chi2_dof > 1 ? sqrt(chi0->chi2_dof) : 1.0;
+        double inv = 1.0 / chi0->value[0];
+        chi0->error[0] = chi0->error[0] * scale * inv * inv;
+        chi0->value[0] = inv;
+        chi0->names[0] = "chi_0";
+        *birge = scale;
+    } else if (e2 == FT_OK) {
+        chi0->converged = 0;
+        snprintf(chi0->message, sizeof chi0->message, "the slope h / (2 chi_0) came out <= 0");
+        e2 = FT_ERR_RANGE;
+    }
+    return e1 != FT_OK ? e1 : e2;
+}
+
 /* ------------------------------------------------------- binning */
 
 size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t max, size_t *start)
@@ -797,8 +844,12 @@ double ft_fit_tanh_at(const double *v, double w_c)
 
 double ft_fit_janssen_at(double chi, double h)
 {
+    /* R = (k + expm1(-k)) / k, k = h / chi; below k = 1e-3 the sum cancels,
+     * and the series k/2 - k^2/6 + k^3/24 - k^4/120 is exact to 3e-15 */
     double k = h / chi;
-    return 1.0 - (k > 1e-8 ? -expm1(-k) / k : 1.0 - 0.5 * k);
+    if (k < 1e-3)
+        return k * (0.5 - k * (1.0 / 6 - k * (1.0 / 24 - k / 120)));
+    return (k + expm1(-k)) / k;
 }
 
 double ft_fit_mobility_at(const double *v, double rho_inf, double rho)

@@ -79,8 +79,7 @@ static int recorded(const ft_trace *tr, size_t seeds, size_t column)
  * F1's rho_inf (F5's domain) unless rho_inf is free. */
 static int admitted(const ft_mobility_choice *ch, double rho_inf, double t, double rho, double mu)
 {
-    return t >= ch->t_min && isfinite(rho) && isfinite(mu) &&
-           (ch->free_rho_inf || rho < rho_inf);
+    return t >= ch->t_min && isfinite(rho) && isfinite(mu) && (ch->free_rho_inf || rho < rho_inf);
 }
 
 static void window_pairs(study *st, const ft_trace *tr, const ft_point_analysis *pa,

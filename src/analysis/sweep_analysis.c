@@ -428,50 +428,24 @@ static ft_error fit_boxes(ft_sweep_analysis *a)
 }
 
 /* F7 on every point above its box's threshold (1 <= x = w_c / w_c*, x
- * finite) with R > 0: ln R against ln x (Janssen's law at small R has
- * slope -1), and R = k h / (2 x), k = 1 / chi_0, through the origin,
- * weighted by R's errors, chi_0's error scaled by the Birge ratio
- * sqrt(chi2/dof) when it exceeds 1 (the scatter the law does not explain). */
+ * finite) with R > 0 (ft_fit_walls). */
 static ft_error fit_walls(ft_sweep_analysis *a)
 {
-    double lx[MAX_F4], lr[MAX_F4], le[MAX_F4], X[MAX_F4], R[MAX_F4], Re[MAX_F4];
+    double x[MAX_F4], R[MAX_F4], Re[MAX_F4], h[MAX_F4];
     size_t n = 0;
-    int with_err = 1;
     for (size_t p = 0; p < a->n_pts && n < MAX_F4; p++) {
         const point *pt = &a->pt[p];
-        double x = pt->w_c / pt->wc_star;
-        if (!(isfinite(x) && x >= 1.0 && pt->pa.R_late > 0 && isfinite(pt->h)))
+        double xx = pt->w_c / pt->wc_star;
+        if (!(isfinite(xx) && xx >= 1.0 && pt->pa.R_late > 0 && isfinite(pt->h)))
             continue;
-        lx[n] = log(x);
-        lr[n] = log(pt->pa.R_late);
-        le[n] = pt->pa.R_late_err / pt->pa.R_late;
-        X[n] = pt->h / (2.0 * x);
+        x[n] = xx;
         R[n] = pt->pa.R_late;
         Re[n] = pt->pa.R_late_err;
-        with_err &= Re[n] > 0 && isfinite(Re[n]);
+        h[n] = pt->h;
         n++;
     }
-    a->f7_chi0_scale = NAN;
-    if (n < 3) {
-        snprintf(a->f7_slope.message, sizeof a->f7_slope.message,
-                 "%zu points above w_c* with R > 0: too few for F7", n);
-        return FT_OK;
-    }
-    ft_error e1 = ft_fit_line(lx, lr, with_err ? le : NULL, n, 0, &a->f7_slope);
-    ft_error e2 = ft_fit_line(X, R, with_err ? Re : NULL, n, 1, &a->f7_chi0);
-    ft_fit_result *k = &a->f7_chi0;
-    if (e2 == FT_OK && k->value[0] > 0) {
-        double scale = with_err && k->chi2_dof > 1 ? sqrt(k->chi2_dof) : 1.0;
-        double inv = 1.0 / k->value[0];
-        k->error[0] = k->error[0] * scale * inv * inv;
-        k->value[0] = inv;
-        k->names[0] = "chi_0";
-        a->f7_chi0_scale = scale;
-    } else if (e2 == FT_OK) {
-        k->converged = 0;
-        snprintf(k->message, sizeof k->message, "the slope h / (2 chi_0) came out <= 0");
-    }
-    return e1 == FT_ERR_NOMEM || e2 == FT_ERR_NOMEM ? FT_ERR_NOMEM : FT_OK;
+    ft_error err = ft_fit_walls(x, R, Re, h, n, &a->f7_slope, &a->f7_chi0, &a->f7_chi0_scale);
+    return err == FT_ERR_NOMEM ? err : FT_OK;
 }
 
 /* F3 over the boxes with a w_c*; F4 on every point with 1 <= w_c/w_c* <= 3. */

@@ -15,13 +15,14 @@
 #include <string.h>
 #include <unistd.h>
 
-static const paper_preset QUICK = {"quick", {20, 40, 60}, 3, 5000, 3, 60, 0.6, 40, 10000, "",
-                                   {40, 60},  200};
-static const paper_preset FULL = {"full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40,
-                                  10000,  " --full", {60, 100}, 200};
+static const paper_preset QUICK = {"quick", {20, 40, 60}, 3,     5000, 3,        60,
+                                   0.6,     40,           10000, "",   {40, 60}, 200};
+static const paper_preset FULL = {
+    "full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40, 10000, " --full", {60, 100},
+    200};
 /* a smoke test of the whole chain in seconds (tests/cli/paper.sh), not physics */
-static const paper_preset TINY = {"tiny", {12, 16, 20}, 3, 400, 2, 20, 0.2, 12, 300, "",
-                                  {16, 20},   20};
+static const paper_preset TINY = {"tiny", {12, 16, 20}, 3,   400, 2,        20,
+                                  0.2,    12,           300, "",  {16, 20}, 20};
 static const double FRACTIONS[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 3.0};
 static const int FIG3_WC[] = {32, 38, 44, 50, 56, 64, 6400};
 const int PAPER_FIG2_WC[6] = {2, 4, 12, 16, 32, 64};
@@ -333,10 +334,11 @@ static double add_seconds(const char *dir, double seconds)
 }
 
 static int parse_args(int argc, char **argv, const paper_preset **p, const char **out, char *jobs,
-                      size_t size)
+                      size_t size, bool *report_only)
 {
     *p = &QUICK;
     *out = NULL;
+    *report_only = false;
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     snprintf(jobs, size, "%ld", ncpu > 0 ? ncpu : 1);
     const char *preset = NULL;
@@ -348,6 +350,10 @@ static int parse_args(int argc, char **argv, const paper_preset **p, const char 
                 return cli_usage_error("%s and %s: give one preset", preset, a);
             preset = a;
             *p = a[2] == 'f' ? &FULL : a[2] == 't' ? &TINY : &QUICK;
+        } else if (strcmp(a, "--report-only") == 0) {
+            if (*report_only)
+                return cli_usage_error("option '--report-only' given twice");
+            *report_only = true;
         } else if (strcmp(a, "--out") == 0 && i + 1 < argc) {
             if (*out != NULL)
                 return cli_usage_error("option '--out' given twice ('%s' and '%s')", *out,
@@ -367,8 +373,8 @@ static int parse_args(int argc, char **argv, const paper_preset **p, const char 
             i++;
             snprintf(jobs, size, "%llu", (unsigned long long)j);
         } else
-            return cli_usage_error(
-                "usage: frictris paper [--quick | --full | --tiny] [--out DIR] [-j N]");
+            return cli_usage_error("usage: frictris paper [--quick | --full | --tiny] [--out DIR] "
+                                   "[-j N] [--report-only]");
     }
     return 0;
 }
@@ -378,7 +384,8 @@ int cmd_paper(int argc, char **argv)
     const paper_preset *p;
     const char *out;
     char jobs[24];
-    int st = parse_args(argc, argv, &p, &out, jobs, sizeof jobs);
+    bool report_only;
+    int st = parse_args(argc, argv, &p, &out, jobs, sizeof jobs, &report_only);
     if (st != 0)
         return st;
     char dir[PATH_MAX];
@@ -396,7 +403,9 @@ int cmd_paper(int argc, char **argv)
     st = cli_mkdirs(fig);
     if (st == 0)
         st = cli_mkdirs(dir2);
-    for (int second = 0; second < 2 && st == 0; second++) {
+    /* --report-only: the figures and report.md again from the analyses as
+     * they are (a report's text, redrawn without redoing the fits) */
+    for (int second = 0; second < 2 && st == 0 && !report_only; second++) {
         const char *d = second ? dir2 : dir, *l = second ? log2 : log;
         fprintf(stderr, "frictris: paper: rain_stop = %s\n", second ? "first_reject" : "full");
         st = write_sweeps(d, p, second);

@@ -447,12 +447,10 @@ int paper_figure10(const char *dir, const char *fig, const paper_preset *p)
     snprintf(path, sizeof path, "%s/analysis-mobility/mobility-study.csv", dir);
     paper_table m;
     int st = paper_table_read(path, &m);
-    static const data_col cols[6] = {{"L", "width", "%g"},
-                                     {"x", "x", "%.6g"},
-                                     {"choice", "choice", "%s"},
-                                     {"beta", "beta_median", "%.6g"},
-                                     {"beta_lo", "beta_lo", "%.6g"},
-                                     {"beta_hi", "beta_hi", "%.6g"}};
+    static const data_col cols[6] = {
+        {"L", "width", "%g"},           {"x", "x", "%.6g"},
+        {"choice", "choice", "%s"},     {"beta", "beta_median", "%.6g"},
+        {"beta_lo", "beta_lo", "%.6g"}, {"beta_hi", "beta_hi", "%.6g"}};
     static const char *const need[3] = {"x", "beta_median", NULL};
     if (st == 0)
         st = data_table(fig, "fig10-data.csv", &m, cols, 6, need);
@@ -471,8 +469,8 @@ int paper_figure10(const char *dir, const char *fig, const paper_preset *p)
             fprintf(plot[k].f,
                     "%s'fig10-data.csv' using ($1==%d&&strcol(3) eq '%s'?$2*%.4f:1/0):4:5:6 with "
                     "yerrorlines pt %zu lc %zu title '%s'",
-                    c ? ", \\\n     " : "", p->study[k], ch[c].name, 1.0 + 0.025 * (double)c,
-                    c + 4, c + 1, ch[c].name);
+                    c ? ", \\\n     " : "", p->study[k], ch[c].name, 1.0 + 0.025 * (double)c, c + 4,
+                    c + 1, ch[c].name);
         text_close(&plot[k]);
     }
     if (st == 0) {
@@ -529,9 +527,9 @@ int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *n
 
 int paper_gnuplot(const char *fig)
 {
-    static const char *const scripts[] = {"fig3-rho-t.gp",    "fig4-rho-inf.gp", "fig5-wcstar.gp",
-                                          "fig6-collapse.gp", "fig7-janssen.gp", "fig8-mobility.gp",
-                                          "fig9-beta.gp",     "fig10-beta-study.gp"};
+    static const char *const scripts[] = {
+        "fig3-rho-t.gp",   "fig4-rho-inf.gp",  "fig5-wcstar.gp", "fig6-collapse.gp",
+        "fig7-janssen.gp", "fig8-mobility.gp", "fig9-beta.gp",   "fig10-beta-study.gp"};
     if (!cli_on_path("gnuplot")) {
         cli_say("error: gnuplot not found (install Debian's gnuplot-nox); the plots' data and "
                 "scripts are in %s",

@@ -11,11 +11,11 @@
 /* One reading's numbers. */
 typedef struct numbers {
     int Lmax;
-    double ri_inf, ri_inf_err;      /* rho_inf at w_c = inf, largest box (F1) */
-    double x_low, R_low, R_low_err; /* R at the smallest w_c / w_c* */
-    double x_3, R_3, R_3_err;       /* R nearest w_c / w_c* = 3 */
-    double change, change_err;      /* rho_inf's change across w_c* (F2) */
-    double slope, slope_err, chi0, chi0_err;              /* F3 through 0, F4 */
+    double ri_inf, ri_inf_err;               /* rho_inf at w_c = inf, largest box (F1) */
+    double x_low, R_low, R_low_err;          /* R at the smallest w_c / w_c* */
+    double x_3, R_3, R_3_err;                /* R nearest w_c / w_c* = 3 */
+    double change, change_err;               /* rho_inf's change across w_c* (F2) */
+    double slope, slope_err, chi0, chi0_err; /* F3 through 0, F4 */
     double f7_slope, f7_slope_err, f7_chi0, f7_chi0_err, f7_birge; /* F7 */
     size_t f7_points;
 } numbers;
@@ -121,10 +121,11 @@ static int reading_read(const char *dir, const paper_preset *p, reading *rd)
     snprintf(path, sizeof path, "%s/analysis/walls_at_threshold.csv", dir);
     if (st == 0)
         st = paper_table_read(path, &rd->wat);
-    static const char *const keys[10] = {"F3_slope_origin", "F3_slope_origin_err", "F4_chi0",
-                                         "F4_chi0_err",     "F7_slope",            "F7_slope_err",
-                                         "F7_chi0",         "F7_chi0_err",         "F7_birge",
-                                         "F7_points"};
+    static const char *const keys[10] = {"F3_slope_origin", "F3_slope_origin_err",
+                                         "F4_chi0",         "F4_chi0_err",
+                                         "F7_slope",        "F7_slope_err",
+                                         "F7_chi0",         "F7_chi0_err",
+                                         "F7_birge",        "F7_points"};
     double v[10];
     paper_read_summary(dir, keys, v, 10);
     numbers *nb = &rd->nb;
@@ -184,20 +185,23 @@ static void write_numbers(FILE *f, const paper_preset *p, const reading *rd, con
                 ? "identical: the bottom fills with the same early drops in both readings, which "
                   "differ only in the top rows"
                 : "differs");
-    fprintf(f, "| rho_inf at w_c = inf (L = %d, F1) | %.3f +- %.3f | %.3f +- %.3f | about 0.96 | %s |\n",
-            a->Lmax, a->ri_inf, a->ri_inf_err, b->ri_inf, b->ri_inf_err,
-            closer(a->ri_inf, b->ri_inf, 0.96));
+    fprintf(
+        f,
+        "| rho_inf at w_c = inf (L = %d, F1) | %.3f +- %.3f | %.3f +- %.3f | about 0.96 | %s |\n",
+        a->Lmax, a->ri_inf, a->ri_inf_err, b->ri_inf, b->ri_inf_err,
+        closer(a->ri_inf, b->ri_inf, 0.96));
     fprintf(f,
             "| w_c* / L (F3, through the origin) | %.3f +- %.3f | %.3f +- %.3f | 0.43 | %s; %.1f "
             "and %.1f standard errors from 0.43 |\n",
             a->slope, a->slope_err, b->slope, b->slope_err, closer(a->slope, b->slope, 0.43),
             fabs(a->slope - 0.43) / a->slope_err, fabs(b->slope - 0.43) / b->slope_err);
-    fprintf(f,
-            "| change of rho_inf across w_c* (F2, L = %d: 2b / (a - b)) | %.0f%% +- %.0f%% | %.0f%% "
-            "+- %.0f%% | about 25%% | %s; with the bottom's rho(0) the same in both readings "
-            "(row 2), the difference is not the rain's starting density |\n",
-            a->Lmax, 100 * a->change, 100 * a->change_err, 100 * b->change, 100 * b->change_err,
-            closer(a->change, b->change, 0.25));
+    fprintf(
+        f,
+        "| change of rho_inf across w_c* (F2, L = %d: 2b / (a - b)) | %.0f%% +- %.0f%% | %.0f%% "
+        "+- %.0f%% | about 25%% | %s; with the bottom's rho(0) the same in both readings "
+        "(row 2), the difference is not the rain's starting density |\n",
+        a->Lmax, 100 * a->change, 100 * a->change_err, 100 * b->change, 100 * b->change_err,
+        closer(a->change, b->change, 0.25));
     fprintf(f,
             "| R at the smallest w_c/w_c* (%.2f; %.2f), and nearest w_c/w_c* = 3 (%.2f; %.2f), L = "
             "%d | %.3f +- %.3f, %.4f +- %.4f | %.3f +- %.3f, %.4f +- %.4f | R falls towards 0 as "
@@ -205,7 +209,7 @@ static void write_numbers(FILE *f, const paper_preset *p, const reading *rd, con
             a->x_low, b->x_low, a->x_3, b->x_3, a->Lmax, a->R_low, a->R_low_err, a->R_3, a->R_3_err,
             b->R_low, b->R_low_err, b->R_3, b->R_3_err,
             a->R_3 < a->R_low && b->R_3 < b->R_low ? "falls in both, as in the paper"
-                                                     : "does not fall in both");
+                                                   : "does not fall in both");
     fprintf(f,
             "| Janssen's chi_0, rows (F4 on 1 <= w_c/w_c* <= 3; F7 on every point above w_c* "
             "with R > 0) | F4 %.3g +- %.2g; F7 %.3g +- %.2g | F4 %.3g +- %.2g; F7 %.3g +- %.2g | "
@@ -296,7 +300,8 @@ static void write_walls(FILE *f, const reading *rd)
     const paper_table *w = &rd[0].wat;
     const numbers *nb = &rd[0].nb;
     int c_w = paper_col(w, "width"), c_s = paper_col(w, "wc_star"), c_R = paper_col(w, "R"),
-        c_Re = paper_col(w, "R_err"), c_h = paper_col(w, "h"), c_J = paper_col(w, "R_janssen_chi0_1");
+        c_Re = paper_col(w, "R_err"), c_h = paper_col(w, "h"),
+        c_J = paper_col(w, "R_janssen_chi0_1");
     fprintf(f, "\n## The walls against Janssen (F4, F7)\n\nR at w_c = w_c* (A2's R interpolated "
                "in ln w_c between the box's nearest points), beside Janssen's R = 1 - (chi/h)(1 - "
                "exp(-h/chi)) with chi = chi_0 w_c/w_c* = 1 row (chi_0 = 1, \"nearly the grain "
@@ -354,8 +359,8 @@ static void write_thresholds(FILE *f, const reading *rd)
         double s2 = r < t2->n_rows ? paper_num(t2, r, u_ws) : NAN,
                e2 = r < t2->n_rows ? paper_num(t2, r, u_we) : NAN;
         fprintf(f, "| %g | %.2f +- %.2f | %.3f | %.2f +- %.2f | %.3f |\n", L,
-                paper_num(th, r, t_ws), paper_num(th, r, t_we), paper_num(th, r, t_ws) / L, s2,
-                e2, s2 / L);
+                paper_num(th, r, t_ws), paper_num(th, r, t_we), paper_num(th, r, t_ws) / L, s2, e2,
+                s2 / L);
     }
 }
 

@@ -40,6 +40,19 @@ grep -q '^18 points from 54 runs$' fit.txt && ok "fit reports 18 points from 54 
 grep -q '^points 18$' "$a/summary.txt" && ok "summary.txt counts the points" || fail "summary.txt"
 [ "$(ls "$a/windows" | wc -l | tr -d ' ')" -ge 18 ] && ok "a windows table per point" || fail "windows/"
 
+# --- F7's tables; F6's study, the same in one process and in two ---------
+[ "$(wc -l <"$a/walls.csv" | tr -d ' ')" = 19 ] && [ "$(wc -l <"$a/walls_at_threshold.csv" | tr -d ' ')" -ge 2 ] &&
+    ok "walls.csv: a row per point; walls_at_threshold.csv: a row per box with w_c*" || fail "walls tables"
+"$F" fit --sweep all.sweep.out --mobility-study 20 --out st1 >st1.txt 2>st1.err &&
+    "$F" fit --sweep all.sweep.out --mobility-study 20 -j 2 --out st2 >/dev/null 2>st2.err ||
+    fail "fit --mobility-study: $(cat st1.err st2.err)"
+[ "$(wc -l <st1/mobility-study.csv | tr -d ' ')" = $((18 * 9 + 1)) ] && grep -q 'mobility-study.csv$' st1.txt &&
+    ok "mobility-study.csv: 18 points x 9 choices" || fail "mobility-study.csv: $(wc -l <st1/mobility-study.csv) lines"
+cmp -s st1/mobility-study.csv st2/mobility-study.csv && cmp -s st1/points.csv "$a/points.csv" &&
+    ok "the study in 2 processes = in 1, and it changes no other table" || fail "the study differs with -j 2"
+"$F" fit --sweep all.sweep.out --mobility-study 20 --out st1 >/dev/null 2>&1 && ok "an existing study's folder is replaced" ||
+    fail "fit over its own study refused"
+
 # field N of the points.csv row of POINT in FILE, printed as FORMAT (fit on
 # traces prints rho with %.6g and mu with %.4g)
 field() { awk -F, -v p="$1" -v n="$2" -v fmt="$4" '$1 == p { printf fmt "\n", $n }' "$3"; }

@@ -78,6 +78,14 @@ sleep 1
 redone=$(find "$tmp/p/runs" -path '*/runs/*/runs/*.csv' -newer "$tmp/points.1" | wc -l | tr -d ' ')
 [ "$before" = 0 ] && [ "$redone" = 0 ] && ok "a second run redoes no run" || fail "a second run redid $redone runs"
 cmp -s "$tmp/points.1" "$tmp/p/analysis/points.csv" && ok "and gives the same tables" || fail "tables differ on the second run"
+# --report-only: the figures and the report again, from the analyses, no run
+# and no fit redone
+rm "$r"
+cp "$tmp/p/analysis-mobility/mobility-study.csv" "$tmp/study.1"
+sleep 1
+"$F" paper --tiny --out "$tmp/p" --report-only >/dev/null 2>&1 && [ -s "$r" ] &&
+    [ -z "$(find "$tmp/p" -path '*/analysis*' -newer "$tmp/study.1")" ] &&
+    ok "--report-only redraws the report from the analyses as they are" || fail "--report-only"
 "$F" paper --bogus >/dev/null 2>&1
 [ $? -eq 2 ] && ok "bad usage: exit 2" || fail "bad usage"
 

@@ -447,6 +447,69 @@ START_TEST(F_log_windows_of_forged_times_end)
 }
 END_TEST
 
+/* F7 on exact data R = h / (2 chi_0 x): chi_0 and the slope -1 come back
+ * to 1e-9; with errors, noisy data (sd 3% of R) give chi_0 within 4 of its
+ * standard errors; data that do not follow 1/x (R = c / x^2) give slope -2
+ * and a Birge ratio above 1; fewer than 3 points are refused. */
+START_TEST(F7_walls_at_small_R)
+{
+    double x[8], R[8], Re[8], h[8];
+    ft_fit_result slope, chi0;
+    double birge;
+    for (size_t i = 0; i < 8; i++) {
+        x[i] = 1.0 + 0.5 * (double)i;
+        h[i] = 50.0;
+        R[i] = h[i] / (2.0 * 400.0 * x[i]);
+        Re[i] = 0.03 * R[i];
+    }
+    ck_assert_int_eq(ft_fit_walls(x, R, NULL, h, 8, &slope, &chi0, &birge), FT_OK);
+    ck_assert_msg(fabs(chi0.value[0] / 400.0 - 1) < 1e-9, "chi_0 = %.12g", chi0.value[0]);
+    ck_assert_str_eq(chi0.names[0], "chi_0");
+    ck_assert(birge == 1.0);
+    ck_assert_msg(fabs(slope.value[1] + 1.0) < 1e-9, "slope %.12g", slope.value[1]);
+    /* h from point to point: chi_0 still exact */
+    for (size_t i = 0; i < 8; i++) {
+        h[i] = 50.0 + (double)i;
+        R[i] = h[i] / (2.0 * 400.0 * x[i]);
+    }
+    ck_assert_int_eq(ft_fit_walls(x, R, NULL, h, 8, &slope, &chi0, &birge), FT_OK);
+    ck_assert_msg(fabs(chi0.value[0] / 400.0 - 1) < 1e-9, "chi_0 = %.12g", chi0.value[0]);
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 77);
+    double noisy[8];
+    for (size_t i = 0; i < 8; i++)
+        noisy[i] = R[i] + gsl_ran_gaussian(g, Re[i]);
+    ck_assert_int_eq(ft_fit_walls(x, noisy, Re, h, 8, &slope, &chi0, &birge), FT_OK);
+    ck_assert_msg(fabs(chi0.value[0] - 400.0) < 4 * chi0.error[0], "chi_0 = %g +- %g (seed 77)",
+                  chi0.value[0], chi0.error[0]);
+    for (size_t i = 0; i < 8; i++)
+        R[i] = 0.05 / (x[i] * x[i]);
+    ck_assert_int_eq(ft_fit_walls(x, R, Re, h, 8, &slope, &chi0, &birge), FT_OK);
+    ck_assert_msg(fabs(slope.value[1] + 2.0) < 1e-9, "slope %.12g", slope.value[1]);
+    ck_assert_msg(birge > 1.0, "Birge ratio %g", birge);
+    ck_assert_int_eq(ft_fit_walls(x, R, Re, h, 2, &slope, &chi0, &birge), FT_ERR_RANGE);
+    ck_assert(!slope.converged && strstr(slope.message, "too few for F7") != NULL);
+    gsl_rng_free(g);
+}
+END_TEST
+
+/* F4's law at a point: R = 1 - (chi/h)(1 - e^(-h/chi)); at small k = h/chi
+ * it tends to k/2 - k^2/6, to full relative precision (the series branch,
+ * and the expm1 branch just above it). */
+START_TEST(F4_janssen_at)
+{
+    ck_assert(fabs(ft_fit_janssen_at(1.0, 50.0) - (1.0 - (1.0 - exp(-50.0)) / 50.0)) < 1e-15);
+    double k = 1e-10;
+    ck_assert(fabs(ft_fit_janssen_at(1.0 / k, 1.0) / (k / 2 - k * k / 6) - 1) < 1e-15);
+    /* the expm1 branch loses about 4.4e-16 / k of relative precision to
+     * cancellation (2e-13 at k = 2e-3); the series' next term k^5/720 is
+     * 4e-14 of R there: 1e-12 */
+    k = 2e-3;
+    double series = k / 2 - k * k / 6 + k * k * k / 24 - k * k * k * k / 120;
+    ck_assert(fabs(ft_fit_janssen_at(1.0 / k, 1.0) / series - 1) < 1e-12);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fits (F1-F5)");
@@ -463,6 +526,8 @@ int main(void)
     tcase_add_test(tc, F_laws_at_a_point);
     tcase_add_test(tc, F_log_windows);
     tcase_add_test(tc, F_log_windows_of_forged_times_end);
+    tcase_add_test(tc, F7_walls_at_small_R);
+    tcase_add_test(tc, F4_janssen_at);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

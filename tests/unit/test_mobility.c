@@ -198,10 +198,10 @@ START_TEST(F6_known_answers_on_exact_data)
         ck_assert_msg(e->fit.converged, "%s: %s", ch[c].name, e->fit.message);
         double tol = ch[c].data == FT_MOBILITY_RHO_BINS ? 0.02 : 3e-3;
         double c_true = ch[c].pile ? 0.5 * F5_TRUTH[1] : F5_TRUTH[1];
-        ck_assert_msg(fabs(e->fit.value[2] - F5_TRUTH[2]) < tol * F5_TRUTH[2],
-                      "%s: beta = %.9g", ch[c].name, e->fit.value[2]);
-        ck_assert_msg(fabs(e->fit.value[1] - c_true) < 5 * tol * c_true, "%s: c = %.9g",
-                      ch[c].name, e->fit.value[1]);
+        ck_assert_msg(fabs(e->fit.value[2] - F5_TRUTH[2]) < tol * F5_TRUTH[2], "%s: beta = %.9g",
+                      ch[c].name, e->fit.value[2]);
+        ck_assert_msg(fabs(e->fit.value[1] - c_true) < 5 * tol * c_true, "%s: c = %.9g", ch[c].name,
+                      e->fit.value[1]);
         /* F1's and the free fit's rho_inf, from windowed data: 5e-4
          * (measured: 1e-6 and 1.4e-4) */
         ck_assert_msg(fabs(e->rho_inf - F1_TRUTH[0]) < 5e-4, "%s: rho_inf = %.9g", ch[c].name,
@@ -237,7 +237,8 @@ START_TEST(F6_A3_is_the_points_F5)
     ck_assert(est[0].rho_inf == pa.f1.value[0]);
     ck_assert_uint_eq(est[0].points, pa.mobility_points);
     /* the band holds the estimate, and comes from the 50 resamples */
-    ck_assert(est[0].param[2].lo <= est[0].fit.value[2] && est[0].fit.value[2] <= est[0].param[2].hi);
+    ck_assert(est[0].param[2].lo <= est[0].fit.value[2] &&
+              est[0].fit.value[2] <= est[0].param[2].hi);
     ck_assert(est[0].param[2].fitted > 40);
     /* mu_pile not recorded: that choice says so, and the study goes on */
     ck_assert(!est[1].fit.converged);

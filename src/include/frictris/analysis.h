@@ -82,6 +82,18 @@ FT_EXPORT ft_error ft_fit_mobility(const double *rho, const double *mu, const do
 FT_EXPORT ft_error ft_fit_mobility_free(const double *rho, const double *mu, const double *sigma,
                                         size_t n, ft_fit_result *r);
 
+/* F7, the walls at small R: x[i] = w_c / w_c* >= 1, R[i] > 0 with errors
+ * R_err[i] (NULL, or any not > 0: unweighted) and h[i] the pile's height
+ * (rows), i < n.  slope: ln R = intercept + slope ln x (Janssen's law at
+ * small R has slope -1); chi0: R = h / (2 chi_0 x) through the origin, its
+ * one parameter chi_0 (rows), whose error is scaled by birge = sqrt(chi2 /
+ * dof) when that exceeds 1 with data errors (1 otherwise).  FT_ERR_RANGE
+ * (n < 3, or what ft_fit_line refuses, or a slope <= 0), FT_ERR_NOMEM; the
+ * results say why. */
+FT_EXPORT ft_error ft_fit_walls(const double *x, const double *R, const double *R_err,
+                                const double *h, size_t n, ft_fit_result *slope,
+                                ft_fit_result *chi0, double *birge);
+
 /* The laws at a point, from the parameters as a fit reports them
  * (ft_fit_result.value, in the order of its names): F1 at t, F2 at w_c, F5
  * at rho for the point's rho_inf. */
