@@ -75,10 +75,13 @@ static const command commands[] = {
      "        runs every N-th run from the I-th.  --slurm writes DIR.slurm/:\n"
      "        a SLURM job array of TASKS shards and the merge (README).\n"},
     {"fit", cmd_fit,
-     "fit TRACE... | fit --sweep DIR [--out DIR] [--seeds FIRST:COUNT] [--taps T]\n",
+     "fit TRACE... | fit --sweep DIR [--out DIR] [--seeds FIRST:COUNT] [--taps T]\n"
+     "    [--mobility-study RESAMPLES [-j N]]\n",
      "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
-     "        of a sweep with F1-F5, tables in DIR/analysis; --seeds and --taps\n"
-     "        take some replicates and the first T taps only.\n"},
+     "        of a sweep with F1-F5 and F7, tables in DIR/analysis; --seeds and\n"
+     "        --taps take some replicates and the first T taps only;\n"
+     "        --mobility-study adds F6, beta measured nine ways with a\n"
+     "        bootstrap over seeds, in N processes.\n"},
     {"plan", cmd_plan,
      "plan --target rho_inf:E|wc_star:E --width L [--wc W|inf] [--taps T]\n"
      "      [--fit-alpha]\n",
@@ -87,9 +90,10 @@ static const command commands[] = {
      "        time on this machine, from the accuracy measurements built in\n"
      "        (spec/ANALYSIS.md, \"Planning\"); --taps fixes T, --fit-alpha\n"
      "        fits the exponent of S (default 1/2).\n"},
-    {"paper", cmd_paper, "paper [--quick | --full] [--out DIR] [-j N]\n",
-     "        Reproduce the paper's nine figures and numbers: sweeps, fits,\n"
-     "        pictures, plots and DIR/report.md (spec/ANALYSIS.md).\n"},
+    {"paper", cmd_paper, "paper [--quick | --full] [--out DIR] [-j N] [--report-only]\n",
+     "        Reproduce the paper's figures and numbers for both readings of\n"
+     "        the rain: sweeps, fits, pictures, plots and DIR/report.md\n"
+     "        (spec/ANALYSIS.md); --report-only redraws them from the fits.\n"},
     {"merge", cmd_merge, "merge SWEEP OUT DIR...\n",
      "        Check that shards' folders hold every run once; copy into OUT.\n"},
     {"vectors", cmd_vectors, "vectors DIR\n",
