@@ -568,11 +568,9 @@ static ft_error fit_janssen(const double *x, const double *R, const double *sigm
 
 /* ------------------------------------------------------------ F5 */
 
-/* mu = mu_0 + c (rho_inf - rho)^beta; internal mu_0, ln c, beta; extra
- * points to rho_inf. */
-static double f5(const double *par, double rho, const void *extra, double *grad)
+/* mu_0 + c d^beta and its gradient in the internal mu_0, ln c, beta. */
+static double power_law(const double *par, double d, double *grad)
 {
-    double d = *(const double *)extra - rho;
     double c = exp(par[1]);
     double pw = pow(d, par[2]);
     grad[0] = 1.0;
@@ -580,6 +578,35 @@ static double f5(const double *par, double rho, const void *extra, double *grad)
     grad[2] = c * pw * log(d);
     return par[0] + c * pw;
 }
+
+/* mu = mu_0 + c (rho_inf - rho)^beta; internal mu_0, ln c, beta; extra
+ * points to rho_inf. */
+static double f5(const double *par, double rho, const void *extra, double *grad)
+{
+    return power_law(par, *(const double *)extra - rho, grad);
+}
+
+/* A start of F5 (internal parameters) for the exponent beta: mu_0 at the
+ * least mu, c so that the law spans the data's mu over dmax. */
+static void f5_start(double *s, double mlo, double mhi, double dmax, double beta)
+{
+    s[0] = mlo;
+    s[1] = log(fmax(mhi - mlo, 1e-12) / pow(dmax, beta));
+    s[2] = beta;
+}
+
+/* F5's mu_0, c, beta from the internal parameters and their errors. */
+static void f5_values(ft_fit_result *r, const double *par, const double *e)
+{
+    r->value[0] = par[0];
+    r->error[0] = e[0];
+    r->value[1] = exp(par[1]);
+    r->error[1] = r->value[1] * e[1];
+    r->value[2] = par[2];
+    r->error[2] = e[2];
+}
+
+static const double F5_BETAS[5] = {0.5, 1.0, 2.0, 4.0, 6.0};
 
 /* F5 from the starts given (n_starts of them, internal parameters), or
  * from its grid of exponents when starts is NULL. */
@@ -604,24 +631,15 @@ static ft_error fit_mobility(const double *rho, const double *mu, const double *
         mlo = fmin(mlo, mu[i]);
         mhi = fmax(mhi, mu[i]);
     }
-    static const double betas[5] = {0.5, 1.0, 2.0, 4.0, 6.0};
     double starts[3 * 5];
-    for (size_t k = 0; k < 5; k++) {
-        starts[3 * k + 0] = mlo;
-        starts[3 * k + 1] = log(fmax(mhi - mlo, 1e-12) / pow(dmax, betas[k]));
-        starts[3 * k + 2] = betas[k];
-    }
+    for (size_t k = 0; k < 5; k++)
+        f5_start(starts + 3 * k, mlo, mhi, dmax, F5_BETAS[k]);
     problem pb = {f5, rho, mu, n, 3, &rho_inf};
     double par[3], e[3];
     err = best_of(&pb, sigma, given ? given : starts, given ? n_given : 5, r, par, e);
     if (err != FT_OK || !r->converged)
         return err != FT_OK ? err : FT_ERR_CONVERGE;
-    r->value[0] = par[0];
-    r->error[0] = e[0];
-    r->value[1] = exp(par[1]);
-    r->error[1] = r->value[1] * e[1];
-    r->value[2] = par[2];
-    r->error[2] = e[2];
+    f5_values(r, par, e);
     return verdict(r);
 }
 
@@ -629,15 +647,11 @@ static ft_error fit_mobility(const double *rho, const double *mu, const double *
  * extra points to max rho, so that rho_inf stays above every rho. */
 static double f5_free(const double *par, double rho, const void *extra, double *grad)
 {
-    double top = *(const double *)extra + exp(par[3]);
-    double d = top - rho;
-    double c = exp(par[1]);
-    double pw = pow(d, par[2]);
-    grad[0] = 1.0;
-    grad[1] = c * pw;
-    grad[2] = c * pw * log(d);
-    grad[3] = c * par[2] * pow(d, par[2] - 1.0) * exp(par[3]);
-    return par[0] + c * pw;
+    double above = exp(par[3]);
+    double d = *(const double *)extra + above - rho;
+    double v = power_law(par, d, grad);
+    grad[3] = grad[1] * par[2] / d * above; /* d(c d^beta)/d ln(above) */
+    return v;
 }
 
 static ft_error fit_mobility_free(const double *rho, const double *mu, const double *sigma,
@@ -659,16 +673,12 @@ static ft_error fit_mobility_free(const double *rho, const double *mu, const dou
     }
     /* starts: rho_inf a little, some and far above the densest point, times
      * F5's grid of exponents */
-    static const double betas[5] = {0.5, 1.0, 2.0, 4.0, 6.0};
     static const double above[3] = {1e-3, 1e-2, 0.05};
     double starts[4 * 15];
     for (size_t a = 0; a < 3; a++)
         for (size_t k = 0; k < 5; k++) {
             double *s = starts + 4 * (5 * a + k);
-            double dmax = top + above[a] - bottom;
-            s[0] = mlo;
-            s[1] = log(fmax(mhi - mlo, 1e-12) / pow(dmax, betas[k]));
-            s[2] = betas[k];
+            f5_start(s, mlo, mhi, top + above[a] - bottom, F5_BETAS[k]);
             s[3] = log(above[a]);
         }
     problem pb = {f5_free, rho, mu, n, 4, &top};
@@ -676,12 +686,7 @@ static ft_error fit_mobility_free(const double *rho, const double *mu, const dou
     err = best_of(&pb, sigma, starts, 15, r, par, e);
     if (err != FT_OK || !r->converged)
         return err != FT_OK ? err : FT_ERR_CONVERGE;
-    r->value[0] = par[0];
-    r->error[0] = e[0];
-    r->value[1] = exp(par[1]);
-    r->error[1] = r->value[1] * e[1];
-    r->value[2] = par[2];
-    r->error[2] = e[2];
+    f5_values(r, par, e);
     r->value[3] = top + exp(par[3]);
     r->error[3] = exp(par[3]) * e[3];
     return verdict(r);
