@@ -186,7 +186,9 @@ static ft_error raw_choice(study *st, const ft_trace *tr, const ft_point_analysi
     ft_mobility_choice windows = *ch;
     windows.data = FT_MOBILITY_WINDOWS;
     ft_error err = fit_pairs(st, tr, pa, &windows, fit, rho_inf);
-    if (err != FT_OK || !fit->converged || ch->free_rho_inf)
+    if (err != FT_OK)
+        return err;
+    if (!fit->converged || ch->free_rho_inf)
         return fit_pairs(st, tr, pa, ch, fit, rho_inf);
     double start[3] = {fit->value[0], fit->value[1], fit->value[2]};
     st->pr.n = 0;

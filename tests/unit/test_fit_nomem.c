@@ -75,6 +75,10 @@ static int in_covar = 0; /* still 1 after the fit: it left covar by frictris's j
 
 int __wrap_gsl_multifit_nlinear_covar(const gsl_matrix *J, double epsrel, gsl_matrix *covar)
 {
+    /* still in_covar: the last call never returned (frictris jumped out of
+     * it at an allocation failure), and later fits of the same call (the
+     * study's) must not clear that */
+    failed_inside_gsl |= in_covar && ts_fail_fired();
     int before = ts_fail_fired();
     in_covar = 1;
     int status = __real_gsl_multifit_nlinear_covar(J, epsrel, covar);
@@ -177,6 +181,78 @@ START_TEST(F_host_error_handler_is_restored)
 }
 END_TEST
 
+/* A4 and F6 under allocation failure: every failure is reported
+ * (FT_ERR_NOMEM) or has no effect on the results (one inside the point
+ * analysis's own F5, which the study does not use), and nothing leaks but
+ * GSL's constructors' blocks.  The study makes about 8000 allocations, most
+ * of them GSL's workspaces, start after start, the same few paths again:
+ * the first 300 (the study's and the bootstrap's own buffers, the first
+ * fits) fail one at a time, then every 5th, so that the test takes seconds,
+ * not a minute. */
+static ft_trace traces[2];
+
+static void make_traces(void)
+{
+    for (size_t s = 0; s < 2; s++) {
+        ft_trace *tr = &traces[s];
+        tr->n = 101;
+        double **col[6] = {&tr->t, &tr->rho, &tr->mu, &tr->R, &tr->phi, &tr->N};
+        for (int c = 0; c < 6; c++)
+            *col[c] = calloc(tr->n, sizeof(double));
+        for (size_t i = 0; i < tr->n; i++) {
+            tr->t[i] = (double)i;
+            tr->rho[i] = 0.9 - 0.15 / (1.0 + 0.5 * log1p((double)i / 5.0)) + 0.002 * (double)s;
+            tr->mu[i] = i ? 0.01 + 30.0 * pow(0.9 - tr->rho[i], 2.0) : 0.0;
+        }
+    }
+}
+
+static ft_error study(ft_mobility_estimate *est)
+{
+    const ft_mobility_choice *ch;
+    size_t n = ft_mobility_choices(&ch);
+    const ft_mobility_choice some[2] = {ch[0], ch[6]}; /* A3, raw (started from A3's fit) */
+    (void)n;
+    return ft_mobility_study(traces, 2, some, 2, 2, 1, est);
+}
+
+START_TEST(F6_allocation_failures_are_errors_or_harmless)
+{
+    make_traces();
+    gsl_set_error_handler(NULL);
+    ft_mobility_estimate want[2], got[2];
+    ck_assert_int_eq(study(want), FT_OK);
+    long k = 0, harmless = 0, tried = 0;
+    for (;; k += k < 300 ? 1 : 5, tried++) {
+        long before = ts_fail_live();
+        failed_inside_gsl = in_covar = 0;
+        ts_fail_arm(k);
+        ft_error err = study(got);
+        int injected = ts_fail_disarm();
+        long leaked = ts_fail_live() - before;
+        failed_inside_gsl |= in_covar;
+        ck_assert_msg(leaked == 0 || failed_inside_gsl,
+                      "allocation %ld: %ld blocks leaked (inside GSL %d, error %d)", k, leaked,
+                      failed_inside_gsl, err);
+        if (!injected)
+            break;
+        ck_assert_msg(err == FT_ERR_NOMEM || err == FT_OK, "allocation %ld: error %d", k, err);
+        if (err == FT_OK) {
+            harmless++;
+            for (size_t c = 0; c < 2; c++)
+                ck_assert_msg(memcmp(&got[c].param, &want[c].param, sizeof want[c].param) == 0,
+                              "allocation %ld failed unreported, and changed choice %zu", k, c);
+        }
+    }
+    printf("F6: %ld of %ld allocations failed one at a time (%ld of them in the point's own F5, "
+           "harmless)\n",
+           tried, k, harmless);
+    ck_assert(k > 20);
+    for (size_t s = 0; s < 2; s++)
+        ft_trace_clear(&traces[s]);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fits under allocation failure (GSL linked statically)");
@@ -184,6 +260,7 @@ int main(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, F_allocation_failures_in_fits_are_errors_not_aborts);
     tcase_add_test(tc, F_host_error_handler_is_restored);
+    tcase_add_test(tc, F6_allocation_failures_are_errors_or_harmless);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
