@@ -51,7 +51,45 @@ static int row_valid(const ft_plan_row *r)
 {
     return isfinite(r->seeds) && isfinite(r->taps) && isfinite(r->groups) && isfinite(r->sd) &&
            r->seeds >= 1.0 && r->taps >= 1.0 && r->groups >= 0.0 && r->groups == floor(r->groups) &&
-           r->sd >= 0.0 && r->groups <= 1e9;
+           r->sd >= 0.0 && r->groups <= 1e9 && isfinite(r->bias) && isfinite(r->pairs) &&
+           r->pairs >= 0.0 && r->pairs == floor(r->pairs) && r->pairs <= 1e9;
+}
+
+/* The rows' biases by T into law (ascending T): at each T the bias of the
+ * largest S measured there (pair-weighted if several rows have it); 0 if
+ * there are more than FT_PLAN_MAX_BIAS distinct T. */
+static int gather_bias(const ft_plan_row *rows, size_t n, ft_plan_law *law)
+{
+    for (size_t i = 0; i < n; i++) {
+        const ft_plan_row *r = &rows[i];
+        if (!(r->pairs > 0.0))
+            continue;
+        size_t k = 0;
+        while (k < law->n_bias && law->bias_taps[k] < r->taps)
+            k++;
+        if (k == law->n_bias || law->bias_taps[k] != r->taps) { /* a new T, at k */
+            if (law->n_bias == FT_PLAN_MAX_BIAS)
+                return 0;
+            for (size_t j = law->n_bias; j > k; j--) {
+                law->bias_taps[j] = law->bias_taps[j - 1];
+                law->bias[j] = law->bias[j - 1];
+                law->bias_pairs[j] = law->bias_pairs[j - 1];
+                law->bias_seeds[j] = law->bias_seeds[j - 1];
+            }
+            law->bias_taps[k] = r->taps, law->bias_seeds[k] = r->seeds;
+            law->bias[k] = 0.0, law->bias_pairs[k] = 0.0;
+            law->n_bias++;
+        } else if (r->seeds < law->bias_seeds[k]) {
+            continue;
+        } else if (r->seeds > law->bias_seeds[k]) { /* a larger S: it replaces the others */
+            law->bias_seeds[k] = r->seeds, law->bias[k] = 0.0, law->bias_pairs[k] = 0.0;
+        }
+        law->bias[k] += r->pairs * r->bias;
+        law->bias_pairs[k] += r->pairs;
+    }
+    for (size_t k = 0; k < law->n_bias; k++)
+        law->bias[k] /= law->bias_pairs[k];
+    return 1;
 }
 
 /* Inverts the p x p matrix m (row-major, p <= 3) into inv; 0 if singular
@@ -131,6 +169,8 @@ ft_error ft_plan_fit(const ft_plan_row *rows, size_t n, int fit_alpha, ft_plan_n
     for (size_t i = 0; i < n; i++)
         if (!row_valid(&rows[i]))
             return FT_ERR_RANGE;
+    if (!gather_bias(rows, n, law))
+        return FT_ERR_RANGE;
     size_t p = fit_alpha ? 3 : 2, used = usable_range(rows, n, law);
     if (used < p + 1 || law->taps_min == law->taps_max ||
         (fit_alpha && law->seeds_min == law->seeds_max))
@@ -254,18 +294,87 @@ static double seeds_for(const ft_plan_law *lo, const ft_plan_law *hi, double u, 
     return s;
 }
 
+int ft_plan_bias_at(const ft_plan_law *law, double taps, double *b)
+{
+    if (law == NULL || b == NULL)
+        return 0;
+    for (size_t k = 0; k < law->n_bias; k++)
+        if (law->bias_taps[k] == taps) {
+            *b = law->bias[k];
+            return 1;
+        }
+    return 0;
+}
+
+/* The bias mixed at u at a T that both laws (those that weigh) measured:
+ * 1 and *b, or 0. */
+static int mixed_bias(const ft_plan_law *lo, const ft_plan_law *hi, double u, double taps,
+                      double *b)
+{
+    double b0 = 0.0, b1 = 0.0;
+    if ((u < 1.0 && !ft_plan_bias_at(lo, taps, &b0)) ||
+        (u > 0.0 && !ft_plan_bias_at(hi, taps, &b1)))
+        return 0;
+    *b = (1.0 - u) * b0 + u * b1;
+    return 1;
+}
+
+/* The least T allowed by the bias rule (ft_plan): t_max, lowered through
+ * the measured T below it while |bias| <= limit. */
+static double bias_floor(const ft_plan_law *lo, const ft_plan_law *hi, double u, double t_min,
+                         double t_max, double limit)
+{
+    const ft_plan_law *ref = u < 1.0 ? lo : hi;
+    double floor_t = t_max, b;
+    for (size_t k = ref->n_bias; k-- > 0;) {
+        double t = ref->bias_taps[k];
+        if (t >= t_max)
+            continue;
+        if (t < t_min || !mixed_bias(lo, hi, u, t, &b) || !(fabs(b) <= limit))
+            break;
+        floor_t = t;
+    }
+    return floor_t;
+}
+
+/* The bias assumed at T: 0 at t_max and above (the reference), else that
+ * of the largest measured T' <= T (*from = T'); NaN and 0 if none. */
+static void assumed_bias(const ft_plan_law *lo, const ft_plan_law *hi, double u, double taps,
+                         double t_max, double *bias, double *from)
+{
+    const ft_plan_law *ref = u < 1.0 ? lo : hi;
+    *bias = NAN, *from = 0.0;
+    if (taps >= t_max) {
+        *bias = 0.0, *from = t_max;
+        return;
+    }
+    for (size_t k = ref->n_bias; k-- > 0;)
+        if (ref->bias_taps[k] <= taps && mixed_bias(lo, hi, u, ref->bias_taps[k], bias)) {
+            *from = ref->bias_taps[k];
+            return;
+        }
+}
+
 ft_error ft_plan_solve(const ft_plan_law *lo, const ft_plan_law *hi, double u, double target,
                        double taps, ft_plan *plan)
+{
+    return ft_plan_solve_bias(lo, hi, u, target, taps, INFINITY, plan);
+}
+
+ft_error ft_plan_solve_bias(const ft_plan_law *lo, const ft_plan_law *hi, double u, double target,
+                            double taps, double bias_frac, ft_plan *plan)
 {
     if (lo == NULL || hi == NULL || plan == NULL)
         return FT_ERR_ARG;
     memset(plan, 0, sizeof *plan);
     if (!(target > 0.0 && u >= 0.0 && u <= 1.0) || isinf(target) || !(lo->theta[1] > 0.0) ||
-        !(hi->theta[1] > 0.0))
+        !(hi->theta[1] > 0.0) || !(bias_frac > 0.0))
         return FT_ERR_RANGE;
     double t_min = fmax(lo->taps_min, hi->taps_min), t_max = fmin(lo->taps_max, hi->taps_max);
-    double gamma = (1.0 - u) * lo->theta[2] + u * hi->theta[2];
-    double first = ceil(t_min / PLAN_TAP_STEP) * PLAN_TAP_STEP;
+    double gamma = (1.0 - u) * lo->theta[2] + u * hi->theta[2], t_ref = t_max;
+    double t_low = isinf(bias_frac) ? t_min
+                                    : bias_floor(lo, hi, u, t_min, t_max, bias_frac * target);
+    double first = ceil(t_low / PLAN_TAP_STEP) * PLAN_TAP_STEP;
     double last = gamma <= 0.0 ? first : floor(t_max / PLAN_TAP_STEP) * PLAN_TAP_STEP;
     if (taps != 0.0) { /* T given: within the laws' range */
         if (!(taps >= t_min && taps <= t_max))
@@ -282,6 +391,8 @@ ft_error ft_plan_solve(const ft_plan_law *lo, const ft_plan_law *hi, double u, d
     }
     if (!isfinite(best))
         return FT_ERR_RANGE;
+    plan->taps_floor = taps != 0.0 ? t_min : t_low;
+    assumed_bias(lo, hi, u, plan->taps, t_ref, &plan->bias, &plan->bias_taps);
     double alpha = (1.0 - u) * lo->theta[1] + u * hi->theta[1];
     (void)ft_plan_predict(lo, hi, u, plan->seeds, plan->taps, &plan->se, &plan->sigma_ln);
     plan->sigma_seeds_ln = plan->sigma_ln / alpha;

@@ -20,6 +20,9 @@
 /* The relative uncertainty of a core-second on this machine: one timing
  * per width, on a shared machine (spec/ANALYSIS.md, "Planning"). */
 #define PLAN_TIME_REL 0.15
+/* The bias rule: a chosen T's measured |bias| (and every longer T's) at
+ * most this fraction of the target (spec/ANALYSIS.md, "Planning"). */
+#define PLAN_BIAS_FRAC 0.5
 
 typedef struct plan_args {
     const char *quantity; /* "rho_inf" or "wc_star" */
@@ -92,7 +95,7 @@ static size_t rows_at(const plan_args *pa, double w, ft_plan_row *rows, double *
         if (d->width != w || strcmp(d->quantity, pa->quantity) != 0 ||
             strcmp(d->point, pa->point) != 0)
             continue;
-        rows[n++] = (ft_plan_row){d->seeds, d->taps, d->groups, d->sd};
+        rows[n++] = (ft_plan_row){d->seeds, d->taps, d->groups, d->sd, d->bias, d->pairs};
         *cost = d->core_seconds / d->run_taps;
     }
     return n;
@@ -152,6 +155,40 @@ static void print_law(FILE *f, const plan_width *pw)
             s * sqrt(g->cov[2][2]), g->rows, g->dof ? g->chi2 / (double)g->dof : 0.0);
 }
 
+/* The bias lines: the measured biases (mixed at u), the rule's floor and
+ * the bias the plan assumes. */
+static void print_bias(FILE *f, const plan_args *pa, const plan_width *lo, const plan_width *hi,
+                       double u, const ft_plan *p)
+{
+    const ft_plan_law *ref = u < 1.0 ? &lo->law : &hi->law;
+    double t_max = fmin(lo->law.taps_max, hi->law.taps_max), limit = PLAN_BIAS_FRAC * pa->target;
+    fprintf(f,
+            "bias of %s against %.0f taps (measured, the same seeds at both T, of the "
+            "largest S pooled):",
+            pa->quantity, t_max);
+    int any = 0;
+    for (size_t k = 0; k < ref->n_bias; k++) {
+        double t = ref->bias_taps[k], b0 = 0.0, b1 = 0.0;
+        if (t >= t_max || !ft_plan_bias_at(&lo->law, t, &b0) || !ft_plan_bias_at(&hi->law, t, &b1))
+            continue;
+        fprintf(f, "%s %+.3g at %.0f", any ? "," : "", (1.0 - u) * b0 + u * b1, t);
+        any = 1;
+    }
+    fprintf(f, "%s\n", any ? "" : " none at shorter T");
+    if (pa->taps == 0)
+        fprintf(f,
+                "bias rule: T >= %.0f, the shortest measured T at which |bias| (and at every "
+                "longer T) <= target/2 = %.3g\n",
+                p->taps_floor, limit);
+    if (isnan(p->bias))
+        fprintf(f, "assumed bias at %.0f taps: not measured (no measured T at or below it)\n",
+                p->taps);
+    else
+        fprintf(f, "assumed bias at %.0f taps: %+.3g (%s %.0f taps)%s\n", p->taps, p->bias,
+                p->bias_taps == t_max ? "the reference," : "as measured at", p->bias_taps,
+                fabs(p->bias) <= limit ? "" : ": beyond target/2, a bias that seeds do not remove");
+}
+
 static void print_plan(FILE *f, const plan_args *pa, const plan_width *lo, const plan_width *hi,
                        double u, const ft_plan *p)
 {
@@ -177,6 +214,7 @@ static void print_plan(FILE *f, const plan_args *pa, const plan_width *lo, const
             PLAN_TIME_REL * core, wall, jobs, 100.0 * PLAN_TIME_REL);
     fprintf(f, "CPU time the target needs: %.3g core-seconds (1 sigma: %.3g .. %.3g)\n", need,
             need / k, need * k);
+    print_bias(f, pa, lo, hi, u, p);
     print_law(f, lo);
     if (hi->width != lo->width) {
         print_law(f, hi);
@@ -252,7 +290,8 @@ int cmd_plan(int argc, char **argv)
                                "planner does not extrapolate",
                                (unsigned long long)pa.taps, t_min, t_max);
     ft_plan plan;
-    if (ft_plan_solve(&lo.law, &hi.law, u, pa.target, (double)pa.taps, &plan) != FT_OK) {
+    if (ft_plan_solve_bias(&lo.law, &hi.law, u, pa.target, (double)pa.taps, PLAN_BIAS_FRAC,
+                           &plan) != FT_OK) {
         cli_say("error: plan: %s:%g at L = %llu needs more than 10^9 seeds", pa.quantity, pa.target,
                 (unsigned long long)pa.width);
         return EXIT_INPUT;

@@ -14,6 +14,8 @@ typedef struct plan_data_row {
     double sd;                    /* their scatter (0: none, n < 2) */
     double core_seconds;          /* one run of run_taps taps at width */
     double run_taps;
+    double bias;  /* the estimate at taps minus the same groups' at the longest T */
+    double pairs; /* the groups the bias rests on (0: not measured) */
 } plan_data_row;
 
 extern const char plan_data_file[]; /* the CSV, as the repository names it */

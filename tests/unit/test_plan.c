@@ -18,6 +18,10 @@
  *    are unbiased with unit variance also for the skewed chi case;
  *  - the inversion: the plan's SE <= target, at S - 1 > target (S > 2), and
  *    no cheaper (S, T) of the rule reaches the target (brute force);
+ *  - the bias rule on rows of known bias (0.04, 0.004, 0 at T = 1000,
+ *    3000, 10^4): the T it picks for targets on either side of 2 |bias|,
+ *    mixed widths, T a law did not measure, T given, the largest S's bias
+ *    taken, the pairs' weights;
  *  - refusals: FT_ERR_RANGE for a target <= 0, no rows, too few or
  *    degenerate rows, widths outside the data; FT_ERR_ARG for NULL. */
 #include "support.h"
@@ -67,7 +71,7 @@ static void make_rows(ft_plan_row *rows, double alpha, ft_plan_noise noise, gsl_
                 sd = se * exp(gsl_ran_gaussian(rng, sqrt(1.0 / (2.0 * (n - 1.0)))));
             else
                 sd = se * sqrt(gsl_ran_chisq(rng, n - 1.0) / (n - 1.0));
-            rows[k] = (ft_plan_row){s, t, n, sd};
+            rows[k] = (ft_plan_row){s, t, n, sd, 0.0, 0.0};
         }
 }
 
@@ -222,6 +226,137 @@ START_TEST(plan_inversion_reaches_the_target_at_least_cost)
 }
 END_TEST
 
+/* The grid's noise-free rows (alpha = 1/2) with a known bias at each T:
+ * bias[i] at taps_grid[i], on every row of that T, pairs = the row's n. */
+static void biased_law(const double bias[3], ft_plan_law *law)
+{
+    ft_plan_row rows[N_ROWS];
+    make_rows(rows, 0.5, FT_PLAN_CHI, NULL);
+    for (size_t k = 0; k < N_ROWS; k++) {
+        size_t i = k / 5;
+        rows[k].bias = bias[i];
+        rows[k].pairs = rows[k].groups;
+    }
+    ck_assert_int_eq(ft_plan_fit(rows, N_ROWS, 0, FT_PLAN_CHI, law), FT_OK);
+}
+
+/* The bias rule's floor for target (at 1/2), the plan checked against
+ * the SE and the floor (its T can sit a little above the floor: whole
+ * seeds at a longer T may cost less). */
+static double rule_taps(const ft_plan_law *lo, const ft_plan_law *hi, double u, double target,
+                        ft_plan *plan)
+{
+    ck_assert_int_eq(ft_plan_solve_bias(lo, hi, u, target, 0.0, 0.5, plan), FT_OK);
+    ck_assert(plan->se <= target);
+    ck_assert(plan->taps >= plan->taps_floor);
+    return plan->taps_floor;
+}
+
+/* The bias rule on synthetic data of known bias: gamma = 0.3 < alpha = 1/2,
+ * so the least cost alone takes the shortest T (checked first); the rule
+ * must take the shortest measured T whose |bias|, and every longer T's,
+ * is <= target / 2. */
+START_TEST(plan_bias_rule_picks_the_right_taps)
+{
+    ft_plan_law law, zero, other;
+    ft_plan plan;
+    const double b[3] = {0.04, 0.004, 0.0}; /* at 1000, 3000, 10^4 */
+    biased_law(b, &law);
+    ck_assert_uint_eq(law.n_bias, 3);
+    ck_assert_double_eq(law.bias_taps[0], 1000.0);
+    ck_assert_double_eq_tol(law.bias[0], 0.04, 1e-15);
+    ck_assert_double_eq(law.bias_pairs[0], 2.0); /* the n of S = 6, the largest */
+    ck_assert_double_eq(law.bias_seeds[0], 6.0);
+    ck_assert_double_eq(law.bias_taps[2], 10000.0);
+    /* without the rule: the shortest T; with it: */
+    ck_assert_int_eq(ft_plan_solve(&law, &law, 0.0, 0.01, 0.0, &plan), FT_OK);
+    ck_assert_double_eq(plan.taps, 1000.0);
+    ck_assert_double_eq(plan.taps_floor, 1000.0);
+    ck_assert_double_eq(rule_taps(&law, &law, 0.0, 0.1, &plan), 1000.0); /* 0.04 <= 0.05 */
+    ck_assert_double_eq(plan.taps, 1000.0);
+    ck_assert_double_eq_tol(plan.bias, 0.04, 1e-15);
+    ck_assert_double_eq(plan.bias_taps, 1000.0);
+    ck_assert_double_eq(rule_taps(&law, &law, 0.0, 0.01, &plan), 3000.0); /* 0.004 <= 0.005 */
+    ck_assert(plan.taps < 10000.0);
+    ck_assert_double_eq_tol(plan.bias, 0.004, 1e-15);
+    ck_assert_double_eq(plan.bias_taps, 3000.0);
+    ck_assert_double_eq(rule_taps(&law, &law, 0.0, 0.005, &plan), 10000.0); /* 0.004 > 0.0025 */
+    ck_assert_double_eq(plan.taps, 10000.0);
+    ck_assert_double_eq(plan.bias, 0.0);
+    ck_assert_double_eq(plan.bias_taps, 10000.0);
+    /* the sign does not matter; a small bias below a large one does not
+     * open the shorter T (the rule walks down from 10^4 and stops) */
+    const double neg[3] = {-0.04, -0.004, 0.0}, dip[3] = {0.001, 0.04, 0.0};
+    biased_law(neg, &other);
+    ck_assert_double_eq(rule_taps(&other, &other, 0.0, 0.01, &plan), 3000.0);
+    ck_assert_double_eq_tol(plan.bias, -0.004, 1e-15);
+    biased_law(dip, &other);
+    ck_assert_double_eq(rule_taps(&other, &other, 0.0, 0.01, &plan), 10000.0);
+    /* two widths: the biases mixed at u (0.04 and 0 at 1000: 0.02 at u = 1/2) */
+    const double none[3] = {0.0, 0.0, 0.0};
+    biased_law(none, &zero);
+    ck_assert_double_eq(rule_taps(&law, &zero, 0.5, 0.05, &plan), 1000.0); /* 0.02 <= 0.025 */
+    ck_assert_double_eq_tol(plan.bias, 0.02, 1e-15);
+    ck_assert_double_eq(rule_taps(&law, &zero, 0.5, 0.03, &plan), 3000.0); /* 0.02 > 0.015 */
+    ck_assert_double_eq(rule_taps(&zero, &law, 1.0, 0.01, &plan), 3000.0); /* u = 1: hi's */
+    ck_assert_double_eq(rule_taps(&law, &zero, 1.0, 0.01, &plan), 1000.0);
+    /* a T one law did not measure is not measured: the rule stops above it */
+    ft_plan_row rows[N_ROWS];
+    make_rows(rows, 0.5, FT_PLAN_CHI, NULL);
+    for (size_t k = 5; k < N_ROWS; k++) /* bias 0 at 3000 and 10^4 only */
+        rows[k].pairs = rows[k].groups;
+    ck_assert_int_eq(ft_plan_fit(rows, N_ROWS, 0, FT_PLAN_CHI, &other), FT_OK);
+    ck_assert_uint_eq(other.n_bias, 2);
+    ck_assert_double_eq(rule_taps(&zero, &other, 0.5, 0.01, &plan), 3000.0);
+    ck_assert_double_eq(rule_taps(&other, &other, 0.0, 0.01, &plan), 3000.0);
+    /* no bias measured at all: only the reference, the longest T */
+    make_rows(rows, 0.5, FT_PLAN_CHI, NULL);
+    ck_assert_int_eq(ft_plan_fit(rows, N_ROWS, 0, FT_PLAN_CHI, &other), FT_OK);
+    ck_assert_uint_eq(other.n_bias, 0);
+    ck_assert_double_eq(rule_taps(&other, &other, 0.0, 0.5, &plan), 10000.0);
+    ck_assert_double_eq(plan.bias, 0.0);
+    /* T given: no floor, the bias of the largest measured T at or below it */
+    ck_assert_int_eq(ft_plan_solve_bias(&law, &law, 0.0, 0.005, 5000.0, 0.5, &plan), FT_OK);
+    ck_assert_double_eq(plan.taps, 5000.0);
+    ck_assert_double_eq(plan.taps_floor, 1000.0);
+    ck_assert_double_eq_tol(plan.bias, 0.004, 1e-15);
+    ck_assert_double_eq(plan.bias_taps, 3000.0);
+    ck_assert_int_eq(ft_plan_solve_bias(&law, &law, 0.0, 0.005, 1000.0, 0.5, &plan), FT_OK);
+    ck_assert_double_eq_tol(plan.bias, 0.04, 1e-15);
+    make_rows(rows, 0.5, FT_PLAN_CHI, NULL); /* bias measured at 3000 only */
+    for (size_t k = 5; k < 10; k++)
+        rows[k].bias = 0.001, rows[k].pairs = rows[k].groups;
+    ck_assert_int_eq(ft_plan_fit(rows, N_ROWS, 0, FT_PLAN_CHI, &other), FT_OK);
+    ck_assert_int_eq(ft_plan_solve_bias(&other, &other, 0.0, 0.01, 1500.0, 0.5, &plan), FT_OK);
+    ck_assert(isnan(plan.bias));
+    ck_assert_double_eq(plan.bias_taps, 0.0);
+    ck_assert_double_eq(rule_taps(&other, &other, 0.0, 0.01, &plan), 3000.0);
+    /* the largest S's bias, whatever the order of the rows (S = 1 before
+     * and after it ignored), and at one S the pairs weigh: 0.01 over 3
+     * pairs and 0.05 over 1 give 0.02 */
+    const ft_plan_row weighed[] = {{1, 1e3, 4, 0.1, 0.3, 3}, {2, 1e3, 4, 0.1, 0.01, 3},
+                                   {1, 1e3, 4, 0.1, 0.2, 4}, {2, 1e3, 2, 0.07, 0.05, 1},
+                                   {1, 1e4, 4, 0.05, 0, 4},  {2, 1e4, 2, 0.04, 0, 2}};
+    ck_assert_int_eq(ft_plan_fit(weighed, 6, 0, FT_PLAN_CHI, &other), FT_OK);
+    double bb;
+    ck_assert(ft_plan_bias_at(&other, 1000.0, &bb));
+    ck_assert_double_eq_tol(bb, 0.02, 1e-15);
+    ck_assert_double_eq(other.bias_pairs[0], 4.0);
+    ck_assert(!ft_plan_bias_at(&other, 2000.0, &bb));
+    ck_assert(!ft_plan_bias_at(NULL, 1000.0, &bb));
+    ck_assert(!ft_plan_bias_at(&other, 1000.0, NULL));
+    /* refusals: the fraction, and more distinct T than the law holds */
+    ck_assert_int_eq(ft_plan_solve_bias(&law, &law, 0.0, 0.01, 0.0, 0.0, &plan), FT_ERR_RANGE);
+    ck_assert_int_eq(ft_plan_solve_bias(&law, &law, 0.0, 0.01, 0.0, NAN, &plan), FT_ERR_RANGE);
+    ck_assert_int_eq(ft_plan_solve_bias(NULL, &law, 0.0, 0.01, 0.0, 0.5, &plan), FT_ERR_ARG);
+    ft_plan_row many[FT_PLAN_MAX_BIAS + 1];
+    for (size_t k = 0; k <= FT_PLAN_MAX_BIAS; k++)
+        many[k] = (ft_plan_row){1, 1000.0 + 100.0 * (double)k, 4, 0.1, 0.0, 4};
+    ck_assert_int_eq(ft_plan_fit(many, FT_PLAN_MAX_BIAS, 0, FT_PLAN_CHI, &other), FT_OK);
+    ck_assert_int_eq(ft_plan_fit(many, FT_PLAN_MAX_BIAS + 1, 0, FT_PLAN_CHI, &other), FT_ERR_RANGE);
+}
+END_TEST
+
 START_TEST(plan_widths_and_costs)
 {
     double u, c;
@@ -303,9 +438,12 @@ START_TEST(plan_refusals)
     ck_assert_int_eq(ft_plan_fit(NULL, 0, 0, FT_PLAN_CHI, &bad), FT_ERR_RANGE);
     ck_assert_int_eq(ft_plan_fit(NULL, 3, 0, FT_PLAN_CHI, &bad), FT_ERR_ARG);
     ck_assert_int_eq(ft_plan_fit(rows, N_ROWS, 0, FT_PLAN_CHI, NULL), FT_ERR_ARG);
-    const ft_plan_row invalid[] = {{0.5, 1e3, 4, 0.1}, {1, 0, 4, 0.1},    {1, 1e3, 2.5, 0.1},
-                                   {1, 1e3, 4, -1},    {1, 1e3, 4, NAN},  {INFINITY, 1e3, 4, 0.1},
-                                   {1, 1e3, -1, 0.1},  {1, 1e3, 2e9, 0.1}};
+    const ft_plan_row invalid[] = {
+        {0.5, 1e3, 4, 0.1, 0, 0},      {1, 0, 4, 0.1, 0, 0},       {1, 1e3, 2.5, 0.1, 0, 0},
+        {1, 1e3, 4, -1, 0, 0},         {1, 1e3, 4, NAN, 0, 0},     {INFINITY, 1e3, 4, 0.1, 0, 0},
+        {1, 1e3, -1, 0.1, 0, 0},       {1, 1e3, 2e9, 0.1, 0, 0},   {1, 1e3, 4, 0.1, NAN, 3},
+        {1, 1e3, 4, 0.1, INFINITY, 3}, {1, 1e3, 4, 0.1, 0.01, -1}, {1, 1e3, 4, 0.1, 0.01, 2.5},
+        {1, 1e3, 4, 0.1, 0.01, 2e9},   {1, 1e3, 4, 0.1, 0.01, NAN}};
     for (size_t k = 0; k < sizeof invalid / sizeof invalid[0]; k++) {
         ft_plan_row r[N_ROWS];
         memcpy(r, rows, sizeof r);
@@ -314,19 +452,23 @@ START_TEST(plan_refusals)
     }
     ck_assert_int_eq(ft_plan_fit(rows, 2, 0, FT_PLAN_CHI, &bad), FT_ERR_RANGE);
     ck_assert_int_eq(ft_plan_fit(rows, 5, 0, FT_PLAN_CHI, &bad), FT_ERR_RANGE); /* one T */
-    const ft_plan_row one_s[] = {
-        {2, 1e3, 6, 0.1}, {2, 3e3, 6, 0.1}, {2, 1e4, 6, 0.1}, {2, 2e3, 6, 0.1}};
+    const ft_plan_row one_s[] = {{2, 1e3, 6, 0.1, 0, 0},
+                                 {2, 3e3, 6, 0.1, 0, 0},
+                                 {2, 1e4, 6, 0.1, 0, 0},
+                                 {2, 2e3, 6, 0.1, 0, 0}};
     ck_assert_int_eq(ft_plan_fit(one_s, 4, 1, FT_PLAN_CHI, &bad), FT_ERR_RANGE);
     ck_assert_int_eq(ft_plan_fit(one_s, 4, 0, FT_PLAN_CHI, &bad), FT_OK);
-    const ft_plan_row collinear[] = {
-        {1, 1e3, 6, 0.1}, {2, 2e3, 6, 0.1}, {4, 4e3, 6, 0.1}, {8, 8e3, 6, 0.1}};
+    const ft_plan_row collinear[] = {{1, 1e3, 6, 0.1, 0, 0},
+                                     {2, 2e3, 6, 0.1, 0, 0},
+                                     {4, 4e3, 6, 0.1, 0, 0},
+                                     {8, 8e3, 6, 0.1, 0, 0}};
     ck_assert_int_eq(ft_plan_fit(collinear, 4, 1, FT_PLAN_CHI, &bad), FT_ERR_RANGE);
     /* rows without scatter are skipped, not refused */
-    const ft_plan_row skipped[] = {{12, 1e3, 1, 0.0},
-                                   {1, 1e3, 12, 0.1},
-                                   {1, 1e4, 12, 0.05},
-                                   {2, 1e3, 6, 0.07},
-                                   {6, 1e4, 2, 0.0}};
+    const ft_plan_row skipped[] = {{12, 1e3, 1, 0.0, 0, 0},
+                                   {1, 1e3, 12, 0.1, 0, 0},
+                                   {1, 1e4, 12, 0.05, 0, 0},
+                                   {2, 1e3, 6, 0.07, 0, 0},
+                                   {6, 1e4, 2, 0.0, 0, 0}};
     ck_assert_int_eq(ft_plan_fit(skipped, 5, 0, FT_PLAN_LOGNORMAL, &bad), FT_OK);
     ck_assert_uint_eq(bad.rows, 3);
 }
@@ -341,6 +483,7 @@ int main(void)
     tcase_add_test(tc, plan_noisy_data_within_four_errors);
     tcase_add_test(tc, plan_pulls_are_unit_normal);
     tcase_add_test(tc, plan_inversion_reaches_the_target_at_least_cost);
+    tcase_add_test(tc, plan_bias_rule_picks_the_right_taps);
     tcase_add_test(tc, plan_widths_and_costs);
     tcase_add_test(tc, plan_refusals);
     suite_add_tcase(s, tc);

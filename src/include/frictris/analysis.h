@@ -313,11 +313,16 @@ FT_EXPORT double ft_sweep_analysis_point_x(const ft_sweep_analysis *a, size_t p)
  * in taps.  No function here prints, aborts, allocates or calls GSL. */
 
 /* One measurement: the sd of n >= 2 groups' estimates, each of S seeds x T
- * taps (rows with n < 2 or sd <= 0 carry no scatter: they are skipped). */
+ * taps (rows with n < 2 or sd <= 0 carry no scatter: they are skipped),
+ * and the bias of T taps: the mean over `pairs` groups of the group's
+ * estimate at T minus the same group's at the data's longest T (pairs = 0:
+ * not measured; the bias is then ignored). */
 typedef struct ft_plan_row {
     double seeds, taps; /* S >= 1, T >= 1 */
     double groups;      /* n, the estimates the sd rests on */
     double sd;          /* their sample standard deviation (n - 1 in the divisor) */
+    double bias;        /* finite; in the quantity's unit */
+    double pairs;       /* a whole number >= 0 */
 } ft_plan_row;
 
 /* How ln sd scatters about ln SE for n groups:
@@ -333,6 +338,7 @@ typedef enum ft_plan_noise { FT_PLAN_LOGNORMAL = 0, FT_PLAN_CHI = 1 } ft_plan_no
  * parameters; predictions inflate cov by scale = max(1, chi2 / dof) (1
  * when dof = 0), the data's lack of fit.  taps_min/max, seeds_min/max: the
  * range of the rows used. */
+#define FT_PLAN_MAX_BIAS 16 /* distinct T with a measured bias */
 typedef struct ft_plan_law {
     int alpha_fitted;
     double theta[3];
@@ -340,12 +346,21 @@ typedef struct ft_plan_law {
     double chi2, scale;
     size_t rows, dof;
     double taps_min, taps_max, seeds_min, seeds_max;
+    /* the bias at each measured T (ascending): that of the rows with the
+     * largest S measured at that T (bias_seeds; F1's bias grows with the
+     * seeds pooled, ANALYSIS.md), pair-weighted, with their pairs */
+    size_t n_bias;
+    double bias_taps[FT_PLAN_MAX_BIAS], bias[FT_PLAN_MAX_BIAS], bias_pairs[FT_PLAN_MAX_BIAS];
+    double bias_seeds[FT_PLAN_MAX_BIAS];
 } ft_plan_law;
 
-/* Fits the law to rows[0 .. n) (those with groups >= 2 and sd > 0).
+/* Fits the law to rows[0 .. n) (those with groups >= 2 and sd > 0), and
+ * gathers the bias of the rows with pairs > 0 (of any groups) by T, at
+ * each T that of the largest S.
  * FT_ERR_ARG (NULL), FT_ERR_RANGE: a row with a non-finite or
  * out-of-range value, fewer usable rows than parameters + 1 or data that
- * do not determine them (one T, or one S with alpha fitted). */
+ * do not determine them (one T, or one S with alpha fitted), or a bias
+ * measured at more than FT_PLAN_MAX_BIAS distinct T. */
 FT_EXPORT ft_error ft_plan_fit(const ft_plan_row *rows, size_t n, int fit_alpha,
                                ft_plan_noise noise, ft_plan_law *law);
 
@@ -376,14 +391,21 @@ FT_EXPORT ft_error ft_plan_cost_per_tap(double width, double w_lo, double c_lo, 
 
 /* A plan: S seeds x T taps, the least S * T whose predicted SE is <= the
  * target, with S an integer >= 2 and T a whole multiple of 100 taps in
- * [taps_min, taps_max] (both laws' range; T = taps_min when the law has
- * gamma <= 0).  se, sigma_ln: the prediction there (ft_plan_predict);
- * seeds_needed: the seeds (not rounded) that reach the target at T, and
- * sigma_seeds_ln the standard error of its log (sigma_ln / alpha). */
+ * [taps_floor, taps_max] (both laws' range, T = the lowest allowed when the
+ * law has gamma <= 0).  se, sigma_ln: the prediction there
+ * (ft_plan_predict); seeds_needed: the seeds (not rounded) that reach the
+ * target at T, and sigma_seeds_ln the standard error of its log (sigma_ln
+ * / alpha).  The bias rule (ft_plan_solve_bias): taps_floor is the least
+ * measured T such that at it and at every measured T above it |bias| <=
+ * bias_frac x target (the laws' biases mixed at u as ln SE is, at the T
+ * both laws measured; the longest T is the reference, bias 0); bias is the
+ * one assumed at the plan's T, that of the largest measured T <= T
+ * (bias_taps; NaN and 0 when there is none). */
 typedef struct ft_plan {
     double seeds, taps;
     double se, sigma_ln;
     double seeds_needed, sigma_seeds_ln;
+    double taps_floor, bias, bias_taps;
 } ft_plan;
 
 /* Plans for target (> 0, the quantity's unit) with laws lo and hi at u (as
@@ -394,6 +416,18 @@ typedef struct ft_plan {
  * the range, or a plan of more than 10^9 seeds. */
 FT_EXPORT ft_error ft_plan_solve(const ft_plan_law *lo, const ft_plan_law *hi, double u,
                                  double target, double taps, ft_plan *plan);
+
+/* A law's measured bias at exactly taps: 1 and *bias, or 0 (none
+ * measured there, or NULL). */
+FT_EXPORT int ft_plan_bias_at(const ft_plan_law *law, double taps, double *bias);
+
+/* ft_plan_solve with the bias rule: with taps = 0, T is chosen within
+ * [taps_floor, taps_max] (ft_plan) for bias_frac > 0 (`frictris plan`:
+ * 1/2); bias_frac = INFINITY is ft_plan_solve (no floor: taps_floor =
+ * taps_min).  With taps > 0 the floor is not applied (plan->bias says what
+ * that T costs).  FT_ERR_RANGE as ft_plan_solve, or bias_frac not > 0. */
+FT_EXPORT ft_error ft_plan_solve_bias(const ft_plan_law *lo, const ft_plan_law *hi, double u,
+                                      double target, double taps, double bias_frac, ft_plan *plan);
 
 #ifdef __cplusplus
 }
