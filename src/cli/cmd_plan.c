@@ -223,10 +223,6 @@ static void print_plan(FILE *f, const plan_args *pa, const plan_width *lo, const
     }
     fprintf(f, "data: %s (tests/accuracy.sh), %s, %s; %.3g core-seconds per tap at L = %.0f\n",
             plan_data_file, pa->quantity, pa->point, cost, L);
-    if (strcmp(pa->point, "near") == 0)
-        fputs("caution: near w_c* new runs scattered 2 to 4 times the predicted standard error "
-              "(spec/reports/bench/plan-2026-12-23.md)\n",
-              f);
 }
 
 /* One option with its value; *i moves to the value. */

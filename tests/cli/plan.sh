@@ -46,8 +46,9 @@ plan_ok() {
 }
 
 plan_ok near-100 0.01 --target rho_inf:0.01 --width 100
-grep -q '^caution: near w_c\* new runs scattered' "$tmp/out" && ok "near w_c*: the caution" ||
-    fail "near w_c*: no caution"
+# the validation (spec/reports/bench/plan-2026-12-23.md) met the predictions
+# within their uncertainty: no caution line any more
+grep -q '^caution' "$tmp/out" && fail "near w_c*: a caution" || ok "near w_c*: no caution"
 grep -q 'w_c = 50 (near w_c\*: round(0.5 L))' "$tmp/out" && ok "the default point is near w_c*" ||
     fail "default point: $(head -n 1 "$tmp/out")"
 "$F" plan --width 100 --wc 50 --target rho_inf:0.01 | cmp -s - "$tmp/out" &&
@@ -77,7 +78,6 @@ grep -q '^bias rule: T >= 3000, ' "$tmp/out" && ok "inf: the bias rule takes T >
     fail "inf: $(grep '^bias rule' "$tmp/out")"
 plan_ok star-100 1 --target wc_star:1 --width 100
 grep -q '(F2)$' "$tmp/out" && ok "wc_star: F2" || fail "wc_star: $(head -n 1 "$tmp/out")"
-grep -q '^caution' "$tmp/out" && fail "wc_star: a caution" || ok "wc_star: no caution"
 plan_ok fit-alpha 0.01 --target rho_inf:0.01 --width 100 --fit-alpha
 grep -q 'alpha = [0-9.]* +- ' "$tmp/out" && ok "--fit-alpha: alpha fitted" || fail "--fit-alpha: no alpha"
 plan_ok mixed-60 0.01 --target rho_inf:0.01 --width 60
