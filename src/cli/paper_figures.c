@@ -457,7 +457,7 @@ int paper_figure10(const char *dir, const char *fig, const paper_preset *p)
     paper_table_free(&m);
     const ft_mobility_choice *ch;
     size_t nc = ft_mobility_choices(&ch);
-    text plot[2];
+    text plot[2] = {{NULL, 0, NULL}, {NULL, 0, NULL}}; /* freed below on every path */
     for (int k = 0; k < 2 && st == 0; k++) {
         if (text_open(&plot[k]) != 0) {
             st = EXIT_RUNTIME;
