@@ -303,8 +303,11 @@ static int run_fits(const char *dir, const paper_preset *p, const char *jobs, co
     snprintf(s2, sizeof s2, "%s/runs/L%d", dir, p->study[1]);
     snprintf(am, sizeof am, "%s/analysis-mobility", dir);
     snprintf(res, sizeof res, "%u", p->resamples);
-    char am_opt[] = "--mobility-study", aj[] = "-j";
-    char *argvm[] = {a0, a1, as, s1, as, s2, am_opt, res, aj, (char *)jobs, ao, am, NULL};
+    /* fit's study takes -j 1 to 64 (paper's -j, and nproc, go to 1024) */
+    char am_opt[] = "--mobility-study", aj[] = "-j", jm[24];
+    unsigned long long nj = strtoull(jobs, NULL, 10);
+    snprintf(jm, sizeof jm, "%llu", nj < 1 ? 1 : nj > 64 ? 64 : nj);
+    char *argvm[] = {a0, a1, as, s1, as, s2, am_opt, res, aj, jm, ao, am, NULL};
     return st == 0 ? run_quiet(cmd_fit, argvm, log) : st;
 }
 
