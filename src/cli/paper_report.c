@@ -198,10 +198,12 @@ static void write_numbers(FILE *f, const paper_preset *p, const reading *rd, con
     fprintf(
         f,
         "| change of rho_inf across w_c* (F2, L = %d: 2b / (a - b)) | %.0f%% +- %.0f%% | %.0f%% "
-        "+- %.0f%% | about 25%% | %s; with the bottom's rho(0) the same in both readings "
-        "(row 2), the difference is not the rain's starting density |\n",
+        "+- %.0f%% | about 25%% | %s%s |\n",
         a->Lmax, 100 * a->change, 100 * a->change_err, 100 * b->change, 100 * b->change_err,
-        closer(a->change, b->change, 0.25));
+        closer(a->change, b->change, 0.25),
+        fl[0].rho0 == fl[1].rho0 ? "; with the bottom's rho(0) the same in both readings (row 2), "
+                                   "the difference is not the rain's starting density"
+                                 : "; the bottom's rho(0) differs between the readings (row 2)");
     fprintf(f,
             "| R at the smallest w_c/w_c* (%.2f; %.2f), and nearest w_c/w_c* = 3 (%.2f; %.2f), L = "
             "%d | %.3f +- %.3f, %.4f +- %.4f | %.3f +- %.3f, %.4f +- %.4f | R falls towards 0 as "
@@ -272,7 +274,11 @@ static void write_mobility(FILE *f, const paper_preset *p, const reading *rd)
     side_beta a_lo = beta_of(&rd[0].mob, p->study[1], "A3", 0),
               a_hi = beta_of(&rd[0].mob, p->study[1], "A3", 1);
     fprintf(f, "\n");
-    if (order == 0)
+    if (measured == 0)
+        fprintf(f, "**Whether any choice reproduces the paper's order (a larger beta below w_c* "
+                   "than above) cannot be told here:** no choice and box has beta measured on "
+                   "both sides of w_c*. ");
+    else if (order == 0)
         fprintf(f,
                 "**The paper's order (a larger beta below w_c* than above) is reproduced by no "
                 "choice:** of the %zu choices and boxes where both sides could be measured, none "
@@ -319,12 +325,15 @@ static void write_walls(FILE *f, const reading *rd)
             ratio_hi = fmax(ratio_hi, R / J);
         }
     }
-    fprintf(f,
-            "\nAt the threshold frictris's walls carry %.2g to %.2g of what Janssen's law with "
-            "chi_0 = 1 gives: with chi of one row every grain's weight would go to the walls "
-            "within a row (R close to 1), while in frictris only frozen grains lean on the walls "
-            "(MODEL.md R10). ",
-            ratio_lo, ratio_hi);
+    if (ratio_lo <= ratio_hi)
+        fprintf(f,
+                "\nAt the threshold frictris's walls carry %.2g to %.2g of what Janssen's law with "
+                "chi_0 = 1 gives: with chi of one row every grain's weight would go to the walls "
+                "within a row (R close to 1), while in frictris only frozen grains lean on the "
+                "walls (MODEL.md R10). ",
+                ratio_lo, ratio_hi);
+    else
+        fprintf(f, "\nNo box has R at w_c* (no w_c*, or w_c* outside its points' w_c). ");
     if (isfinite(nb->f7_slope))
         fprintf(f,
                 "Above w_c*, where R is small and Janssen's law tends to R = h w_c*/(2 chi_0 w_c), "
@@ -339,9 +348,10 @@ static void write_walls(FILE *f, const reading *rd)
                 "+- %.2g on 1 <= x <= 3. ",
                 nb->f7_chi0, nb->f7_chi0_err, nb->f7_birge, nb->chi0, nb->chi0_err);
     if (isfinite(nb->f7_slope) && fabs(nb->f7_slope + 1) > 3 * nb->f7_slope_err)
-        fprintf(f, "R falls off faster than Janssen's 1/x, so no single chi_0 describes it: the "
+        fprintf(f, "R falls off %s than Janssen's 1/x, so no single chi_0 describes it: the "
                    "fitted chi_0 is a scale of the points it is fitted on, not a length of the "
-                   "pile, and it is not the grain size.\n");
+                   "pile, and it is not the grain size.\n",
+                nb->f7_slope < -1 ? "faster" : "more slowly");
     else
         fprintf(f, "\n");
 }
