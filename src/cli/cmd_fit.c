@@ -563,7 +563,10 @@ static int study_collect(int fd, pid_t pid, size_t part, size_t parts, size_t nc
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
         ;
     int st = WIFEXITED(status) ? WEXITSTATUS(status) : EXIT_RUNTIME;
-    if (st == 0 && done != size) {
+    if (WIFSIGNALED(status))
+        cli_say("error: a process of the mobility study was killed by signal %d (%s)",
+                WTERMSIG(status), strsignal(WTERMSIG(status)));
+    else if (st == 0 && done != size) {
         cli_say("error: a process of the mobility study ended without its results");
         st = EXIT_RUNTIME;
     }
