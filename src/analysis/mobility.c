@@ -51,7 +51,7 @@ typedef struct study {
     size_t start[MAX_WINDOWS + 1], windows;
     double *per_seed, *wmu, *wmu_err;
     pairs pr;
-    double *bin; /* RHO_BINS * 4: n, sum rho, sum mu, sum mu^2 */
+    double *bin; /* RHO_BINS * 4: n, sum rho, sum mu, sum (mu - mean)^2 */
     /* the resamples seen, as sorted picks, and their values: a statistic
      * of the seeds' multiset, so a multiset drawn again (5 seeds make 126)
      * is not fitted again */
@@ -122,18 +122,27 @@ static void tap_pairs(study *st, const ft_trace *tr, double rho_inf, const ft_mo
     for (size_t i = 0; i < p->n; i++)
         lo = fmin(lo, p->rho[i]), hi = fmax(hi, p->rho[i]);
     memset(st->bin, 0, RHO_BINS * 4 * sizeof *st->bin);
-    for (size_t i = 0; i < p->n; i++) {
-        size_t b = hi > lo ? (size_t)((p->rho[i] - lo) / (hi - lo) * RHO_BINS) : 0;
-        double *c = st->bin + 4 * (b < RHO_BINS ? b : RHO_BINS - 1);
-        c[0] += 1, c[1] += p->rho[i], c[2] += p->mu[i], c[3] += p->mu[i] * p->mu[i];
-    }
+    /* two passes: the sum of squares about the bin's mean, exactly 0 for a
+     * bin of equal mu (sum mu^2 - n m^2 leaves rounding, > 0 a third of
+     * the time, which would give that bin all the weight) */
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < p->n; i++) {
+            size_t b = hi > lo ? (size_t)((p->rho[i] - lo) / (hi - lo) * RHO_BINS) : 0;
+            double *c = st->bin + 4 * (b < RHO_BINS ? b : RHO_BINS - 1);
+            if (pass == 0) {
+                c[0] += 1, c[1] += p->rho[i], c[2] += p->mu[i];
+            } else {
+                double d = p->mu[i] - c[2] / c[0];
+                c[3] += d * d;
+            }
+        }
     p->n = 0;
     p->weighted = 1;
     for (size_t b = 0; b < RHO_BINS; b++) {
         const double *c = st->bin + 4 * b;
         if (c[0] < 2)
             continue;
-        double m = c[2] / c[0], var = fmax(0.0, (c[3] - c[0] * m * m) / (c[0] - 1));
+        double m = c[2] / c[0], var = c[3] / (c[0] - 1);
         p->rho[p->n] = c[1] / c[0];
         p->mu[p->n] = m;
         p->sigma[p->n] = sqrt(var / c[0]);
