@@ -669,6 +669,16 @@ ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p, 
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
 
+/* ",value" with "%.17g", or "," for NaN (a value not measured: empty, as
+ * in points.csv, never "nan" or "-nan"). */
+static void num_or_empty(FILE *f, double v)
+{
+    if (isnan(v))
+        fputc(',', f);
+    else
+        fprintf(f, ",%.17g", v);
+}
+
 /* walls.csv: every point with its x, R, h and the laws' R there. */
 ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *f)
 {
@@ -681,9 +691,11 @@ ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *f)
         double r4 = a->f4.converged ? ft_fit_janssen_at(a->f4.value[0] * x, pt->h) : NAN;
         double r7 = a->f7_chi0.converged ? pt->h / (2.0 * a->f7_chi0.value[0] * x) : NAN;
         fputs(name, f);
-        fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", pt->width,
-                pt->height, pt->w_c, x, pt->pa.R_late, pt->pa.R_late_err, pt->h,
-                ft_fit_janssen_at(x, pt->h), r4, r7);
+        const double v[10] = {pt->width, pt->height, pt->w_c, x, pt->pa.R_late, pt->pa.R_late_err,
+                              pt->h, ft_fit_janssen_at(x, pt->h), r4, r7};
+        for (size_t j = 0; j < 10; j++)
+            num_or_empty(f, v[j]);
+        fputc('\n', f);
     }
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
@@ -726,8 +738,13 @@ ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a, 
         double R = (1 - w) * u->pa.R_late + w * v->pa.R_late;
         double Re = (1 - w) * u->pa.R_late_err + w * v->pa.R_late_err;
         double h = (1 - w) * u->h + w * v->h;
-        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", pt->width, pt->height,
-                pt->wc_star, R, Re, h, ft_fit_janssen_at(1.0, h));
+        const double row[7] = {pt->width, pt->height, pt->wc_star, R, Re, h,
+                               ft_fit_janssen_at(1.0, h)};
+        if (!isnan(row[0]))
+            fprintf(f, "%.17g", row[0]);
+        for (size_t j = 1; j < 7; j++)
+            num_or_empty(f, row[j]);
+        fputc('\n', f);
     }
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
@@ -749,15 +766,19 @@ ft_error ft_sweep_analysis_write_mobility_study(const ft_sweep_analysis *a,
         name_of(a, pt->tab, pt->first_row, name, sizeof name);
         for (size_t c = 0; c < n_choices; c++) {
             const ft_mobility_estimate *e = &est[p * n_choices + c];
-            fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%s,%zu,", name, pt->width, pt->height, pt->w_c,
-                    pt->w_c / pt->wc_star, ch[c].name, e->points);
-            if (e->fit.converged)
-                fprintf(f, "%.17g,%.17g", e->fit.value[2], e->fit.error[2]);
-            else
-                fputc(',', f);
-            for (size_t j = 0; j < 4; j++)
-                fprintf(f, ",%.17g,%.17g,%.17g", e->param[j].median, e->param[j].lo,
-                        e->param[j].hi);
+            fputs(name, f);
+            num_or_empty(f, pt->width);
+            num_or_empty(f, pt->height);
+            num_or_empty(f, pt->w_c);
+            num_or_empty(f, pt->w_c / pt->wc_star);
+            fprintf(f, ",%s,%zu", ch[c].name, e->points);
+            num_or_empty(f, e->fit.converged ? e->fit.value[2] : NAN);
+            num_or_empty(f, e->fit.converged ? e->fit.error[2] : NAN);
+            for (size_t j = 0; j < 4; j++) {
+                num_or_empty(f, e->param[j].median);
+                num_or_empty(f, e->param[j].lo);
+                num_or_empty(f, e->param[j].hi);
+            }
             fprintf(f, ",%zu,%zu,", e->param[2].fitted, resamples);
             note(f, e->fit.message);
             fputc('\n', f);
