@@ -538,10 +538,13 @@ static int study_child(const ft_sweep_analysis *a, const fit_args *fa, loader *l
     const char *b = (const char *)est;
     for (size_t done = 0, size = n * sizeof *est; st == 0 && done < size;) {
         ssize_t w = write(fd, b + done, size - done);
-        if (w <= 0)
-            st = EXIT_RUNTIME;
-        else
+        if (w > 0) {
             done += (size_t)w;
+        } else if (w == 0 || errno != EINTR) {
+            cli_say("error: a process of the mobility study cannot pass its results back: %s",
+                    strerror(errno));
+            st = EXIT_RUNTIME;
+        }
     }
     close(fd);
     return st;
