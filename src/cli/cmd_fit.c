@@ -538,10 +538,13 @@ static int study_child(const ft_sweep_analysis *a, const fit_args *fa, loader *l
     const char *b = (const char *)est;
     for (size_t done = 0, size = n * sizeof *est; st == 0 && done < size;) {
         ssize_t w = write(fd, b + done, size - done);
-        if (w <= 0)
-            st = EXIT_RUNTIME;
-        else
+        if (w > 0) {
             done += (size_t)w;
+        } else if (w == 0 || errno != EINTR) {
+            cli_say("error: a process of the mobility study cannot pass its results back: %s",
+                    strerror(errno));
+            st = EXIT_RUNTIME;
+        }
     }
     close(fd);
     return st;
@@ -563,7 +566,10 @@ static int study_collect(int fd, pid_t pid, size_t part, size_t parts, size_t nc
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
         ;
     int st = WIFEXITED(status) ? WEXITSTATUS(status) : EXIT_RUNTIME;
-    if (st == 0 && done != size) {
+    if (WIFSIGNALED(status))
+        cli_say("error: a process of the mobility study was killed by signal %d (%s)",
+                WTERMSIG(status), strsignal(WTERMSIG(status)));
+    else if (st == 0 && done != size) {
         cli_say("error: a process of the mobility study ended without its results");
         st = EXIT_RUNTIME;
     }
