@@ -69,7 +69,7 @@ static int recorded(const ft_trace *tr, size_t seeds, size_t column)
 {
     for (size_t s = 0; s < seeds; s++) {
         const double *x = ft_trace_column_at(&tr[s], column);
-        if (x == NULL || !isfinite(x[tr[s].n - 1]))
+        if (x == NULL || tr[s].n == 0 || !isfinite(x[tr[s].n - 1]))
             return 0;
     }
     return 1;

@@ -262,7 +262,7 @@ static double mean_height(const point *p, const ft_trace *tr, size_t m)
 {
     double n = 0;
     for (size_t k = 0; k < m; k++)
-        n += tr[k].N[tr[k].n - 1] / (double)m;
+        n += tr[k].N != NULL && tr[k].n > 0 ? tr[k].N[tr[k].n - 1] / (double)m : NAN;
     double h = n / (p->pa.rho_late * p->width);
     return isfinite(h) && h > 0 ? h : p->height;
 }
@@ -691,8 +691,16 @@ ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *f)
         double r4 = a->f4.converged ? ft_fit_janssen_at(a->f4.value[0] * x, pt->h) : NAN;
         double r7 = a->f7_chi0.converged ? pt->h / (2.0 * a->f7_chi0.value[0] * x) : NAN;
         fputs(name, f);
-        const double v[10] = {pt->width, pt->height, pt->w_c, x, pt->pa.R_late, pt->pa.R_late_err,
-                              pt->h, ft_fit_janssen_at(x, pt->h), r4, r7};
+        const double v[10] = {pt->width,
+                              pt->height,
+                              pt->w_c,
+                              x,
+                              pt->pa.R_late,
+                              pt->pa.R_late_err,
+                              pt->h,
+                              ft_fit_janssen_at(x, pt->h),
+                              r4,
+                              r7};
         for (size_t j = 0; j < 10; j++)
             num_or_empty(f, v[j]);
         fputc('\n', f);
@@ -738,8 +746,8 @@ ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a, 
         double R = (1 - w) * u->pa.R_late + w * v->pa.R_late;
         double Re = (1 - w) * u->pa.R_late_err + w * v->pa.R_late_err;
         double h = (1 - w) * u->h + w * v->h;
-        const double row[7] = {pt->width, pt->height, pt->wc_star, R, Re, h,
-                               ft_fit_janssen_at(1.0, h)};
+        const double row[7] = {
+            pt->width, pt->height, pt->wc_star, R, Re, h, ft_fit_janssen_at(1.0, h)};
         if (!isnan(row[0]))
             fprintf(f, "%.17g", row[0]);
         for (size_t j = 1; j < 7; j++)

@@ -590,9 +590,11 @@ static int study_parallel(const ft_sweep_analysis *a, const fit_args *fa, loader
     int st = scratch == NULL ? EXIT_RUNTIME : 0;
     fflush(NULL);
     for (; st == 0 && started < parts; started++) {
-        int pipefd[2];
+        int pipefd[2] = {-1, -1};
         if (pipe(pipefd) != 0 || (pids[started] = fork()) < 0) {
             cli_say("error: cannot start a process: %s", strerror(errno));
+            if (pipefd[0] >= 0)
+                close(pipefd[0]), close(pipefd[1]);
             st = EXIT_RUNTIME;
             break;
         }

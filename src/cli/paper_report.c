@@ -20,11 +20,12 @@ typedef struct numbers {
     size_t f7_points;
 } numbers;
 
-/* beta on one side of w_c* for one choice and box (F6): the mean of the
- * points' bootstrap medians weighted by their half 16-84% widths, over the
- * points whose fit converged in at least half of the resamples and whose
- * interval is not a point (every resample alike: seeds that do not differ,
- * which would take all the weight). */
+/* beta on one side of w_c* (below: x < 1; above: x >= 1, w_c = inf
+ * included) for one choice and box (F6): the mean of the points' bootstrap
+ * medians weighted by 1 / width^2, width = max(half the 16-84% interval,
+ * the fit's own error on every seed), over the points whose fit on every
+ * seed converged and determines its parameters, converged in at least half
+ * of the resamples, and whose width is not 0 (seeds that do not differ). */
 typedef struct side_beta {
     double beta, err;
     size_t n;
@@ -83,18 +84,23 @@ static side_beta beta_of(const paper_table *m, int L, const char *choice, int ab
     int c_w = paper_col(m, "width"), c_x = paper_col(m, "x"), c_c = paper_col(m, "choice"),
         c_b = paper_col(m, "beta_median"), c_lo = paper_col(m, "beta_lo"),
         c_hi = paper_col(m, "beta_hi"), c_f = paper_col(m, "fitted"),
-        c_r = paper_col(m, "resamples");
+        c_r = paper_col(m, "resamples"), c_e = paper_col(m, "beta_err"), c_n = paper_col(m, "note");
     double s = 0, w = 0;
     side_beta out = {NAN, NAN, 0};
     for (size_t r = 0; r < m->n_rows; r++) {
-        double x = paper_num(m, r, c_x), b = paper_num(m, r, c_b),
+        double x = paper_num(m, r, c_x), b = paper_num(m, r, c_b), e = paper_num(m, r, c_e),
                half = 0.5 * (paper_num(m, r, c_hi) - paper_num(m, r, c_lo));
-        if (paper_num(m, r, c_w) != L || strcmp(paper_str(m, r, c_c), choice) != 0 ||
-            !isfinite(x) || (x > 1.0) != above || !isfinite(b) || !(half > 1e-9 * fabs(b)) ||
+        /* the width: the bootstrap's, or the fit's own error when that is
+         * wider (a frozen pile's resamples agree on a beta the data do not
+         * determine) */
+        double width = fmax(half, e);
+        if (paper_num(m, r, c_w) != L || strcmp(paper_str(m, r, c_c), choice) != 0 || isnan(x) ||
+            (x >= 1.0) != above || !isfinite(b) || !isfinite(e) ||
+            strstr(paper_str(m, r, c_n), "do not determine") != NULL || !(width > 1e-9 * fabs(b)) ||
             !(2 * paper_num(m, r, c_f) >= paper_num(m, r, c_r)))
             continue;
-        s += b / (half * half);
-        w += 1 / (half * half);
+        s += b / (width * width);
+        w += 1 / (width * width);
         out.n++;
     }
     if (out.n > 0) {
@@ -241,10 +247,12 @@ static void write_mobility(FILE *f, const paper_preset *p, const reading *rd)
     fprintf(f,
             "\n## The mobility exponent: how beta depends on the way it is measured (F6)\n\n"
             "Each point's beta is the median of %u bootstrap resamples of its %u seeds, with the "
-            "16-84%% interval (spec/ANALYSIS.md A4); below, the points on each side of w_c* are "
-            "combined, weighted by the half-widths of their intervals (points whose fit "
-            "converged in fewer than half of the resamples, or whose interval has no width, "
-            "left out; n: the points). Every "
+            "16-84%% interval (spec/ANALYSIS.md A4); below, the points on each side of w_c* "
+            "(above: w_c/w_c* >= 1, w_c = inf included) are combined, each weighted by "
+            "1/width^2 with width the larger of half its interval and its fit's own error "
+            "(points whose fit on every seed failed or leaves a parameter undetermined, "
+            "converged in fewer than half of the resamples, or has no width left out; n: the "
+            "points). Every "
             "choice changes one thing against A3, the report's F5: the first tap that enters "
             "(t >= 10 ... 300), the pairs (bins in rho, raw taps), mu's region (mu_pile: the "
             "whole pile) or rho_inf (free in the fit). Data: analysis-mobility/mobility-study.csv "
@@ -348,9 +356,10 @@ static void write_walls(FILE *f, const reading *rd)
                 "+- %.2g on 1 <= x <= 3. ",
                 nb->f7_chi0, nb->f7_chi0_err, nb->f7_birge, nb->chi0, nb->chi0_err);
     if (isfinite(nb->f7_slope) && fabs(nb->f7_slope + 1) > 3 * nb->f7_slope_err)
-        fprintf(f, "R falls off %s than Janssen's 1/x, so no single chi_0 describes it: the "
-                   "fitted chi_0 is a scale of the points it is fitted on, not a length of the "
-                   "pile, and it is not the grain size.\n",
+        fprintf(f,
+                "R falls off %s than Janssen's 1/x, so no single chi_0 describes it: the "
+                "fitted chi_0 is a scale of the points it is fitted on, not a length of the "
+                "pile, and it is not the grain size.\n",
                 nb->f7_slope < -1 ? "faster" : "more slowly");
     else
         fprintf(f, "\n");
