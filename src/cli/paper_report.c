@@ -110,6 +110,27 @@ static side_beta beta_of(const paper_table *m, int L, const char *choice, int ab
     return out;
 }
 
+/* "v +- e" with `digits` decimals, or "not measured" when v or e is not a
+ * number; into buf (one of the caller's), returned. */
+static const char *pm(char *buf, size_t size, double v, double e, int digits)
+{
+    if (!isfinite(v) || !isfinite(e))
+        snprintf(buf, size, "not measured");
+    else
+        snprintf(buf, size, "%.*f +- %.*f", digits, v, digits, e);
+    return buf;
+}
+
+/* "N.N" standard errors between v and the paper's p, or "-". */
+static const char *away(char *buf, size_t size, double v, double e, double p)
+{
+    if (!isfinite(v) || !(e > 0))
+        snprintf(buf, size, "-");
+    else
+        snprintf(buf, size, "%.1f", fabs(v - p) / e);
+    return buf;
+}
+
 /* A reading's tables and summary. */
 typedef struct reading {
     paper_table pts, th, p3, mob, wat;
@@ -191,11 +212,10 @@ static void write_numbers(FILE *f, const paper_preset *p, const reading *rd, con
                 ? "identical: the bottom fills with the same early drops in both readings, which "
                   "differ only in the top rows"
                 : "differs");
-    fprintf(
-        f,
-        "| rho_inf at w_c = inf (L = %d, F1) | %.3f +- %.3f | %.3f +- %.3f | about 0.96 | %s |\n",
-        a->Lmax, a->ri_inf, a->ri_inf_err, b->ri_inf, b->ri_inf_err,
-        closer(a->ri_inf, b->ri_inf, 0.96));
+    char u[2][48], z[2][16];
+    fprintf(f, "| rho_inf at w_c = inf (L = %d, F1) | %s | %s | about 0.96 | %s |\n", a->Lmax,
+            pm(u[0], 48, a->ri_inf, a->ri_inf_err, 3), pm(u[1], 48, b->ri_inf, b->ri_inf_err, 3),
+            closer(a->ri_inf, b->ri_inf, 0.96));
     fprintf(f,
             "| w_c* / L (F3, through the origin) | %.3f +- %.3f | %.3f +- %.3f | 0.43 | %s; %.1f "
             "and %.1f standard errors from 0.43 |\n",
@@ -232,10 +252,11 @@ static void write_numbers(FILE *f, const paper_preset *p, const reading *rd, con
         double paper = side ? 1.5 : 4.0;
         fprintf(f,
                 "| beta %s w_c* (F5 = F6's A3, L = %d, bootstrap over seeds, %zu; %zu points) | "
-                "%.2f +- %.2f | %.2f +- %.2f | about %s | %.1f and %.1f errors from the paper; "
-                "see \"The mobility exponent\" for every other way of measuring it |\n",
-                side ? "above" : "below", p->study[1], x.n, y.n, x.beta, x.err, y.beta, y.err,
-                side ? "3/2" : "4", fabs(x.beta - paper) / x.err, fabs(y.beta - paper) / y.err);
+                "%s | %s | about %s | %s and %s standard errors from the paper; see \"The "
+                "mobility exponent\" for every other way of measuring it |\n",
+                side ? "above" : "below", p->study[1], x.n, y.n, pm(u[0], 48, x.beta, x.err, 2),
+                pm(u[1], 48, y.beta, y.err, 2), side ? "3/2" : "4",
+                away(z[0], 16, x.beta, x.err, paper), away(z[1], 16, y.beta, y.err, paper));
     }
 }
 
@@ -267,8 +288,10 @@ static void write_mobility(FILE *f, const paper_preset *p, const reading *rd)
             side_beta lo = beta_of(&rd[0].mob, p->study[k], ch[c].name, 0),
                       hi = beta_of(&rd[0].mob, p->study[k], ch[c].name, 1);
             double d = lo.beta - hi.beta, e = sqrt(lo.err * lo.err + hi.err * hi.err);
-            fprintf(f, "| %s | %d | %.2f +- %.2f (%zu) | %.2f +- %.2f (%zu) | %+.2f +- %.2f |\n",
-                    ch[c].name, p->study[k], lo.beta, lo.err, lo.n, hi.beta, hi.err, hi.n, d, e);
+            char u[3][48];
+            fprintf(f, "| %s | %d | %s (%zu) | %s (%zu) | %s |\n", ch[c].name, p->study[k],
+                    pm(u[0], 48, lo.beta, lo.err, 2), lo.n, pm(u[1], 48, hi.beta, hi.err, 2), hi.n,
+                    pm(u[2], 48, d, e, 2));
             if (!isfinite(d) || !isfinite(e))
                 continue;
             measured++;
