@@ -276,7 +276,8 @@ static void write_mobility(FILE *f, const paper_preset *p, const reading *rd)
             "points). Every "
             "choice changes one thing against A3, the report's F5: the first tap that enters "
             "(t >= 10 ... 300), the pairs (bins in rho, raw taps), mu's region (mu_pile: the "
-            "whole pile) or rho_inf (free in the fit). Data: analysis-mobility/mobility-study.csv "
+            "whole pile) or rho_inf (free in the fit). rain_stop = full; data: "
+            "analysis-mobility/mobility-study.csv "
             "(every point, every choice); figure 10.\n\n"
             "| choice | L | beta below w_c* (n) | beta above w_c* (n) | below - above |\n"
             "|---|---|---|---|---|\n",
@@ -303,7 +304,18 @@ static void write_mobility(FILE *f, const paper_preset *p, const reading *rd)
             }
         }
     side_beta a_lo = beta_of(&rd[0].mob, p->study[1], "A3", 0),
-              a_hi = beta_of(&rd[0].mob, p->study[1], "A3", 1);
+              a_hi = beta_of(&rd[0].mob, p->study[1], "A3", 1),
+              b_lo = beta_of(&rd[1].mob, p->study[1], "A3", 0),
+              b_hi = beta_of(&rd[1].mob, p->study[1], "A3", 1);
+    char u[3][48];
+    fprintf(
+        f,
+        "\nWith rain_stop = first_reject (first_reject/analysis-mobility/mobility-study.csv), "
+        "A3 at L = %d gives beta = %s below w_c* (%zu points) and %s above (%zu points): "
+        "below - above = %s.\n",
+        p->study[1], pm(u[0], 48, b_lo.beta, b_lo.err, 2), b_lo.n,
+        pm(u[1], 48, b_hi.beta, b_hi.err, 2), b_hi.n,
+        pm(u[2], 48, b_lo.beta - b_hi.beta, sqrt(b_lo.err * b_lo.err + b_hi.err * b_hi.err), 2));
     fprintf(f, "\n");
     if (measured == 0)
         fprintf(f, "**Whether any choice reproduces the paper's order (a larger beta below w_c* "
