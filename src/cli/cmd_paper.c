@@ -1,4 +1,4 @@
-/* cmd_paper.c - frictris paper: the paper's nine figures and its numbers,
+/* cmd_paper.c - frictris paper: the paper's figures and its numbers,
  * from one command (spec/ANALYSIS.md, "The reproduction").
  *
  * It writes sweep files, runs them (frictris sweep), analyses them
