@@ -22,7 +22,7 @@ static const paper_preset FULL = {
     200};
 /* a smoke test of the whole chain in seconds (tests/cli/paper.sh), not physics */
 static const paper_preset TINY = {"tiny", {12, 16, 20}, 3,   400, 2,        20,
-                                  0.2,    12,           300, "",  {16, 20}, 20};
+                                  0.2,    12,           300, "",  {16, 20}, 4};
 static const double FRACTIONS[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 3.0};
 static const int FIG3_WC[] = {32, 38, 44, 50, 56, 64, 6400};
 const int PAPER_FIG2_WC[6] = {2, 4, 12, 16, 32, 64};

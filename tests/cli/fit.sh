@@ -43,15 +43,18 @@ grep -q '^points 18$' "$a/summary.txt" && ok "summary.txt counts the points" || 
 # --- F7's tables; F6's study, the same in one process and in two ---------
 [ "$(wc -l <"$a/walls.csv" | tr -d ' ')" = 19 ] && [ "$(wc -l <"$a/walls_at_threshold.csv" | tr -d ' ')" -ge 2 ] &&
     ok "walls.csv: a row per point; walls_at_threshold.csv: a row per box with w_c*" || fail "walls tables"
-"$F" fit --sweep all.sweep.out --mobility-study 20 --out st1 >st1.txt 2>st1.err &&
-    "$F" fit --sweep all.sweep.out --mobility-study 20 -j 2 --out st2 >/dev/null 2>st2.err ||
+# (the first 300 taps and 4 resamples: the test is of the command, not of
+# the statistics, which tests/unit/test_mobility.c checks)
+"$F" fit --sweep all.sweep.out --taps 300 --mobility-study 4 --out st1 >st1.txt 2>st1.err &&
+    "$F" fit --sweep all.sweep.out --taps 300 --mobility-study 4 -j 2 --out st2 >/dev/null 2>st2.err ||
     fail "fit --mobility-study: $(cat st1.err st2.err)"
 [ "$(wc -l <st1/mobility-study.csv | tr -d ' ')" = $((18 * 9 + 1)) ] && grep -q 'mobility-study.csv$' st1.txt &&
     ok "mobility-study.csv: 18 points x 9 choices" || fail "mobility-study.csv: $(wc -l <st1/mobility-study.csv) lines"
-cmp -s st1/mobility-study.csv st2/mobility-study.csv && cmp -s st1/points.csv "$a/points.csv" &&
+"$F" fit --sweep all.sweep.out --taps 300 --out st0 >/dev/null 2>&1
+cmp -s st1/mobility-study.csv st2/mobility-study.csv && cmp -s st1/points.csv st0/points.csv &&
     ok "the study in 2 processes = in 1, and it changes no other table" || fail "the study differs with -j 2"
-"$F" fit --sweep all.sweep.out --mobility-study 20 --out st1 >/dev/null 2>&1 && ok "an existing study's folder is replaced" ||
-    fail "fit over its own study refused"
+"$F" fit --sweep all.sweep.out --taps 300 --mobility-study 2 --out st1 >/dev/null 2>&1 &&
+    ok "an existing study's folder is replaced" || fail "fit over its own study refused"
 
 # field N of the points.csv row of POINT in FILE, printed as FORMAT (fit on
 # traces prints rho with %.6g and mu with %.4g)
