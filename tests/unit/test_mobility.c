@@ -17,17 +17,6 @@
 static const double F1_TRUTH[4] = {0.9, 0.15, 0.5, 5.0};
 static const double F5_TRUTH[3] = {0.01, 30.0, 2.0};
 
-static void trace_free(ft_trace *tr)
-{
-    free(tr->t);
-    free(tr->rho);
-    free(tr->mu);
-    free(tr->R);
-    free(tr->phi);
-    free(tr->mu_pile);
-    memset(tr, 0, sizeof *tr);
-}
-
 /* A synthetic seed of taps + 1 observations; noise sds rho_sd, mu_sd (0:
  * exact), drawn from rng (may be NULL when both are 0).  mu_pile is mu
  * scaled by 1/2 when pile, else not recorded (NaN). */
@@ -213,7 +202,7 @@ START_TEST(F6_known_answers_on_exact_data)
         ck_assert(e->points > 3);
     }
     for (size_t s = 0; s < 3; s++)
-        trace_free(&tr[s]);
+        ft_trace_clear(&tr[s]);
 }
 END_TEST
 
@@ -246,7 +235,7 @@ START_TEST(F6_A3_is_the_points_F5)
     ck_assert_uint_eq(est[1].param[2].fitted, 0);
     ft_point_analysis_clear(&pa);
     for (size_t s = 0; s < 5; s++)
-        trace_free(&tr[s]);
+        ft_trace_clear(&tr[s]);
     gsl_rng_free(rng);
 }
 END_TEST
@@ -265,7 +254,7 @@ START_TEST(F6_refusals)
     ck_assert_int_eq(ft_mobility_study(tr, 1, ch, n, 1, 1, est), FT_ERR_RANGE);
     /* a frozen point: rho constant in both seeds, F1 flat (A1), so rho_inf
      * is 0.75 and no window lies below it */
-    trace_free(&tr[1]);
+    ft_trace_clear(&tr[1]);
     tr[1] = synthetic(100, 0, 0, NULL, 0);
     for (size_t s = 0; s < 2; s++)
         for (size_t i = 0; i < tr[s].n; i++)
@@ -273,8 +262,8 @@ START_TEST(F6_refusals)
     ck_assert_int_eq(ft_mobility_study(tr, 2, ch, 1, 10, 1, est), FT_OK);
     ck_assert(!est[0].fit.converged);
     ck_assert_uint_eq(est[0].points, 0);
-    trace_free(&tr[0]);
-    trace_free(&tr[1]);
+    ft_trace_clear(&tr[0]);
+    ft_trace_clear(&tr[1]);
 }
 END_TEST
 
