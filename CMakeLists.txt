@@ -9,7 +9,7 @@ set(FRICTRIS_SPEC_VERSION 1.3.0)    # spec/MODEL.md
 set(FRICTRIS_FORMATS_VERSION 1.7.0) # spec/FORMATS.md
 # The shared libraries' ABI version: bumped when an installed interface
 # changes incompatibly.
-set(FRICTRIS_SOVERSION 2)
+set(FRICTRIS_SOVERSION 3)
 
 # ---------------------------------------------------------------- options
 option(BUILD_SHARED_LIBS "Build shared libraries (else static)" OFF)

@@ -84,7 +84,8 @@ list(APPEND FRICTRIS_LIBRARIES io)
 if(FRICTRIS_ANALYSIS)
   find_package(GSL REQUIRED)
   frictris_layer(analysis analysis/bootstrap.c analysis/fit.c analysis/mobility.c analysis/plan.c
-                 analysis/point.c analysis/sweep_analysis.c)
+                 analysis/point.c analysis/sweep_analysis.c analysis/sweep_stats.c
+                 analysis/sweep_tables.c)
   target_link_libraries(frictris_analysis PUBLIC frictris_io PRIVATE GSL::gsl)
   list(APPEND FRICTRIS_LIBRARIES analysis)
 endif()

@@ -97,6 +97,10 @@ add_test(NAME spec/rules-have-tests
   COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/MODEL.md
           -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/spec_coverage.cmake)
 set_tests_properties(spec/rules-have-tests PROPERTIES LABELS "unit")
+add_test(NAME spec/estimators-have-tests
+  COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/ANALYSIS.md
+          -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/spec_coverage.cmake)
+set_tests_properties(spec/estimators-have-tests PROPERTIES LABELS "unit")
 
 # The layers' dependency rules, from the libraries' symbols (nm).
 add_test(NAME layers/symbols
@@ -209,3 +213,9 @@ set_tests_properties(bench/quick PROPERTIES LABELS "bench" TIMEOUT 300)
 add_test(NAME bench/accuracy-quick COMMAND bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick' && bash '${CMAKE_CURRENT_SOURCE_DIR}/accuracy.sh' '$<TARGET_FILE:frictris>' '${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick' --quick 2>/dev/null | grep -E '^[|] rho_inf at w_c = inf [|] 300 [|] 1 [|] 4 [|] [0-9]'")
 set_tests_properties(bench/accuracy-quick PROPERTIES LABELS "bench" TIMEOUT 300)
+
+# spec/ANALYSIS.md implemented a second time from the spec alone (Python,
+# numpy, scipy), compared table by table; and the estimators' known answers
+# and coverage on synthetic sweeps (label python: the default preset only).
+add_subdirectory(analysis2)
+add_subdirectory(known)

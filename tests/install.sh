@@ -49,8 +49,8 @@ for l in model exact io analysis render conformance; do
     if [ "$KIND" = static ]; then
         [ -f "$P/$LIBDIR/libfrictris_$l.a" ] || fail "no libfrictris_$l.a"
     else
-        [ -L "$P/$LIBDIR/libfrictris_$l.so" ] && [ -f "$P/$LIBDIR/libfrictris_$l.so.2" ] ||
-            fail "no libfrictris_$l.so -> .so.2 (SOVERSION)"
+        [ -L "$P/$LIBDIR/libfrictris_$l.so" ] && [ -f "$P/$LIBDIR/libfrictris_$l.so.3" ] ||
+            fail "no libfrictris_$l.so -> .so.3 (SOVERSION)"
     fi
 done
 for f in frictris.h common.h model.h exact.h io.h analysis.h render.h conformance.h export.h version.h; do
@@ -83,7 +83,7 @@ check_consumer() { # NAME BINARY
     if [ "$KIND" = shared ]; then
         needs=$(readelf -d "$2" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | tr '\n' ' ')
         case $needs in *gsl* | *gmp* | *png*) fail "$1 needs $needs" ;; esac
-        case $needs in *libfrictris_model.so.2*) ;; *) fail "$1 does not need libfrictris_model.so.2: $needs" ;; esac
+        case $needs in *libfrictris_model.so.3*) ;; *) fail "$1 does not need libfrictris_model.so.3: $needs" ;; esac
     fi
     for engine in ref fast; do
         LD_LIBRARY_PATH="$P/$LIBDIR" "$2" $engine >"$WORK/$1.csv" || { fail "$1 $engine: exit $?"; continue; }

@@ -4,7 +4,7 @@
  * is resampled: successive taps of one run are correlated, and resampling
  * taps would understate every error.  The percentile interval needs no
  * normal law for the estimate (beta's is skewed on short ranges of rho). */
-#include "frictris/analysis.h"
+#include "analysis_internal.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
@@ -20,8 +20,8 @@ static void quiet(const char *reason, const char *file, int line, int gsl_errno)
 }
 
 /* Value j's finite values over the resamples, sorted, summarised. */
-static void summarise(const double *values, size_t k, size_t resamples, size_t j, double *scratch,
-                      ft_bootstrap_summary *out)
+void ft_bootstrap_summarise(const double *values, size_t k, size_t resamples, size_t j,
+                            double *scratch, ft_bootstrap_summary *out)
 {
     size_t m = 0;
     for (size_t r = 0; r < resamples; r++)
@@ -69,7 +69,7 @@ ft_error ft_bootstrap(size_t n, size_t k, size_t resamples, unsigned long seed,
         err = resample_all(rng, n, k, resamples, fn, ctx, pick, values);
     }
     for (size_t j = 0; err == FT_OK && j < k; j++)
-        summarise(values, k, resamples, j, scratch, &out[j]);
+        ft_bootstrap_summarise(values, k, resamples, j, scratch, &out[j]);
     gsl_rng_free(rng);
     free(pick);
     free(values);

@@ -18,6 +18,7 @@
 #include "analysis_internal.h"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_matrix.h>
@@ -312,18 +313,22 @@ static double f1(const double *par, double t, const void *extra, double *grad)
     return par[0] - par[1] / D;
 }
 
-static ft_error fit_inverse_log(const double *t, const double *rho, const double *sigma, size_t n,
-                                ft_fit_result *r)
+/* The data's range for a law of rho(t) of 4 parameters (F1, F8), after
+ * its checks: the largest rho, the span (at least 1e-3), the first
+ * window's rho and the largest t. */
+typedef struct time_range {
+    double hi, span, first, tmax;
+} time_range;
+
+static ft_error time_law_data(const double *t, const double *rho, const double *sigma, size_t n,
+                              const char *const *names, ft_fit_result *r, time_range *tr)
 {
-    static const char *const names[4] = {"rho_inf", "drho", "B", "tau"};
     ft_error err = check_data(t, rho, sigma, n, 4, r);
     if (err == FT_OK)
         err = check_spread(t, n, 4, "t", r);
     set_names(r, names, 4);
     if (err != FT_OK)
         return err;
-    /* Starting values: rho_inf a little above the late values, drho from
-     * the earliest, B and tau over decades. */
     double lo = INFINITY, hi = -INFINITY, first = rho[0], tmax = 0;
     for (size_t i = 0; i < n; i++) {
         lo = fmin(lo, rho[i]);
@@ -332,7 +337,41 @@ static ft_error fit_inverse_log(const double *t, const double *rho, const double
             first = rho[i];
         tmax = fmax(tmax, t[i]);
     }
-    double span = fmax(hi - lo, 1e-3);
+    if (!(hi - lo > FT_RHO_ROUNDING)) { /* a frozen pile: no law to fit, parameters free */
+        snprintf(r->message, sizeof r->message, "every rho is %g: no law of rho(t) to fit", hi);
+        return FT_ERR_RANGE;
+    }
+    *tr = (time_range){hi, fmax(hi - lo, 1e-3), first, tmax};
+    return FT_OK;
+}
+
+/* The best of the starts of a law of rho(t) whose internal parameters are
+ * rho_inf, drho and two logarithms (delta method: d exp(p) = exp(p) dp). */
+static ft_error time_law_fit(const problem *pb, const double *sigma, const double *starts,
+                             size_t n_starts, ft_fit_result *r)
+{
+    double par[4], e[4];
+    ft_error err = best_of(pb, sigma, starts, n_starts, r, par, e);
+    if (err != FT_OK || !r->converged)
+        return err != FT_OK ? err : FT_ERR_CONVERGE;
+    for (size_t j = 0; j < 4; j++) {
+        r->value[j] = j < 2 ? par[j] : exp(par[j]);
+        r->error[j] = j < 2 ? e[j] : r->value[j] * e[j];
+    }
+    return verdict(r);
+}
+
+static ft_error fit_inverse_log(const double *t, const double *rho, const double *sigma, size_t n,
+                                ft_fit_result *r)
+{
+    static const char *const names[4] = {"rho_inf", "drho", "B", "tau"};
+    time_range tr;
+    ft_error err = time_law_data(t, rho, sigma, n, names, r, &tr);
+    if (err != FT_OK)
+        return err;
+    /* Starting values: rho_inf a little above the late values, drho from
+     * the earliest, B and tau over decades. */
+    double hi = tr.hi, first = tr.first, tmax = tr.tmax, span = tr.span;
     double starts[4 * 12];
     size_t k = 0;
     static const double Bs[3] = {0.3, 1.0, 3.0};
@@ -346,19 +385,50 @@ static ft_error fit_inverse_log(const double *t, const double *rho, const double
             starts[4 * k + 3] = log(fmin(taus[q], fmax(tmax, 1.0)));
         }
     problem pb = {f1, t, rho, n, 4, NULL};
-    double par[4], e[4];
-    err = best_of(&pb, sigma, starts, k, r, par, e);
-    if (err != FT_OK || !r->converged)
-        return err != FT_OK ? err : FT_ERR_CONVERGE;
-    r->value[0] = par[0];
-    r->error[0] = e[0];
-    r->value[1] = par[1];
-    r->error[1] = e[1];
-    r->value[2] = exp(par[2]); /* delta method: d exp(p) = exp(p) dp */
-    r->error[2] = r->value[2] * e[2];
-    r->value[3] = exp(par[3]);
-    r->error[3] = r->value[3] * e[3];
-    return verdict(r);
+    return time_law_fit(&pb, sigma, starts, k, r);
+}
+
+/* ------------------------------------------------------------ F8 */
+
+/* rho(t) = rho_inf - drho exp(-(t / tau)^b); internal parameters rho_inf,
+ * drho, ln tau, ln b. */
+static double f8(const double *par, double t, const void *extra, double *grad)
+{
+    (void)extra;
+    double tau = exp(par[2]), b = exp(par[3]);
+    double u = t / tau, ub = t > 0 ? pow(u, b) : 0.0, e = exp(-ub);
+    double lu = t > 0 ? log(u) : 0.0;
+    grad[0] = 1.0;
+    grad[1] = -e;
+    grad[2] = -par[1] * e * ub * b;     /* d/d ln tau: d ub = -b ub */
+    grad[3] = par[1] * e * ub * lu * b; /* d/d ln b: d ub = ub ln u b */
+    return par[0] - par[1] * e;
+}
+
+static ft_error fit_stretched(const double *t, const double *rho, const double *sigma, size_t n,
+                              ft_fit_result *r)
+{
+    static const char *const names[4] = {"rho_inf", "drho", "tau", "b"};
+    time_range tr;
+    ft_error err = time_law_data(t, rho, sigma, n, names, r, &tr);
+    if (err != FT_OK)
+        return err;
+    /* ANALYSIS.md F8's starts */
+    double hi = tr.hi, first = tr.first, span = tr.span;
+    static const double lift[2] = {0.05, 0.5}, taus[3] = {10.0, 100.0, 1000.0}, bs[2] = {0.3, 1.0};
+    double starts[4 * 12];
+    size_t k = 0;
+    for (size_t a = 0; a < 2; a++)
+        for (size_t q = 0; q < 3; q++)
+            for (size_t c = 0; c < 2; c++, k++) {
+                double ri = hi + lift[a] * span;
+                starts[4 * k + 0] = ri;
+                starts[4 * k + 1] = ri - first;
+                starts[4 * k + 2] = log(taus[q]);
+                starts[4 * k + 3] = log(bs[c]);
+            }
+    problem pb = {f8, t, rho, n, 4, NULL};
+    return time_law_fit(&pb, sigma, starts, k, r);
 }
 
 /* ------------------------------------------------------------ F2 */
@@ -552,8 +622,11 @@ static ft_error fit_janssen(const double *x, const double *R, const double *sigm
     for (size_t i = 0; i < n; i++)
         index[i] = (double)i;
     double starts[8];
-    for (size_t k = 0; k < 8; k++)
-        starts[k] = log(hmean) + (double)k - 5.0; /* chi_0 from h e^-5 to h e^2 */
+    double xmean = 0;
+    for (size_t i = 0; i < n; i++)
+        xmean += x[i] / (double)n;
+    for (size_t k = 0; k < 8; k++) /* chi_0 x from h e^-5 to h e^2 (x: any unit, F4) */
+        starts[k] = log(hmean / xmean) + (double)k - 5.0;
     janssen_data jd = {x, h};
     problem pb = {f4, index, R, n, 1, &jd};
     double par[1], e[1];
@@ -788,6 +861,14 @@ ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *si
     return err;
 }
 
+ft_error ft_fit_stretched_exp(const double *t, const double *rho, const double *sigma, size_t n,
+                              ft_fit_result *r)
+{
+    ft_error err;
+    GUARDED(r, fit_stretched(t, rho, sigma, n, r));
+    return err;
+}
+
 ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma, size_t n,
                      ft_fit_result *r)
 {
@@ -837,9 +918,19 @@ ft_error ft_fit_mobility_free(const double *rho, const double *mu, const double 
     return err;
 }
 
+double ft_student_t95(double dof) { return gsl_cdf_tdist_Pinv(0.95, dof); }
+
+/* Phi(1) = 0.8413: a one-sigma interval (analysis_internal.h) */
+double ft_student_t68(double dof) { return gsl_cdf_tdist_Pinv(0.8413447460685429, dof); }
+
 double ft_fit_inverse_log_at(const double *v, double t)
 {
     return v[0] - v[1] / (1.0 + v[2] * log1p(t / v[3]));
+}
+
+double ft_fit_stretched_exp_at(const double *v, double t)
+{
+    return v[0] - v[1] * exp(-pow(t / v[2], v[3]));
 }
 
 double ft_fit_tanh_at(const double *v, double w_c)

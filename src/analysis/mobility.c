@@ -76,10 +76,11 @@ static int recorded(const ft_trace *tr, size_t seeds, size_t column)
 }
 
 /* A pair enters when its t and rho are allowed: t >= t_min, and rho below
- * F1's rho_inf (F5's domain) unless rho_inf is free. */
+ * A5's rho_inf (F5's domain) unless rho_inf is free. */
 static int admitted(const ft_mobility_choice *ch, double rho_inf, double t, double rho, double mu)
 {
-    return t >= ch->t_min && isfinite(rho) && isfinite(mu) && (ch->free_rho_inf || rho < rho_inf);
+    return t >= ch->t_min && isfinite(rho) && isfinite(mu) &&
+           (ch->free_rho_inf || ft_below_rho_inf(rho, rho_inf));
 }
 
 static void window_pairs(study *st, const ft_trace *tr, const ft_point_analysis *pa,
@@ -90,7 +91,7 @@ static void window_pairs(study *st, const ft_trace *tr, const ft_point_analysis 
     pairs *p = &st->pr;
     p->weighted = st->seeds > 1;
     for (size_t k = 0; k < st->windows; k++)
-        if (admitted(ch, pa->f1.value[0], pa->window_t[k], pa->window_rho[k], st->wmu[k])) {
+        if (admitted(ch, pa->rho_inf, pa->window_t[k], pa->window_rho[k], st->wmu[k])) {
             p->rho[p->n] = pa->window_rho[k];
             p->mu[p->n] = st->wmu[k];
             p->sigma[p->n] = st->wmu_err[k];
@@ -164,11 +165,11 @@ static ft_error fit_pairs(study *st, const ft_trace *tr, const ft_point_analysis
                  ch->pile ? "mu_pile" : "mu");
         return FT_OK;
     }
-    if (!ch->free_rho_inf && !pa->f1.converged) {
-        snprintf(fit->message, sizeof fit->message, "F1 not fitted: no rho_inf");
+    if (!ch->free_rho_inf && !isfinite(pa->rho_inf)) {
+        snprintf(fit->message, sizeof fit->message, "rho_inf unresolved (A5): none to fit against");
         return FT_OK;
     }
-    double f1_rho_inf = pa->f1.value[0];
+    double f1_rho_inf = pa->rho_inf; /* A5's */
     if (ch->data == FT_MOBILITY_WINDOWS)
         window_pairs(st, tr, pa, ch);
     else
@@ -221,7 +222,7 @@ static ft_error all_choices(study *st, const ft_trace *tr, double *values,
                             ft_mobility_estimate *est)
 {
     ft_point_analysis pa;
-    ft_error err = ft_point_analyze(tr, st->seeds, &pa);
+    ft_error err = ft_point_analyze_laws(tr, st->seeds, 0, &pa);
     for (size_t c = 0; err == FT_OK && c < st->n_choices; c++) {
         ft_fit_result fit;
         double rho_inf;

@@ -4,7 +4,7 @@
 # program in their own process (tests/cli/test_cli.c).
 
 # The gnuplot templates of frictris paper, embedded (embed.cmake).
-set(paper_templates head fig3-rho-t fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen
+set(paper_templates head fig2-panels fig3-rho-t fig4-rho-inf fig5-wcstar fig6-collapse fig7-janssen
     fig8-mobility fig9-beta fig10-beta-study)
 list(TRANSFORM paper_templates PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/paper/)
 list(TRANSFORM paper_templates APPEND .gp)

@@ -76,10 +76,12 @@ static const command commands[] = {
      "        a SLURM job array of TASKS shards and the merge (README).\n"},
     {"fit", cmd_fit,
      "fit TRACE... | fit --sweep DIR [--out DIR] [--seeds FIRST:COUNT] [--taps T]\n"
-     "    [--mobility-study RESAMPLES [-j N]]\n",
+     "    [--bootstrap B [--bootstrap-seed SEED]] [--mobility-study RESAMPLES [-j N]]\n",
      "        The paper's fits (spec/ANALYSIS.md): F1 on traces, or every point\n"
-     "        of a sweep with F1-F5 and F7, tables in DIR/analysis; --seeds and\n"
+     "        of a sweep with F1-F8, tables in DIR/analysis; --seeds and\n"
      "        --taps take some replicates and the first T taps only;\n"
+     "        --bootstrap redoes the sweep's analysis on B resamples of the\n"
+     "        seeds (A6) for the reported errors;\n"
      "        --mobility-study adds F6, beta measured nine ways with a\n"
      "        bootstrap over seeds, in N processes.\n"},
     {"plan", cmd_plan,

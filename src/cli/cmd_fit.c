@@ -3,7 +3,7 @@
  *
  *   frictris fit TRACE...             F1 (and F5) on the seed mean of the traces
  *   frictris fit --sweep DIR [--out OUT] [--seeds FIRST:COUNT] [--taps T]
- *                [--mobility-study RESAMPLES [-j N]]
+ *                [--bootstrap B [--bootstrap-seed SEED]] [--mobility-study RESAMPLES [-j N]]
  *       every point of the sweeps (A1-A3, F1, F5), then per box F2 (w_c*),
  *       over boxes F3 (w_c* against L) and F4 (Janssen); tables in OUT
  *       (default DIR/analysis) and a summary on stdout.
@@ -123,7 +123,18 @@ static int fit_traces(int n, char **paths)
         printf("%d trace%s, %zu taps, %zu log windows%s\n", n, n > 1 ? "s" : "", pa.taps,
                pa.windows, pa.weighted ? " (errors from the seeds' spread)" : "");
         ft_fit_print(&pa.f1, "F1 rho(t)", stdout);
+        ft_fit_print(&pa.f8, "F8 rho(t) stretched", stdout);
         print_late(&pa);
+        printf("A5: drift over the last half %.3g", pa.drift);
+        if (isfinite(pa.drift_err))
+            printf(" +- %.2g", pa.drift_err);
+        printf(", %s; rho_inf (%s)", pa.saturated ? "saturated" : "not saturated",
+               ft_rho_inf_rule_name(pa.rule));
+        if (isfinite(pa.rho_inf))
+            printf(" = %.6g%s%.2g\n", pa.rho_inf, isfinite(pa.rho_inf_err) ? " +- " : "",
+                   isfinite(pa.rho_inf_err) ? pa.rho_inf_err : 0.0);
+        else
+            printf(" not known: at least %.6g\n", pa.rho_late);
         ft_fit_print(&pa.f5, "F5 mu(rho)", stdout); /* a write error: cli_stdout_finish */
     }
     ft_point_analysis_clear(&pa);
@@ -139,11 +150,13 @@ static int fit_traces(int n, char **paths)
 typedef struct fit_args {
     const char *sweeps[MAX_SWEEPS], *out;
     size_t n_sweeps;
-    size_t first, count; /* --seeds FIRST:COUNT (count 0: all) */
-    uint64_t taps;       /* --taps T (UINT64_MAX: all) */
-    bool seeds_given;    /* --seeds was given */
-    size_t resamples;    /* --mobility-study RESAMPLES (0: no study) */
-    size_t jobs;         /* -j N: processes of the study (0: not given, 1) */
+    size_t first, count;     /* --seeds FIRST:COUNT (count 0: all) */
+    uint64_t taps;           /* --taps T (UINT64_MAX: all) */
+    bool seeds_given;        /* --seeds was given */
+    size_t resamples;        /* --mobility-study RESAMPLES (0: no study) */
+    size_t boot;             /* --bootstrap B (0: none; A6) */
+    unsigned long boot_seed; /* --bootstrap-seed (0: not given, 1) */
+    size_t jobs;             /* -j N: processes of the study (0: not given, 1) */
 } fit_args;
 
 /* The trace loader of the analysis: reads DIR/TRACE, cut after --taps. */
@@ -397,16 +410,10 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
  * new ones replace whole); anything else is refused. */
 static int check_out(const char *out)
 {
-    static const char *const ours[] = {"points.csv",
-                                       "thresholds.csv",
-                                       "summary.txt",
-                                       "walls.csv",
-                                       "walls_at_threshold.csv",
-                                       "mobility-study.csv",
-                                       "windows",
-                                       "mobility",
-                                       ".",
-                                       ".."};
+    static const char *const ours[] = {
+        "points.csv", "thresholds.csv",     "summary.txt", "walls.csv", "walls_at_threshold.csv",
+        "laws.csv",   "mobility-study.csv", "windows",     "mobility",  ".",
+        ".."};
     struct stat sb;
     if (stat(out, &sb) != 0)
         return 0;
@@ -497,6 +504,8 @@ static int write_tables(const ft_sweep_analysis *a, const char *out)
         st = write_table(out, "points.csv", a, 0, ft_sweep_analysis_write_points, NULL);
     if (st == 0 && n > 0)
         st = write_table(out, "walls.csv", a, 0, ft_sweep_analysis_write_walls, NULL);
+    if (st == 0 && n > 0)
+        st = write_table(out, "laws.csv", a, 0, ft_sweep_analysis_write_laws, NULL);
     if (st == 0 && ft_sweep_analysis_has_boxes(a))
         st = write_table(out, "walls_at_threshold.csv", a, 0,
                          ft_sweep_analysis_write_walls_at_threshold, NULL);
@@ -682,6 +691,10 @@ static int fit_sweep(const fit_args *fa)
     if (st == 0 &&
         (err = ft_sweep_analysis_run(a, fa->first, fa->count, load_trace, &ld, &diag)) != FT_OK)
         st = ld.status != 0 ? ld.status : report_error(err, &diag);
+    if (st == 0 && fa->boot > 0 &&
+        (err = ft_sweep_analysis_bootstrap(a, fa->boot, fa->boot_seed ? fa->boot_seed : 1,
+                                           &diag)) != FT_OK)
+        st = report_error(err, &diag);
     if (st == 0)
         st = write_tables(a, tmp);
     if (st == 0 && fa->resamples > 0)
@@ -693,7 +706,9 @@ static int fit_sweep(const fit_args *fa)
     if (made)
         sweepdir_remove_folder(tmp);
     if (st == 0)
-        printf("tables in %s: points.csv, walls.csv, %ssummary.txt, windows/, mobility/%s\n", given,
+        printf("tables in %s: points.csv, walls.csv, laws.csv, %ssummary.txt, windows/, "
+               "mobility/%s\n",
+               given,
                ft_sweep_analysis_has_boxes(a) ? "thresholds.csv, walls_at_threshold.csv, " : "",
                fa->resamples > 0 ? ", mobility-study.csv" : "");
     sweepdir_lock_release(&out_lock);
@@ -731,6 +746,26 @@ static int parse_resamples(const char *v, fit_args *fa)
     return 0;
 }
 
+/* --bootstrap B and --bootstrap-seed SEED (A6). */
+static int parse_boot(const char *opt, const char *v, fit_args *fa)
+{
+    uint64_t b = 0;
+    bool seed = strcmp(opt, "--bootstrap-seed") == 0;
+    if (seed ? fa->boot_seed != 0 : fa->boot != 0)
+        return cli_usage_error("option '%s' given twice", opt);
+    if (seed) {
+        if (!cli_parse_uint(v, strlen(v), 1, 0xffffffffu, &b))
+            return cli_usage_error("--bootstrap-seed %s: expected a seed in [1, 4294967295]", v);
+        fa->boot_seed = (unsigned long)b;
+    } else {
+        if (!cli_parse_uint(v, strlen(v), 2, 100000, &b))
+            return cli_usage_error("--bootstrap %s: expected a number of resamples in [2, 100000]",
+                                   v);
+        fa->boot = (size_t)b;
+    }
+    return 0;
+}
+
 static int parse_taps(const char *v, fit_args *fa)
 {
     uint64_t tt = 0;
@@ -746,11 +781,17 @@ static int parse_option(int argc, char **argv, int *i, fit_args *fa, bool *subse
     const char *opt = argv[*i];
     bool seeds_or_taps = strcmp(opt, "--seeds") == 0 || strcmp(opt, "--taps") == 0;
     bool study = strcmp(opt, "--mobility-study") == 0, jobs = strcmp(opt, "-j") == 0;
+    bool boot = strncmp(opt, "--bootstrap", 11) == 0;
     if (*i + 1 >= argc)
-        return cli_usage_error(seeds_or_taps || study || jobs ? "option '%s' needs a value"
-                                                              : "option '%s' needs a folder",
+        return cli_usage_error(seeds_or_taps || study || jobs || boot
+                                   ? "option '%s' needs a value"
+                                   : "option '%s' needs a folder",
                                opt);
     const char *v = argv[++*i];
+    if (boot) {
+        *subset = true;
+        return parse_boot(opt, v, fa);
+    }
     if (jobs) {
         uint64_t j = 0;
         if (fa->jobs > 0)
@@ -801,11 +842,13 @@ int cmd_fit(int argc, char **argv)
     for (int i = 2; i < argc && st == 0; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--seeds") == 0 || strcmp(a, "--taps") == 0 || strcmp(a, "--sweep") == 0 ||
-            strcmp(a, "--out") == 0 || strcmp(a, "--mobility-study") == 0 || strcmp(a, "-j") == 0) {
+            strcmp(a, "--out") == 0 || strcmp(a, "--mobility-study") == 0 || strcmp(a, "-j") == 0 ||
+            strcmp(a, "--bootstrap") == 0 || strcmp(a, "--bootstrap-seed") == 0) {
             st = parse_option(argc, argv, &i, &fa, &subset);
         } else if (a[0] == '-') {
             return cli_usage_error("unknown option '%s' for fit (it takes traces, or --sweep "
                                    "DIR... [--out DIR] [--seeds FIRST:COUNT] [--taps T] "
+                                   "[--bootstrap B [--bootstrap-seed SEED]] "
                                    "[--mobility-study RESAMPLES [-j N]])",
                                    a);
         } else {
@@ -823,8 +866,11 @@ int cmd_fit(int argc, char **argv)
     if ((fa.n_sweeps == 0) == (n_traces == 0))
         return cli_usage_error("fit takes either traces or --sweep DIR (repeated to pool sweeps)");
     if ((subset || fa.out != NULL) && fa.n_sweeps == 0)
-        return cli_usage_error("--seeds, --taps, --mobility-study, -j and --out need --sweep DIR: "
+        return cli_usage_error("--seeds, --taps, --bootstrap, --mobility-study, -j and --out need "
+                               "--sweep DIR: "
                                "a fit of traces prints its results");
+    if (fa.boot_seed != 0 && fa.boot == 0)
+        return cli_usage_error("--bootstrap-seed needs --bootstrap B");
     if (fa.jobs > 0 && fa.resamples == 0)
         return cli_usage_error("-j needs --mobility-study: only the study runs in processes");
     if (fa.n_sweeps > 0)

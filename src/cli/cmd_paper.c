@@ -15,14 +15,20 @@
 #include <string.h>
 #include <unistd.h>
 
-static const paper_preset QUICK = {"quick", {20, 40, 60}, 3,     5000, 3,        60,
-                                   0.6,     40,           10000, "",   {40, 60}, 200};
-static const paper_preset FULL = {
-    "full", {20, 40, 60, 80, 100, 120}, 6, 10000, 5, 100, 1.0, 40, 10000, " --full", {60, 100},
-    200};
+static const paper_preset QUICK = {"quick",  {20, 40, 60}, 3,     5000,        3,        60,
+                                   0.6,      40,           10000, "",          {40, 60}, 200,
+                                   {20, 40}, 10,           20,    {10, 40, 80}};
+static const paper_preset FULL = {"full",    {20, 40, 60, 80, 100, 120},
+                                  6,         10000,
+                                  5,         100,
+                                  1.0,       40,
+                                  10000,     " --full",
+                                  {60, 100}, 200,
+                                  {40, 100}, 10,
+                                  40,        {20, 80, 160}};
 /* a smoke test of the whole chain in seconds (tests/cli/paper.sh), not physics */
-static const paper_preset TINY = {"tiny", {12, 16, 20}, 3,   400, 2,        20,
-                                  0.2,    12,           300, "",  {16, 20}, 4};
+static const paper_preset TINY = {"tiny", {12, 16, 20}, 3, 400,      2, 20, 0.2,        12, 300,
+                                  "",     {16, 20},     4, {12, 20}, 2, 12, {6, 24, 48}};
 static const double FRACTIONS[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 3.0};
 static const int FIG3_WC[] = {32, 38, 44, 50, 56, 64, 6400};
 const int PAPER_FIG2_WC[6] = {2, 4, 12, 16, 32, 64};
@@ -164,6 +170,21 @@ static int run_quiet(int (*cmd)(int, char **), char **argv, const char *log)
     return st;
 }
 
+/* " w_c1 w_c2 ... inf": round(H f) for f in FRACTIONS (each once, >= 1). */
+static void write_grid(FILE *f, int H)
+{
+    int last = -1;
+    for (size_t k = 0; k < sizeof FRACTIONS / sizeof FRACTIONS[0]; k++) {
+        int w = (int)lround(H * FRACTIONS[k]);
+        if (w < 1)
+            w = 1;
+        if (w != last)
+            fprintf(f, " %d", w);
+        last = w;
+    }
+    fputs(" inf", f);
+}
+
 /* The box sweep of L: w_c = round(L f) for f in FRACTIONS (each once), inf. */
 static int write_box_sweep(const char *sweeps, const paper_preset *p, int L)
 {
@@ -178,17 +199,67 @@ static int write_box_sweep(const char *sweeps, const paper_preset *p, int L)
             "# spec/ANALYSIS.md, and inf\nscene = base.scene\nout = ../runs/L%d\nwidth = "
             "%d\nheight = @width\nw_c =",
             p->name, L, L, L);
-    int last = -1;
-    for (size_t k = 0; k < sizeof FRACTIONS / sizeof FRACTIONS[0]; k++) {
-        int w = (int)lround(L * FRACTIONS[k]);
-        if (w < 1)
-            w = 1;
-        if (w != last)
-            fprintf(t.f, " %d", w);
-        last = w;
-    }
-    fprintf(t.f, " inf\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
+    write_grid(t.f, L);
+    fprintf(t.f, "\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
     return cli_output_close(&t, true);
+}
+
+/* The box's shape (first reading): H = shape_h with the widths shape[k]
+ * (the grid of H), and W = shape_h with the heights shape[k] (the grid of
+ * each height); with the box L = shape_h they say whether w_c* follows the
+ * height or the width. */
+static int write_shape_sweeps(const char *sweeps, const paper_preset *p)
+{
+    cli_output t;
+    int st = cli_output_open_in(&t, sweeps, "shapeW.sweep", "paper");
+    if (st != 0)
+        return st;
+    fprintf(t.f,
+            "# frictris paper (%s): the box's shape, H = %d and widths %d %d %d, w_c = round(H "
+            "f)\nscene = base.scene\nout = ../runs/shapeW\nwidth = %d %d %d\nheight = %d\nw_c =",
+            p->name, p->shape_h, p->shape[0], p->shape[1], p->shape[2], p->shape[0], p->shape[1],
+            p->shape[2], p->shape_h);
+    write_grid(t.f, p->shape_h);
+    fprintf(t.f, "\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
+    st = cli_output_close(&t, true);
+    for (size_t k = 0; k < 3 && st == 0; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "shapeH%d.sweep", p->shape[k]);
+        if ((st = cli_output_open_in(&t, sweeps, name, "paper")) != 0)
+            return st;
+        fprintf(t.f,
+                "# frictris paper (%s): the box's shape, W = %d and H = %d, w_c = round(H f)\n"
+                "scene = base.scene\nout = ../runs/shapeH%d\nwidth = %d\nheight = %d\nw_c =",
+                p->name, p->shape_h, p->shape[k], p->shape[k], p->shape_h, p->shape[k]);
+        write_grid(t.f, p->shape[k]);
+        fprintf(t.f, "\ntaps = %u\nseeds = %u\n", p->taps, p->seeds);
+        st = cli_output_close(&t, true);
+    }
+    return st;
+}
+
+/* A5's check (first reading): w_c = round(0.2 L), round(0.5 L) and inf of
+ * the boxes long_boxes, long_factor times the taps, the same seeds (their
+ * first taps are the box sweep's runs). */
+static int write_long_sweeps(const char *sweeps, const paper_preset *p)
+{
+    int st = 0;
+    for (size_t k = 0; k < 2 && st == 0; k++) {
+        int L = p->long_boxes[k];
+        char name[32];
+        snprintf(name, sizeof name, "long%d.sweep", L);
+        cli_output t;
+        if ((st = cli_output_open_in(&t, sweeps, name, "paper")) != 0)
+            return st;
+        fprintf(t.f,
+                "# frictris paper (%s): A5's check, %u x the taps at three points of L = %d\n"
+                "scene = base.scene\nout = ../runs/long%d\nwidth = %d\nheight = @width\n"
+                "w_c = %ld %ld inf\ntaps = %u\nseeds = %u\n",
+                p->name, p->long_factor, L, L, L, lround(0.2 * L), lround(0.5 * L),
+                p->taps * p->long_factor, p->seeds);
+        st = cli_output_close(&t, true);
+    }
+    return st;
 }
 
 /* Figure 3's sweep (also figures 8, 9) and figure 2's (not for the second
@@ -241,6 +312,10 @@ static int write_sweeps(const char *dir, const paper_preset *p, bool second)
     }
     for (size_t k = 0; k < p->n_boxes && st == 0; k++)
         st = write_box_sweep(sweeps, p, p->boxes[k]);
+    if (st == 0 && !second)
+        st = write_shape_sweeps(sweeps, p);
+    if (st == 0 && !second)
+        st = write_long_sweeps(sweeps, p);
     return st == 0 ? write_figure_sweeps(sweeps, p, second) : st;
 }
 
@@ -267,16 +342,54 @@ static int run_sweeps(const char *dir, const paper_preset *p, const char *jobs, 
         st = run_sweep(dir, "fig3.sweep", jobs, log);
     if (st == 0 && !second)
         st = run_sweep(dir, "fig2.sweep", jobs, log);
+    char name[32];
+    for (int k = -1; k < 3 && st == 0 && !second; k++) {
+        if (k < 0)
+            snprintf(name, sizeof name, "shapeW.sweep");
+        else
+            snprintf(name, sizeof name, "shapeH%d.sweep", p->shape[k]);
+        st = run_sweep(dir, name, jobs, log);
+    }
+    for (size_t k = 0; k < 2 && st == 0 && !second; k++) {
+        snprintf(name, sizeof name, "long%d.sweep", p->long_boxes[k]);
+        st = run_sweep(dir, name, jobs, log);
+    }
     return st;
 }
 
 /* fit --sweep of every box's sweep into analysis/, of figure 3's into
  * analysis-fig3/, and F6 of the study's boxes into analysis-mobility/. */
-static int run_fits(const char *dir, const paper_preset *p, const char *jobs, const char *log)
+/* The first reading's studies: the box's shape (F2 on the boxes of H =
+ * shape_h or W = shape_h, with A6) into analysis-shape/, and A5's check
+ * into analysis-long/. */
+static int run_study_fits(const char *dir, const paper_preset *p, const char *log)
+{
+    char a0[] = "frictris", a1[] = "fit", as[] = "--sweep", ao[] = "--out", ab[] = "--bootstrap";
+    char r[6][PATH_MAX + 32], out[PATH_MAX + 32], res[16];
+    snprintf(res, sizeof res, "%u", p->resamples);
+    snprintf(r[0], sizeof r[0], "%s/runs/L%d", dir, p->shape_h);
+    snprintf(r[1], sizeof r[1], "%s/runs/shapeW", dir);
+    for (size_t k = 0; k < 3; k++)
+        snprintf(r[2 + k], sizeof r[2 + k], "%s/runs/shapeH%d", dir, p->shape[k]);
+    snprintf(out, sizeof out, "%s/analysis-shape", dir);
+    char *argv_s[] = {a0,   a1, as,   r[0], as,  r[1], as,  r[2], as,
+                      r[3], as, r[4], ab,   res, ao,   out, NULL};
+    int st = run_quiet(cmd_fit, argv_s, log);
+    for (size_t k = 0; k < 2; k++)
+        snprintf(r[k], sizeof r[k], "%s/runs/long%d", dir, p->long_boxes[k]);
+    snprintf(out, sizeof out, "%s/analysis-long", dir);
+    char *argv_l[] = {a0, a1, as, r[0], as, r[1], ao, out, NULL};
+    return st == 0 ? run_quiet(cmd_fit, argv_l, log) : st;
+}
+
+static int run_fits(const char *dir, const paper_preset *p, const char *jobs, const char *log,
+                    bool second)
 {
     fprintf(stderr, "frictris: paper: fits\n");
-    char a0[] = "frictris", a1[] = "fit", as[] = "--sweep", ao[] = "--out";
-    char *argv_fit[2 * 8 + 5];
+    char a0[] = "frictris", a1[] = "fit", as[] = "--sweep", ao[] = "--out", ab[] = "--bootstrap";
+    char boot[16];
+    snprintf(boot, sizeof boot, "%u", p->resamples);
+    char *argv_fit[2 * 8 + 7];
     char runs[8][PATH_MAX + 32], an[PATH_MAX + 32];
     int k = 0;
     argv_fit[k++] = a0;
@@ -287,6 +400,8 @@ static int run_fits(const char *dir, const paper_preset *p, const char *jobs, co
         argv_fit[k++] = runs[b];
     }
     snprintf(an, sizeof an, "%s/analysis", dir);
+    argv_fit[k++] = ab;
+    argv_fit[k++] = boot;
     argv_fit[k++] = ao;
     argv_fit[k++] = an;
     argv_fit[k] = NULL;
@@ -294,9 +409,11 @@ static int run_fits(const char *dir, const paper_preset *p, const char *jobs, co
     char r3[PATH_MAX + 32], a3[PATH_MAX + 32];
     snprintf(r3, sizeof r3, "%s/runs/fig3", dir);
     snprintf(a3, sizeof a3, "%s/analysis-fig3", dir);
-    char *argv3[] = {a0, a1, as, r3, ao, a3, NULL};
+    char *argv3[] = {a0, a1, as, r3, ab, boot, ao, a3, NULL};
     if (st == 0)
         st = run_quiet(cmd_fit, argv3, log);
+    if (st == 0 && !second)
+        st = run_study_fits(dir, p, log);
     /* F6 on the study's boxes (their F2 again, from the same runs) */
     char s1[PATH_MAX + 32], s2[PATH_MAX + 32], am[PATH_MAX + 32], res[16];
     snprintf(s1, sizeof s1, "%s/runs/L%d", dir, p->study[0]);
@@ -415,7 +532,7 @@ int cmd_paper(int argc, char **argv)
         if (st == 0)
             st = run_sweeps(d, p, jobs, l, second);
         if (st == 0)
-            st = run_fits(d, p, jobs, l);
+            st = run_fits(d, p, jobs, l, second);
     }
     paper_fill fills[2];
     char note[64] = "";

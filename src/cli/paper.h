@@ -20,8 +20,15 @@ typedef struct paper_preset {
     unsigned fig2_taps;
     const char *option; /* " --full", or "" */
     int study[2];       /* F6's boxes (spec/ANALYSIS.md) */
-    unsigned resamples; /* A4's resamples */
+    unsigned resamples; /* A4's and A6's resamples */
+    int long_boxes[2];  /* A5's check: three points of each, long_factor x taps */
+    unsigned long_factor;
+    int shape_h;  /* the box's shape: H fixed with widths shape[k], W = shape_h with */
+    int shape[3]; /* heights shape[k] */
 } paper_preset;
+
+/* The version of spec/ANALYSIS.md the report follows. */
+#define PAPER_ANALYSIS_VERSION "2.0.0"
 
 /* The rain's two readings (MODEL.md R8): rain_stop = full in DIR, and
  * rain_stop = first_reject in DIR/PAPER_SECOND. */
@@ -79,8 +86,9 @@ int paper_report(const char *dir, const paper_preset *p, const paper_fill *fills
                  const char *fig3_note);
 
 /* The gnuplot templates (paper/NAME.gp, embedded by embed.cmake). */
-extern const char paper_gp_head[], paper_gp_fig3_rho_t[], paper_gp_fig4_rho_inf[],
-    paper_gp_fig5_wcstar[], paper_gp_fig6_collapse[], paper_gp_fig7_janssen[],
-    paper_gp_fig8_mobility[], paper_gp_fig9_beta[], paper_gp_fig10_beta_study[];
+extern const char paper_gp_head[], paper_gp_fig2_panels[], paper_gp_fig3_rho_t[],
+    paper_gp_fig4_rho_inf[], paper_gp_fig5_wcstar[], paper_gp_fig6_collapse[],
+    paper_gp_fig7_janssen[], paper_gp_fig8_mobility[], paper_gp_fig9_beta[],
+    paper_gp_fig10_beta_study[];
 
 #endif /* FT_CLI_PAPER_H */

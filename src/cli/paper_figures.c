@@ -13,6 +13,8 @@
 
 /* ------------------------------------------------------------ pictures */
 
+static int figure2_panels(const char *fig, const paper_preset *p);
+
 static int render_to(const char *dir, const char *name, const ft_config *cfg, ft_render_view view,
                      double w_c)
 {
@@ -107,7 +109,7 @@ int paper_figure2(const char *dir, const char *fig, const paper_preset *p)
             st = render_to(fig, png, cfg, FT_VIEW_FROZEN, wc);
         ft_config_free(cfg);
     }
-    return st;
+    return st == 0 ? figure2_panels(fig, p) : st;
 }
 
 /* ------------------------------------------------------------ scripts */
@@ -169,6 +171,32 @@ static const char *text_close(text *t)
     return t->s != NULL ? t->s : "";
 }
 
+/* Figure 2's pictures side by side, each with its w_c (gnuplot reads the
+ * PNGs): fig2-panels.gp. */
+static int figure2_panels(const char *fig, const paper_preset *p)
+{
+    int st = 0;
+    text panels;
+    if (text_open(&panels) != 0)
+        st = EXIT_RUNTIME;
+    if (st != 0)
+        return st;
+    for (int row = 0; row < 2; row++)
+        for (size_t k = 0; k < 6; k++)
+            fprintf(panels.f,
+                    "set title '%sw_c = %d'\nplot 'fig2-wc%d%s.png' binary filetype=png "
+                    "with rgbimage\n",
+                    row ? "frozen, " : "", PAPER_FIG2_WC[k], PAPER_FIG2_WC[k],
+                    row ? "-frozen" : "");
+    char taps[16], box[16];
+    snprintf(taps, sizeof taps, "%u", p->fig2_taps);
+    snprintf(box, sizeof box, "%d", p->fig2_box);
+    var vars[3] = {{"TAPS", taps}, {"BOX", box}, {"PANELS", text_close(&panels)}};
+    st = write_script(fig, "fig2-panels.gp", paper_gp_fig2_panels, vars, 3);
+    free(panels.s);
+    return st;
+}
+
 /* One plot line per point of p3 (data: PREFIX-data-R.csv): its points with
  * error bars (columns `points`) and its fitted curve (columns `curve`). */
 static void plot_points(FILE *gp, const paper_table *p3, const char *prefix, const char *points,
@@ -205,6 +233,24 @@ static int copy_point_tables(const char *dir, const char *fig, const paper_table
     return st;
 }
 
+/* Figure 3's lines: every point's windows with their errors, F1 (solid),
+ * F8 (dashed) and A5's rho_inf over the last half of the taps (a bar). */
+static void plot_fig3(FILE *gp, const paper_table *p3)
+{
+    int c_wc = paper_col(p3, "w_c"), c_ri = paper_col(p3, "rho_inf"), c_T = paper_col(p3, "n_taps");
+    for (size_t r = 0; r < p3->n_rows; r++) {
+        fprintf(gp,
+                "%s'fig3-data-%zu.csv' using ($1+1):2:3 with yerrorbars pt 7 ps 0.6 lc %zu title "
+                "'w_c = %s', 'fig3-data-%zu.csv' using ($1+1):4 with lines lc %zu notitle, "
+                "'fig3-data-%zu.csv' using ($1+1):5 with lines dt 2 lc %zu notitle",
+                r ? ", \\\n     " : "", r, r + 1, paper_str(p3, r, c_wc), r, r + 1, r, r + 1);
+        double ri = paper_num(p3, r, c_ri), T = paper_num(p3, r, c_T);
+        if (isfinite(ri) && T > 0)
+            fprintf(gp, ", \\\n     [%g:%g] %.6g with lines lw 3 lc %zu notitle", T / 2 + 1, T + 1,
+                    ri, r + 1);
+    }
+}
+
 /* Figures 3 and 8: rho(t) with F1, mu(rho) with F5, for figure 3's box;
  * each point's table copied beside its script. */
 static int figure_points(const char *dir, const char *fig, const paper_table *p3, int box,
@@ -214,7 +260,10 @@ static int figure_points(const char *dir, const char *fig, const paper_table *p3
     text plot;
     if (text_open(&plot) != 0)
         return EXIT_RUNTIME;
-    plot_points(plot.f, p3, prefix, points, curve);
+    if (strcmp(prefix, "fig3") == 0)
+        plot_fig3(plot.f, p3);
+    else
+        plot_points(plot.f, p3, prefix, points, curve);
     char b[16];
     snprintf(b, sizeof b, "%d", box);
     var vars[2] = {{"BOX", b}, {"PLOT", text_close(&plot)}};
@@ -285,19 +334,36 @@ static int data_table(const char *fig, const char *name, const paper_table *tab,
     return cli_output_close(&t, true);
 }
 
+/* The least and the largest finite w_c of box L's points (not duplicates). */
+static void wc_range(const paper_table *pts, double L, double *lo, double *hi)
+{
+    int c_w = paper_col(pts, "width"), c_wc = paper_col(pts, "w_c"),
+        c_d = paper_col(pts, "duplicate");
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t r = 0; r < pts->n_rows; r++) {
+        double w = paper_num(pts, r, c_wc);
+        if (paper_num(pts, r, c_w) == L && isfinite(w) && paper_num(pts, r, c_d) != 1) {
+            *lo = fmin(*lo, w);
+            *hi = fmax(*hi, w);
+        }
+    }
+}
+
 /* Figures 4 and 6: rho_inf against w_c per L with F2, and against
  * w_c / w_c*; their data fig4-data.csv and the F2 curves fig4-fit.csv. */
 static int figure4(const char *fig, const paper_preset *p, const paper_table *pts,
                    const paper_table *th)
 {
-    static const data_col cols[5] = {{"L", "width", "%g"},
+    static const data_col cols[6] = {{"L", "width", "%g"},
                                      {"w_c", "w_c", "%g"},
                                      {"rho_inf", "rho_inf", "%.10g"},
                                      {"rho_inf_err", "rho_inf_err", "%.4g"},
-                                     {"x", "x", "%.6g"}};
-    static const char *const need[2] = {"w_c", NULL};
+                                     {"x", "x", "%.6g"},
+                                     {"duplicate", "duplicate", "%g"}};
+    static const char *const need[3] = {"w_c", "rho_inf", NULL};
     cli_output t;
-    int st = data_table(fig, "fig4-data.csv", pts, cols, 5, need);
+    int st = data_table(fig, "fig4-data.csv", pts, cols, 6, need);
     if (st != 0 || (st = cli_output_open_in(&t, fig, "fig4-fit.csv", "paper")) != 0)
         return st;
     int t_w = paper_col(th, "width"), t_a = paper_col(th, "a"), t_b = paper_col(th, "b"),
@@ -306,10 +372,12 @@ static int figure4(const char *fig, const paper_preset *p, const paper_table *pt
     for (size_t r = 0; r < th->n_rows; r++) {
         double f2[4] = {paper_num(th, r, t_a), paper_num(th, r, t_b), paper_num(th, r, t_ws),
                         paper_num(th, r, t_s)}; /* a, b, w_c*, s */
-        if (!isfinite(f2[2]))
+        double lo, hi; /* over the box's finite w_c only: no curve beyond the data */
+        wc_range(pts, paper_num(th, r, t_w), &lo, &hi);
+        if (!isfinite(f2[2]) || !(lo < hi))
             continue;
-        for (int k = 0; k <= 60; k++) { /* F2 on 0.5 .. 500 */
-            double w = 0.5 * pow(10.0, 3.0 * k / 60.0);
+        for (int k = 0; k <= 60; k++) {
+            double w = lo * pow(hi / lo, k / 60.0);
             fprintf(t.f, "%g,%.6g,%.8g,%.6g\n", paper_num(th, r, t_w), w, ft_fit_tanh_at(f2, w),
                     w / f2[2]);
         }
@@ -319,14 +387,15 @@ static int figure4(const char *fig, const paper_preset *p, const paper_table *pt
         return st;
     char *plot4 = NULL, *plot6 = NULL;
     st = per_box(p,
-                 "'fig4-data.csv' using ($1==%d?$2:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L = "
-                 "%d', 'fig4-fit.csv' using ($1==%d?$2:1/0):3 with lines lc %zu notitle",
+                 "'fig4-data.csv' using ($1==%d&&$6==0?$2:1/0):3:4 with yerrorbars pt 7 lc %zu "
+                 "title 'L = %d', 'fig4-fit.csv' using ($1==%d?$2:1/0):3 with lines lc %zu notitle",
                  &plot4);
     if (st == 0)
-        st = per_box(
-            p,
-            "'fig4-data.csv' using ($1==%d?$5:1/0):3:4 with yerrorbars pt 7 lc %zu title 'L = %d'",
-            &plot6);
+        st = per_box(p,
+                     "'fig4-data.csv' using ($1==%d&&$6==0?$5:1/0):3:4 with yerrorbars pt 7 lc %zu "
+                     "title 'L = %d', 'fig4-fit.csv' using ($1==%d?$4:1/0):3 with lines lc %zu "
+                     "notitle",
+                     &plot6);
     var v4[1] = {{"PLOT", plot4}}, v6[1] = {{"PLOT", plot6}};
     if (st == 0)
         st = write_script(fig, "fig4-rho-inf.gp", paper_gp_fig4_rho_inf, v4, 1);
@@ -369,8 +438,13 @@ static int figure5(const char *dir, const char *fig, const paper_table *th)
         snprintf(fits + used, sizeof fits - used,
                  ", %.6g + %.6g * x with lines dt 2 title 'with intercept'", c0, c1);
     }
-    var vars[1] = {{"FITS", fits}};
-    return write_script(fig, "fig5-wcstar.gp", paper_gp_fig5_wcstar, vars, 1);
+    double lmax = 0;
+    for (size_t r = 0; r < th->n_rows; r++)
+        lmax = fmax(lmax, paper_num(th, r, t_w));
+    char lm[32];
+    snprintf(lm, sizeof lm, "%g", 1.1 * lmax + 1); /* the largest box inside the frame */
+    var vars[2] = {{"FITS", fits}, {"LMAX", lm}};
+    return write_script(fig, "fig5-wcstar.gp", paper_gp_fig5_wcstar, vars, 2);
 }
 
 /* The mean of column `col` over the rows of tab whose width is L. */
@@ -387,26 +461,25 @@ static double box_mean(const paper_table *tab, int L, const char *col)
     return n ? s / (double)n : NAN;
 }
 
-/* Figure 7: R against w_c / w_c* (R > 0, log axes) for every box, with
+/* Figure 7: R against w_c / w_c* (log x, linear R: R = 0 shows; not the
+ * duplicates) for every box, with
  * Janssen's law for chi_0 = 1 and for F4's chi_0, and F7's small-R line,
  * each at the box's mean pile height h (analysis/walls.csv). */
 int paper_figure7(const char *dir, const char *fig, const paper_preset *p)
 {
-    static const char *const keys[2] = {"F4_chi0", "F7_chi0"};
+    static const char *const keys[2] = {"F4_chi0_rows", "F7_chi0"};
     double chi0[2];
     paper_read_summary(dir, keys, chi0, 2);
     char path[2 * PATH_MAX];
     snprintf(path, sizeof path, "%s/analysis/walls.csv", dir);
     paper_table w;
     int st = paper_table_read(path, &w);
-    static const data_col cols[5] = {{"L", "width", "%g"},
-                                     {"x", "x", "%.6g"},
-                                     {"R", "R_late", "%.6g"},
-                                     {"R_err", "R_late_err", "%.4g"},
-                                     {"h", "h", "%.6g"}};
+    static const data_col cols[6] = {{"L", "width", "%g"},    {"x", "x", "%.6g"},
+                                     {"R", "R_late", "%.6g"}, {"R_err", "R_late_err", "%.4g"},
+                                     {"h", "h", "%.6g"},      {"duplicate", "duplicate", "%g"}};
     static const char *const need[3] = {"x", "R_late", NULL};
     if (st == 0)
-        st = data_table(fig, "fig7-data.csv", &w, cols, 5, need);
+        st = data_table(fig, "fig7-data.csv", &w, cols, 6, need);
     text plot;
     if (st == 0 && text_open(&plot) != 0)
         st = EXIT_RUNTIME;
@@ -416,7 +489,7 @@ int paper_figure7(const char *dir, const char *fig, const paper_preset *p)
     }
     for (size_t b = 0; b < p->n_boxes; b++)
         fprintf(plot.f,
-                "%s'fig7-data.csv' using ($1==%d&&$3>0?$2:1/0):3:4 with yerrorbars pt 7 lc %zu "
+                "%s'fig7-data.csv' using ($1==%d&&$6==0?$2:1/0):3:4 with yerrorbars pt 7 lc %zu "
                 "title 'L = %d'",
                 b ? ", \\\n     " : "", p->boxes[b], b + 1, p->boxes[b]);
     for (size_t b = 0; b < p->n_boxes; b++) {
@@ -485,19 +558,36 @@ int paper_figure10(const char *dir, const char *fig, const paper_preset *p)
     return st;
 }
 
-/* Figure 9: beta against w_c / w_c* for figure 3's box. */
-static int figure9(const char *fig, const paper_preset *p, const paper_table *p3)
+/* Figure 9: A3's beta (F6's bootstrap median and 16-84%) against w_c /
+ * w_c* for the study's second box, whose w_c* is the box sweep's (the
+ * table's numbers, not a fit of figure 3's points). */
+static int figure9(const char *dir, const char *fig, const paper_preset *p)
 {
-    static const data_col cols[4] = {{"w_c", "w_c", "%s"},
-                                     {"x", "x", "%.6g"},
-                                     {"beta", "beta", "%.6g"},
-                                     {"beta_err", "beta_err", "%.4g"}};
-    static const char *const need[3] = {"beta", "x", NULL};
-    int st = data_table(fig, "fig9-data.csv", p3, cols, 4, need);
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%s/analysis-mobility/mobility-study.csv", dir);
+    paper_table m;
+    int st = paper_table_read(path, &m);
+    cli_output t;
+    if (st == 0 && (st = cli_output_open_in(&t, fig, "fig9-data.csv", "paper")) == 0) {
+        fputs("w_c,x,beta,beta_lo,beta_hi\n", t.f);
+        for (size_t r = 0; r < m.n_rows; r++) {
+            double x = paper_num(&m, r, paper_col(&m, "x")),
+                   b = paper_num(&m, r, paper_col(&m, "beta_median"));
+            if (paper_num(&m, r, paper_col(&m, "width")) != p->study[1] ||
+                strcmp(paper_str(&m, r, paper_col(&m, "choice")), "A3") != 0 || !isfinite(x) ||
+                !isfinite(b) || paper_num(&m, r, paper_col(&m, "duplicate")) == 1)
+                continue;
+            fprintf(t.f, "%s,%.6g,%.6g,%.6g,%.6g\n", paper_str(&m, r, paper_col(&m, "w_c")), x, b,
+                    paper_num(&m, r, paper_col(&m, "beta_lo")),
+                    paper_num(&m, r, paper_col(&m, "beta_hi")));
+        }
+        st = cli_output_close(&t, true);
+    }
+    paper_table_free(&m);
     if (st != 0)
         return st;
     char b[16];
-    snprintf(b, sizeof b, "%d", p->fig3_box);
+    snprintf(b, sizeof b, "%d", p->study[1]);
     var vars[1] = {{"BOX", b}};
     return write_script(fig, "fig9-beta.gp", paper_gp_fig9_beta, vars, 1);
 }
@@ -518,7 +608,7 @@ int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *n
         st = figure_points(dir, fig, &p3, p->fig3_box, "fig8-mobility.gp", paper_gp_fig8_mobility,
                            "fig8", "mobility", "1:2:3", "1:4");
     if (st == 0)
-        st = figure9(fig, p, &p3);
+        st = figure9(dir, fig, p);
     paper_table_free(&pts);
     paper_table_free(&th);
     paper_table_free(&p3);
@@ -528,8 +618,9 @@ int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *n
 int paper_gnuplot(const char *fig)
 {
     static const char *const scripts[] = {
-        "fig3-rho-t.gp",   "fig4-rho-inf.gp",  "fig5-wcstar.gp", "fig6-collapse.gp",
-        "fig7-janssen.gp", "fig8-mobility.gp", "fig9-beta.gp",   "fig10-beta-study.gp"};
+        "fig2-panels.gp",   "fig3-rho-t.gp",    "fig4-rho-inf.gp",
+        "fig5-wcstar.gp",   "fig6-collapse.gp", "fig7-janssen.gp",
+        "fig8-mobility.gp", "fig9-beta.gp",     "fig10-beta-study.gp"};
     if (!cli_on_path("gnuplot")) {
         cli_say("error: gnuplot not found (install Debian's gnuplot-nox); the plots' data and "
                 "scripts are in %s",

@@ -48,7 +48,21 @@ grep -q "^| the bottom quarter's rho(0) .* identical" "$r" && ok "the bottom's r
     fail "rho(0): $(grep "rho(0)" "$r")"
 [ "$(grep -cE '^\| [A-Za-z0-9_>=-]+ \| (16|20) \| ' "$r")" = 18 ] && grep -q "^\*\*The paper's order" "$r" &&
     ok "F6: 9 choices x 2 boxes, and the sentence on the paper's order" || fail "F6's table"
-grep -q '^| L | w_c\* | R at w_c\* | h (rows) | Janssen, chi_0 = 1 |' "$r" && ok "F7's table at w_c*" || fail "F7's table"
+grep -q '^| L | w_c\* | R at w_c\* | h (rows) | Janssen, chi = 1 row | x_zero |' "$r" && ok "F7's table at w_c*" || fail "F7's table"
+# ANALYSIS.md 2.0.0: the verdict, A5's check, F8's table, the rise, the shape, the duplicates
+for h in "## What the model reproduces, and what it does not" "## rho_inf: where the runs settle (A5, F8)" \
+         "## Thresholds (F2 per box, F3)" "## The rise (measured directly)" \
+         "## The box's shape: does w_c\* follow the height or the width?" "## Duplicates of the Tetris limit (D)"; do
+    grep -q "^$h" "$r" && ok "report.md: $h" || fail "report.md lacks '$h'"
+done
+grep -q '^\*\*The rule checked against runs 2 times longer\*\*' "$r" && grep -q '^| 20 | inf | plateau |' "$r" &&
+    ok "A5's check against the long runs" || fail "A5's check"
+[ "$(grep -c '^| W | H | w_c\* |' "$r")" = 1 ] && [ -s "$tmp/p/analysis-shape/thresholds.csv" ] &&
+    [ "$(wc -l <"$tmp/p/analysis-shape/thresholds.csv" | tr -d ' ')" = 8 ] && ok "the box's shape: 7 boxes" ||
+    fail "the box's shape"
+! grep -q 'nan' "$r" && ok "report.md prints no nan" || fail "report.md prints nan: $(grep -m1 nan "$r")"
+grep -q 'figures/fig2-panels.png' "$r" && [ -s "$fig/fig2-panels.png" ] && ok "figure 2's panels carry their w_c" ||
+    fail "fig2-panels.png"
 for t in mobility-study.csv; do
     [ -s "$tmp/p/analysis-mobility/$t" ] && [ -s "$tmp/p/first_reject/analysis-mobility/$t" ] || fail "$t missing"
 done

@@ -1,12 +1,13 @@
 /* test_analysis.c - spec/ANALYSIS.md A1-A3 on synthetic traces: trace
  * parsing, seed-mean windows and their errors, F1 on them recovering the
- * parameters the traces were made from, the flat rule, the late averages
+ * parameters the traces were made from, A5's saturation and rule, F8, the late averages
  * and the mobility data. */
 #include "support.h"
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -96,8 +97,14 @@ START_TEST(A1_windows_and_F1_recover_the_law)
                   pa.window_sigma[pa.windows - 2]);
     ck_assert(pa.window_t[pa.windows - 1] == 10000.0 && pa.window_sigma[pa.windows - 1] > 0.002);
     ck_assert_msg(pa.f1.converged, "%s", pa.f1.message);
-    ck_assert_int_eq(pa.flat, 0);
-    ck_assert_int_eq(pa.bounded, 0);
+    /* A5: still compacting (the drift over the last half, about 0.0017,
+     * is ten of its standard errors): not saturated, rho_inf is F1's */
+    ck_assert_msg(!pa.saturated && pa.drift > 4 * pa.drift_err, "drift %g +- %g", pa.drift,
+                  pa.drift_err);
+    ck_assert_int_eq(pa.rule, FT_RHO_INF_F1);
+    ck_assert(pa.rho_inf == pa.f1.value[0]);
+    /* its error: F1's, scaled by F1's Birge ratio */
+    ck_assert(pa.rho_inf_err == pa.f1.error[0] * fmax(1.0, sqrt(pa.f1.chi2_dof)));
     for (size_t j = 0; j < 4; j++)
         ck_assert_msg(fabs(pa.f1.value[j] - par[j]) <= 4 * pa.f1.error[j], "%s = %g +- %g, true %g",
                       pa.f1.names[j], pa.f1.value[j], pa.f1.error[j], par[j]);
@@ -107,7 +114,7 @@ START_TEST(A1_windows_and_F1_recover_the_law)
     /* A3: mobility points have t >= 1 and rho below rho_inf; F5 fitted */
     ck_assert_uint_gt(pa.mobility_points, 10);
     for (size_t k = 0; k < pa.mobility_points; k++)
-        ck_assert(pa.mobility_rho[k] < pa.f1.value[0]);
+        ck_assert(pa.mobility_rho[k] < pa.rho_inf);
     ck_assert_msg(pa.f5.converged, "%s", pa.f5.message);
     ck_assert_msg(fabs(pa.f5.value[2] - 1.5) < 0.3, "beta %g", pa.f5.value[2]);
     ft_point_analysis_clear(&pa);
@@ -116,10 +123,11 @@ START_TEST(A1_windows_and_F1_recover_the_law)
 }
 END_TEST
 
-START_TEST(A1_flat_trace_takes_the_late_mean)
+START_TEST(A5_flat_trace_is_saturated_at_its_plateau)
 {
-    /* A frozen pile: rho constant per seed (0.77, 0.78, 0.79).  Flat: rho_inf
-     * is the late mean 0.78 with the seeds' standard error 0.01/sqrt(3). */
+    /* A frozen pile: rho constant per seed (0.77, 0.78, 0.79).  Every
+     * drift is 0: saturated, rho_inf is the plateau, the late mean 0.78,
+     * with the seeds' standard error 0.01/sqrt(3). */
     ft_trace tr[3];
     for (int s = 0; s < 3; s++) {
         char text[64 * 1100];
@@ -131,22 +139,27 @@ START_TEST(A1_flat_trace_takes_the_late_mean)
     }
     ft_point_analysis pa;
     ck_assert_int_eq(ft_point_analyze(tr, 3, &pa), FT_OK);
-    ck_assert_int_eq(pa.flat, 1);
-    ck_assert_msg(fabs(pa.f1.value[0] - 0.78) < 1e-12, "rho_inf %.17g", pa.f1.value[0]);
-    ck_assert(fabs(pa.f1.error[0] - 0.01 / sqrt(3.0)) < 1e-12);
-    ck_assert(pa.f1.value[1] == 0.0 && isnan(pa.f1.value[2]) && isnan(pa.f1.value[3]));
-    ck_assert_ptr_nonnull(strstr(pa.f1.message, "flat"));
+    ck_assert(pa.saturated == 1 && pa.drift == 0.0 && pa.drift_err == 0.0);
+    ck_assert_int_eq(pa.rule, FT_RHO_INF_PLATEAU);
+    ck_assert_str_eq(ft_rho_inf_rule_name(pa.rule), "plateau");
+    ck_assert_msg(fabs(pa.rho_inf - 0.78) < 1e-12, "rho_inf %.17g", pa.rho_inf);
+    /* with Student's factor t68(2) = 1.3213 (gsl_cdf_tdist_Pinv(0.8413, 2);
+     * scipy.stats.t.ppf gives 1.32127737): a 68.3% half-width */
+    ck_assert_msg(fabs(pa.rho_inf_err - 0.01 / sqrt(3.0) * 1.3212773729) < 1e-9, "err %.10g",
+                  pa.rho_inf_err);
+    ck_assert_uint_eq(pa.laws_compared, 0); /* F8: constant seeds are not compared */
     ft_point_analysis_clear(&pa);
     {
-        /* F5 not fitted gives its reason (issue 10: "F5 not fitted: " had
-         * none): here F1 has too few windows to be fitted at all */
+        /* 2 taps: T < 8 never saturates, F1 has too few windows: the
+         * point is unresolved and F5 says why */
         ft_trace few;
         ft_diag fd;
         const char *t3 = "t,rho,mu\n0,0.5,0\n1,0.6,0.1\n2,0.6,0.1\n";
         ck_assert_int_eq(ft_trace_parse(t3, strlen(t3), "few", &few, &fd), FT_OK);
         ck_assert_int_eq(ft_point_analyze(&few, 1, &pa), FT_OK);
-        ck_assert(!pa.f1.converged && !pa.f5.converged);
-        ck_assert_msg(strstr(pa.f5.message, "F1 not fitted") != NULL, "F5: '%s'", pa.f5.message);
+        ck_assert(!pa.f1.converged && !pa.f5.converged && !pa.saturated);
+        ck_assert(pa.rule == FT_RHO_INF_UNRESOLVED && isnan(pa.rho_inf));
+        ck_assert_msg(strstr(pa.f5.message, "unresolved") != NULL, "F5: '%s'", pa.f5.message);
         ft_point_analysis_clear(&pa);
         ft_trace_clear(&few);
     }
@@ -164,26 +177,135 @@ START_TEST(A1_flat_trace_takes_the_late_mean)
 }
 END_TEST
 
-START_TEST(A1_bounded_point_takes_the_interval)
+START_TEST(A5_unbounded_asymptote_is_unresolved)
 {
     /* A law whose asymptote lies above the ground state's density: rho_inf
-     * = 1.2, drho = 0.5, B = 0.2, tau = 100, so rho(10^4) = 0.94.  F1 finds
-     * rho_inf near 1.2, outside [rho_late, 1]: the point is bounded and
-     * rho_inf becomes the interval's midpoint, with half its width as its
-     * error, exactly as spec/ANALYSIS.md says. */
+     * = 1.2, drho = 0.5, B = 0.2, tau = 100, so rho(10^4) = 0.94 and still
+     * rising.  Not saturated, and F1's rho_inf near 1.2 is outside
+     * [rho_late, 1]: unresolved, no rho_inf (never the midpoint of 1.x),
+     * F1's own estimate kept as fitted. */
     static const double par[4] = {1.2, 0.5, 0.2, 100.0};
     ft_trace tr[3];
     make_traces(par, 10000, 0.002, 11, tr, 3);
     ft_point_analysis pa;
     ck_assert_int_eq(ft_point_analyze(tr, 3, &pa), FT_OK);
-    ck_assert_int_eq(pa.flat, 0);
-    ck_assert_msg(pa.bounded == 1, "not bounded: %s", pa.f1.message);
+    ck_assert_int_eq(pa.saturated, 0);
+    ck_assert_msg(pa.rule == FT_RHO_INF_UNRESOLVED, "rule %d: %s", pa.rule, pa.f1.message);
+    ck_assert(isnan(pa.rho_inf) && isnan(pa.rho_inf_err));
     ck_assert(pa.rho_late > 0.9 && pa.rho_late < 0.96);
-    ck_assert(pa.f1.value[0] == 0.5 * (pa.rho_late + 1.0));
-    ck_assert(pa.f1.error[0] == 0.5 * (1.0 - pa.rho_late));
-    ck_assert_ptr_nonnull(strstr(pa.f1.message, "bounded"));
+    ck_assert_msg(pa.f1.converged && pa.f1.value[0] > 1.0, "F1 %g", pa.f1.value[0]);
+    ck_assert_uint_eq(pa.mobility_points, 0);
+    ck_assert(!pa.f5.converged);
     ft_point_analysis_clear(&pa);
     for (int s = 0; s < 3; s++)
+        ft_trace_clear(&tr[s]);
+}
+END_TEST
+
+/* Traces of the stretched exponential rho = P - D exp(-(t/tau)^b) per
+ * seed, P = 0.90 + 0.01 (s - 2) and one grain's flicker (1/400) from
+ * t = 6000 on in seed 0: a run that saturates. */
+static void make_saturating(ft_trace *tr, size_t seeds, size_t taps, double tau, double b)
+{
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    ck_assert_ptr_nonnull(g);
+    gsl_rng_set(g, 5);
+    for (size_t s = 0; s < seeds; s++) {
+        size_t cap = (taps + 2) * 64;
+        char *text = malloc(cap);
+        ck_assert_ptr_nonnull(text);
+        size_t n = (size_t)snprintf(text, cap, "t,rho,mu\n");
+        for (size_t t = 0; t <= taps; t++) {
+            double plateau = 0.90 + 0.01 * ((double)s - 2.0);
+            double rho = plateau - 0.15 * exp(-pow((double)t / tau, b));
+            rho = floor(rho * 400.0 + 0.5) / 400.0; /* the density of 400 sites */
+            if (s == 0 && t >= 6000)
+                rho += gsl_rng_uniform(g) < 0.5 ? 1.0 / 400 : 0.0;
+            n += (size_t)snprintf(text + n, cap - n, "%zu,%.17g,%.17g\n", t, rho,
+                                  t ? 0.1 * fabs(plateau - rho) : 0.0);
+        }
+        ft_diag d;
+        ck_assert_int_eq(ft_trace_parse(text, n, "sat", &tr[s], &d), FT_OK);
+        free(text);
+    }
+    gsl_rng_free(g);
+}
+
+START_TEST(A5_saturated_run_uses_its_plateau_and_F8_describes_it)
+{
+    /* 5 seeds that reach their plateaus by t of about 2000 (tau = 300,
+     * b = 0.7), one flickering a grain apart: saturated (the flicker's
+     * drift is within two of its errors), rho_inf = the late mean, the
+     * seeds' mean plateau 0.90 to within the flicker's 1/800; the
+     * stretched exponential, which has the plateau, describes every seed
+     * better than F1 (dAIC > 2 for all five). */
+    ft_trace tr[5];
+    make_saturating(tr, 5, 10000, 300.0, 0.7);
+    ft_point_analysis pa;
+    ck_assert_int_eq(ft_point_analyze(tr, 5, &pa), FT_OK);
+    ck_assert_msg(pa.saturated, "drift %g +- %g", pa.drift, pa.drift_err);
+    ck_assert_int_eq(pa.rule, FT_RHO_INF_PLATEAU);
+    ck_assert(pa.rho_inf == pa.rho_late && pa.rho_inf_err > pa.rho_late_err);
+    ck_assert_msg(fabs(pa.rho_inf - 0.90) < 1.0 / 800 + 1e-12, "rho_inf %.6g", pa.rho_inf);
+    ck_assert_uint_eq(pa.laws_compared, 5);
+    ck_assert_msg(pa.f8_better == 5 && pa.median_daic > 2, "F8 better in %zu, median dAIC %g",
+                  pa.f8_better, pa.median_daic);
+    ck_assert_msg(pa.f8.converged && fabs(pa.f8.value[0] - 0.90) < 0.002, "F8 %g", pa.f8.value[0]);
+    ck_assert(pa.f8.chi2 < pa.f1.chi2);
+    ft_point_analysis_clear(&pa);
+    for (int s = 0; s < 5; s++)
+        ft_trace_clear(&tr[s]);
+}
+END_TEST
+
+START_TEST(A2_late_means_over_the_last_tenth)
+{
+    /* T = 1000 taps, rho(t) = 0.5 + t / 4000 and R = t / 10^4 in seed s
+     * shifted by 0.01 s: the last tenth is t = T - floor(T/10) .. T = 900
+     * .. 1000 (ANALYSIS.md A2), whose mean t is 950; the seeds' mean and
+     * its standard error (sd 0.01 / sqrt(3)). */
+    ft_trace tr[3];
+    for (int s = 0; s < 3; s++) {
+        char text[96 * 1002];
+        size_t n = (size_t)snprintf(text, sizeof text, "t,rho,mu,R,phi\n");
+        for (int t = 0; t <= 1000; t++)
+            n += (size_t)snprintf(text + n, sizeof text - n, "%d,%.17g,0.1,%.17g,0.25\n", t,
+                                  0.5 + t / 4000.0 + 0.01 * s, t / 1e4);
+        ft_diag d;
+        ck_assert_int_eq(ft_trace_parse(text, n, "late", &tr[s], &d), FT_OK);
+    }
+    ft_point_analysis pa;
+    ck_assert_int_eq(ft_point_analyze(tr, 3, &pa), FT_OK);
+    ck_assert_msg(fabs(pa.rho_late - (0.5 + 950.0 / 4000 + 0.01)) < 1e-12, "%.17g", pa.rho_late);
+    ck_assert(fabs(pa.rho_late_err - 0.01 / sqrt(3.0)) < 1e-12);
+    ck_assert(fabs(pa.R_late - 0.095) < 1e-12 && pa.R_late_err < 1e-15);
+    ck_assert(fabs(pa.phi_late - 0.25) < 1e-15 && fabs(pa.mu_late - 0.1) < 1e-15);
+    /* A5: rho still rises by 1/16 over the last half in every seed, the
+     * same in each (d_err = 0): not saturated */
+    ck_assert(!pa.saturated && fabs(pa.drift - 250.0 / 4000) < 1e-9);
+    ft_point_analysis_clear(&pa);
+    for (int s = 0; s < 3; s++)
+        ft_trace_clear(&tr[s]);
+}
+END_TEST
+
+START_TEST(A3_mobility_data_are_the_windows_below_rho_inf)
+{
+    /* saturating traces (A5: the plateau): A3 takes the windows with t >= 1
+     * whose rho lies below rho_inf, with mu's seed mean and its error */
+    ft_trace tr[5];
+    make_saturating(tr, 5, 10000, 300.0, 0.7);
+    ft_point_analysis pa;
+    ck_assert_int_eq(ft_point_analyze(tr, 5, &pa), FT_OK);
+    size_t expect = 0;
+    for (size_t k = 0; k < pa.windows; k++)
+        expect += pa.window_t[k] >= 1.0 && pa.window_rho[k] < pa.rho_inf;
+    ck_assert_uint_eq(pa.mobility_points, expect);
+    ck_assert_uint_gt(expect, 10);
+    for (size_t k = 0; k < pa.mobility_points; k++)
+        ck_assert(pa.mobility_rho[k] < pa.rho_inf && pa.mobility_sigma[k] >= 0);
+    ft_point_analysis_clear(&pa);
+    for (int s = 0; s < 5; s++)
         ft_trace_clear(&tr[s]);
 }
 END_TEST
@@ -199,6 +321,8 @@ START_TEST(A1_one_seed_is_unweighted)
     ck_assert(isnan(pa.window_sigma[3]) && isnan(pa.rho_late_err));
     ck_assert_msg(pa.f1.converged && fabs(pa.f1.value[0] - 0.9) <= 4 * pa.f1.error[0],
                   "rho_inf %g +- %g", pa.f1.value[0], pa.f1.error[0]);
+    /* A5 with one seed: saturated only if its drift is exactly 0 */
+    ck_assert(!pa.saturated && isnan(pa.drift_err));
     ft_point_analysis_clear(&pa);
     ft_trace_clear(&tr);
 }
@@ -275,15 +399,19 @@ START_TEST(A_sweeps_pool_replicates_into_points)
     ck_assert_str_eq(name, "width=20_w_c=4");
     for (size_t p = 0; p < 12; p++)
         ck_assert_uint_eq(ft_sweep_analysis_replicates(a, p), 4);
-    /* replicates 1 and 2 only (frictris fit --seeds 2:2) */
+    /* replicates 1 to 3 only (frictris fit --seeds 1:3); three seeds, so
+     * that A5's drift test (Student's t with 2 degrees) sees that these
+     * traces, which follow F1's law, still compact at 3000 taps */
     syn_loader sl = {3000, 0, FT_OK};
-    ck_assert_int_eq(ft_sweep_analysis_run(a, 1, 2, syn_load, &sl, &d), FT_OK);
-    ck_assert_uint_eq(sl.calls, 24);
+    ck_assert_int_eq(ft_sweep_analysis_run(a, 1, 3, syn_load, &sl, &d), FT_OK);
+    ck_assert_uint_eq(sl.calls, 36);
     ck_assert(ft_sweep_analysis_has_boxes(a));
     for (size_t p = 0; p < 12; p++) {
         const ft_point_analysis *pa = ft_sweep_analysis_point(a, p);
-        ck_assert_uint_eq(pa->seeds, 2);
+        ck_assert_uint_eq(pa->seeds, 3);
         ck_assert_uint_eq(pa->taps, 3000);
+        ck_assert_msg(pa->rule == FT_RHO_INF_F1, "point %zu: %s, drift %g +- %g", p,
+                      ft_rho_inf_rule_name(pa->rule), pa->drift, pa->drift_err);
     }
     /* the tables: a row per point, per box */
     char *buf = NULL;
@@ -312,8 +440,8 @@ START_TEST(A_sweeps_pool_replicates_into_points)
     for (int L = 20; L <= 40; L += 20, row = strchr(row, '\n') + 1) {
         char copy[512];
         snprintf(copy, sizeof copy, "%.*s", (int)(strchr(row, '\n') - row), row);
-        char *cell[16];
-        ck_assert_uint_eq(ft_csv_split(copy, cell, 16), 13);
+        char *cell[32];
+        ck_assert_uint_eq(ft_csv_split(copy, cell, 32), 26);
         ck_assert_int_eq(atoi(cell[0]), L);
         ck_assert_str_eq(cell[1], ""); /* the sweep lists no height: the base scene's */
         double ws = strtod(cell[7], NULL);
@@ -332,7 +460,7 @@ START_TEST(A_sweeps_pool_replicates_into_points)
     /* once only: a second run is refused, and the first's results stay */
     ck_assert_int_eq(ft_sweep_analysis_run(a, 0, 0, syn_load, &sl, &d), FT_ERR_STATE);
     ck_assert_str_eq(d.text, "the sweep analysis has run already");
-    ck_assert_uint_eq(ft_sweep_analysis_point(a, 0)->seeds, 2);
+    ck_assert_uint_eq(ft_sweep_analysis_point(a, 0)->seeds, 3);
     ft_sweep_analysis_free(a);
     ft_sweep_analysis_free(NULL);
     ft_sweep_index_free(idx[0]);
@@ -380,6 +508,184 @@ START_TEST(A_sweeps_refuse_what_cannot_be_pooled)
 }
 END_TEST
 
+/* ---------------------------------- sweeps: D, A6, F4's floor, the rise */
+
+/* Boxes L = 20, 40 x w_c = 2 ... 64, inf x 3 seeds (traces "runs/L-w-s.csv",
+ * w_c = inf written "inf"). */
+#define DUP_WC 10
+static ft_sweep_index *sweep_index_inf(void)
+{
+    static const char *const wcs[DUP_WC] = {"2", "3", "4", "6", "8", "12", "16", "32", "64", "inf"};
+    char text[8192];
+    size_t n = (size_t)snprintf(text, sizeof text, "run,width,w_c,seed,trace\n"), run = 0;
+    for (int L = 20; L <= 40; L += 20)
+        for (int k = 0; k < DUP_WC; k++)
+            for (unsigned s = 1; s <= 3; s++, run++)
+                n += (size_t)snprintf(text + n, sizeof text - n, "%zu,%d,%s,%u,runs/%d-%s-%u.csv\n",
+                                      run, L, wcs[k], s, L, wcs[k], s);
+    ft_sweep_index *idx = NULL;
+    ft_diag d;
+    ck_assert_msg(ft_sweep_index_parse(text, n, "index.csv", &idx, &d) == FT_OK, "%s", d.text);
+    return idx;
+}
+
+/* Saturating traces whose plateau follows F2's tanh around w_c* = 0.45 L;
+ * from w_c = 32 on nothing freezes: phi = 0 and the run is the w_c = inf
+ * run of its seed (the same noise), so those points are duplicates (D) —
+ * except w_c = 32 at L = 40, whose phi is made 0.01 at one tap (a grain
+ * frozen once: not provably the same runs).  R: 0.02 below w_c = 16,
+ * exactly 0 from 16 on. */
+static ft_error dup_load(void *ctx, size_t folder, const char *trace, ft_trace *tr, ft_diag *diag)
+{
+    (void)ctx, (void)folder;
+    int L = 0;
+    char w[8] = "";
+    unsigned seed = 0;
+    ck_assert_int_eq(sscanf(trace, "runs/%d-%7[^-]-%u.csv", &L, w, &seed), 3);
+    double wc = strcmp(w, "inf") == 0 ? INFINITY : strtod(w, NULL);
+    bool tetris = wc >= 32;
+    double x = tetris ? INFINITY : wc / (0.45 * L);
+    double plateau = 0.85 + 0.08 * (isinf(x) ? 1.0 : tanh(log(x) / 0.5));
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 100 * seed + (unsigned long)L + (tetris ? 0 : (unsigned long)wc * 7));
+    size_t taps = 2000, cap = (taps + 2) * 96;
+    char *text = malloc(cap);
+    ck_assert_ptr_nonnull(text);
+    size_t n = (size_t)snprintf(text, cap, "t,rho,mu,R,phi,N\n");
+    double p_seed = plateau + 0.01 * gsl_ran_gaussian(g, 1.0);
+    for (size_t t = 0; t <= taps; t++) {
+        double rho = p_seed - 0.1 * exp(-(double)t / 50.0) + 0.001 * gsl_ran_gaussian(g, 1.0);
+        double phi = tetris ? 0.0 : 0.3;
+        if (L == 40 && wc == 32 && t == 7)
+            phi = 0.01;
+        double R = wc < 16 ? 0.02 + 0.001 * gsl_rng_uniform(g) : 0.0;
+        n += (size_t)snprintf(text + n, cap - n, "%zu,%.17g,%.17g,%.17g,%g,%d\n", t, rho,
+                              t ? 0.05 * exp(-(double)t / 50.0) : 0.0, R, phi, L * L * 3 / 8);
+    }
+    gsl_rng_free(g);
+    ft_error err = ft_trace_parse(text, n, trace, tr, diag);
+    free(text);
+    return err;
+}
+
+/* The text a table writer of a makes. */
+static char *table_text(ft_error (*write)(const ft_sweep_analysis *, FILE *),
+                        const ft_sweep_analysis *a)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(write(a, f), FT_OK);
+    fclose(f);
+    return buf;
+}
+
+static ft_sweep_analysis *dup_analysis(ft_sweep_index **idx)
+{
+    *idx = sweep_index_inf();
+    const char *folders[1] = {"a"};
+    ft_sweep_analysis *a = NULL;
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_analysis_new((const ft_sweep_index *const *)idx, folders, 1, &a, &d),
+                     FT_OK);
+    ck_assert_int_eq(ft_sweep_analysis_run(a, 0, 0, dup_load, NULL, &d), FT_OK);
+    return a;
+}
+
+START_TEST(D_duplicates_of_the_tetris_limit_are_counted_once)
+{
+    ft_sweep_index *idx;
+    ft_sweep_analysis *a = dup_analysis(&idx);
+    ck_assert_uint_eq(ft_sweep_analysis_points(a), 2 * DUP_WC);
+    /* points in index order: L = 20 w_c 2 ... 64, inf, then L = 40 */
+    static const int dup[2 * DUP_WC] = {0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0};
+    for (size_t p = 0; p < 2 * DUP_WC; p++)
+        ck_assert_msg(ft_sweep_analysis_point_duplicate(a, p) == dup[p], "point %zu", p);
+    char *pts = table_text(ft_sweep_analysis_write_points, a);
+    ck_assert_ptr_nonnull(strstr(pts, ",rho_inf_rule,saturated,drift,drift_err,duplicate,"));
+    free(pts);
+    /* F2 leaves the duplicates out: at most 7 points at L = 20 (2 ... 16)
+     * and 8 at L = 40 (32 is no duplicate); A5 may leave one or two more
+     * out (a stationary run is called unsaturated 5% of the time) */
+    char *th = table_text(ft_sweep_analysis_write_thresholds, a);
+    for (int L = 20; L <= 40; L += 20) {
+        char key[16];
+        snprintf(key, sizeof key, "\n%d,,", L);
+        const char *row = strstr(th, key);
+        ck_assert_ptr_nonnull(row);
+        int n = atoi(row + strlen(key));
+        ck_assert_msg(n >= 5 && n <= (L == 20 ? 7 : 8), "L = %d: F2 took %d points", L, n);
+    }
+    free(th);
+    char *sum = table_text(ft_sweep_analysis_write_summary, a);
+    ck_assert_msg(strstr(sum, "duplicates 3\n") != NULL, "%s", sum);
+    /* F4: the points of 1 <= x <= 3 with R = 0 in every seed (w_c >= 16)
+     * have R_late_err = 0: floored at the least positive error, never a
+     * reason to drop every weight (ANALYSIS.md F4) */
+    const char *fl = strstr(sum, "F4_floored "), *fw = strstr(sum, "F4_weighted ");
+    ck_assert_ptr_nonnull(fl);
+    ck_assert_ptr_nonnull(fw);
+    ck_assert_msg(atoi(fl + 11) >= 1 && atoi(fw + 12) == 1, "%s", sum);
+    free(sum);
+    ft_sweep_analysis_free(a);
+    ft_sweep_index_free(idx);
+}
+END_TEST
+
+START_TEST(A6_bootstrap_of_a_sweep)
+{
+    ft_sweep_index *idx;
+    ft_sweep_analysis *a = dup_analysis(&idx);
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(a, 1, 1, &d), FT_ERR_RANGE);
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(a, 20, 0, &d), FT_ERR_RANGE);
+    char *before = table_text(ft_sweep_analysis_write_points, a);
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(a, 50, 7, &d), FT_OK);
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(a, 50, 7, &d), FT_ERR_STATE);
+    char *after = table_text(ft_sweep_analysis_write_points, a);
+    ck_assert_str_ne(before, after); /* the bootstrap's columns are filled */
+    /* every rho_inf of a saturated point is resampled (3 seeds: 10
+     * multisets): 50 values, its 16-84% interval around the estimate */
+    ck_assert_msg(strstr(after, ",50,") != NULL, "%s", after);
+    char *th = table_text(ft_sweep_analysis_write_thresholds, a);
+    /* L = 40: w_c* near 0.45 L = 18 and its reported error at least the
+     * scaled fit error */
+    const char *row = strstr(th, "\n40,,");
+    ck_assert_ptr_nonnull(row);
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%.*s", (int)(strchr(row + 1, '\n') - row - 1), row + 1);
+    char *cell[32];
+    ck_assert_uint_eq(ft_csv_split(copy, cell, 32), 26);
+    double ws = strtod(cell[7], NULL), fit = strtod(cell[8], NULL), c2 = strtod(cell[11], NULL),
+           rep = strtod(cell[12], NULL), lo = strtod(cell[14], NULL), hi = strtod(cell[15], NULL);
+    ck_assert_msg(fabs(ws / 18.0 - 1) < 0.25, "w_c* %g", ws);
+    ck_assert_msg(rep >= fit * fmax(1.0, sqrt(c2)) - 1e-12 && rep >= 0.5 * (hi - lo) - 1e-12,
+                  "reported %g, fit %g (chi2/dof %g), bootstrap %g .. %g", rep, fit, c2, lo, hi);
+    ck_assert_msg(atoi(cell[16]) >= 45, "F2 on %s of 50 resamples", cell[16]); /* a few fail */
+    free(th);
+    /* the same seed gives the same tables, bit for bit */
+    ft_sweep_index *idx2;
+    ft_sweep_analysis *b = dup_analysis(&idx2);
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(b, 50, 7, &d), FT_OK);
+    char *again = table_text(ft_sweep_analysis_write_points, b);
+    ck_assert_str_eq(after, again);
+    free(before);
+    free(after);
+    free(again);
+    ft_sweep_analysis_free(b);
+    ft_sweep_index_free(idx2);
+    /* not run yet: refused */
+    const char *folders[1] = {"a"};
+    ck_assert_int_eq(ft_sweep_analysis_new((const ft_sweep_index *const *)&idx, folders, 1, &b, &d),
+                     FT_OK);
+    ck_assert_int_eq(ft_sweep_analysis_bootstrap(b, 50, 7, &d), FT_ERR_STATE);
+    ft_sweep_analysis_free(b);
+    ft_sweep_analysis_free(a);
+    ft_sweep_index_free(idx);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("analysis (A1-A3)");
@@ -387,11 +693,16 @@ int main(void)
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, A_trace_parse);
     tcase_add_test(tc, A1_windows_and_F1_recover_the_law);
-    tcase_add_test(tc, A1_flat_trace_takes_the_late_mean);
-    tcase_add_test(tc, A1_bounded_point_takes_the_interval);
+    tcase_add_test(tc, A5_flat_trace_is_saturated_at_its_plateau);
+    tcase_add_test(tc, A5_unbounded_asymptote_is_unresolved);
+    tcase_add_test(tc, A5_saturated_run_uses_its_plateau_and_F8_describes_it);
     tcase_add_test(tc, A1_one_seed_is_unweighted);
+    tcase_add_test(tc, A2_late_means_over_the_last_tenth);
+    tcase_add_test(tc, A3_mobility_data_are_the_windows_below_rho_inf);
     tcase_add_test(tc, A_sweeps_pool_replicates_into_points);
     tcase_add_test(tc, A_sweeps_refuse_what_cannot_be_pooled);
+    tcase_add_test(tc, D_duplicates_of_the_tetris_limit_are_counted_once);
+    tcase_add_test(tc, A6_bootstrap_of_a_sweep);
     suite_add_tcase(s, tc);
     return ts_run_suite(s);
 }

@@ -1,4 +1,4 @@
-/* test_fit.c - the fits F1-F5 of spec/ANALYSIS.md on synthetic data with
+/* test_fit.c - the fits F1-F8 of spec/ANALYSIS.md on synthetic data with
  * known parameters.
  *
  * Each fit is checked three ways:
@@ -39,6 +39,11 @@ static double model_f1(const double *p, double t, const void *e)
     (void)e;
     return p[0] - p[1] / (1.0 + p[2] * log1p(t / p[3]));
 }
+static double model_f8(const double *p, double t, const void *e)
+{
+    (void)e;
+    return p[0] - p[1] * exp(-pow(t / p[2], p[3]));
+}
 static double model_f2(const double *p, double w, const void *e)
 {
     (void)e;
@@ -65,6 +70,12 @@ static ft_error fit_f1(const double *x, const double *y, const double *s, size_t
 {
     (void)e;
     return ft_fit_inverse_log(x, y, s, n, r);
+}
+static ft_error fit_f8(const double *x, const double *y, const double *s, size_t n, const void *e,
+                       ft_fit_result *r)
+{
+    (void)e;
+    return ft_fit_stretched_exp(x, y, s, n, r);
 }
 static ft_error fit_f2(const double *x, const double *y, const double *s, size_t n, const void *e,
                        ft_fit_result *r)
@@ -162,6 +173,22 @@ START_TEST(F1_inverse_logarithmic_law)
 }
 END_TEST
 
+START_TEST(F8_stretched_exponential)
+{
+    /* F8's law (spec/ANALYSIS.md F8) on 0 .. 10^4 taps, log-spaced: a
+     * plateau 0.946 reached by t of a few thousand (tau = 300, b = 0.6) */
+    static double t[200];
+    for (size_t i = 0; i < 200; i++)
+        t[i] = i == 0 ? 0.0 : round(pow(10.0, 4.0 * (double)i / 199.0));
+    static const double truth[4] = {0.946, 0.18, 300.0, 0.6};
+    fit_case c = {"F8", fit_f8, model_f8, NULL, truth, 4, t, 200, 0.002};
+    check_case(&c);
+    double v[4] = {0.946, 0.18, 300.0, 0.6};
+    ck_assert(fabs(ft_fit_stretched_exp_at(v, 0.0) - (0.946 - 0.18)) < 1e-15);
+    ck_assert(fabs(ft_fit_stretched_exp_at(v, 300.0) - (0.946 - 0.18 / M_E)) < 1e-15);
+}
+END_TEST
+
 START_TEST(F2_tanh_threshold)
 {
     static double w[16];
@@ -255,16 +282,22 @@ START_TEST(F_refusals)
     ck_assert_int_eq(ft_fit_mobility(rho, mu, NULL, 4, 0.97, &r),
                      FT_ERR_RANGE); /* rho >= rho_inf */
     ck_assert_ptr_nonnull(strstr(r.message, "not below rho_inf"));
-    /* constant rho(t): drho = 0 leaves B and tau free.  The fit converges
-     * and says that the data do not determine them (errors larger than the
-     * values), instead of passing the numbers off as results. */
+    /* constant rho(t), a frozen pile: drho = 0 leaves B and tau (F8: tau
+     * and b) free, whatever an optimiser reports for them; F1 and F8
+     * refuse such data (ANALYSIS.md 2.0.0), and say why */
     double t[30], c[30];
     for (int i = 0; i < 30; i++) {
         t[i] = i * 10.0;
         c[i] = 0.8;
     }
+    ck_assert_int_eq(ft_fit_inverse_log(t, c, NULL, 30, &r), FT_ERR_RANGE);
+    ck_assert_ptr_nonnull(strstr(r.message, "no law of rho(t) to fit"));
+    ck_assert_int_eq(ft_fit_stretched_exp(t, c, NULL, 30, &r), FT_ERR_RANGE);
+    ck_assert_ptr_nonnull(strstr(r.message, "no law of rho(t) to fit"));
+    /* nearly constant: drho tiny, B and tau not determined: the fit
+     * converges and says so, instead of passing the numbers off */
+    c[29] = 0.8 + 1e-9;
     ck_assert_int_eq(ft_fit_inverse_log(t, c, NULL, 30, &r), FT_OK);
-    ck_assert(fabs(r.value[0] - 0.8) < 1e-9);
     ck_assert_ptr_nonnull(strstr(r.message, "do not determine"));
     /* data no model value can follow (alternating +-1e300): no start
      * converges, and the fit says so */
@@ -516,6 +549,7 @@ int main(void)
     TCase *tc = tcase_create("fits");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, F1_inverse_logarithmic_law);
+    tcase_add_test(tc, F8_stretched_exponential);
     tcase_add_test(tc, F2_tanh_threshold);
     tcase_add_test(tc, F3_line_through_origin_and_with_intercept);
     tcase_add_test(tc, F4_janssen);

@@ -253,14 +253,92 @@ START_TEST(F6_allocation_failures_are_errors_or_harmless)
 }
 END_TEST
 
+/* A6 on a small sweep: boxes 20, 40 x six w_c x 2 seeds, saturating traces
+ * of 200 taps made in memory (a frozen-looking plateau whose level follows
+ * a tanh in w_c). */
+static ft_error sweep_load(void *ctx, size_t folder, const char *trace, ft_trace *tr, ft_diag *diag)
+{
+    (void)ctx, (void)folder;
+    int L = 0, wc = 0, seed = 0;
+    if (sscanf(trace, "r/%d-%d-%d.csv", &L, &wc, &seed) != 3)
+        return FT_ERR_ARG;
+    char text[64 * 210];
+    size_t n = (size_t)snprintf(text, sizeof text, "t,rho,mu,R,phi,N\n");
+    double plateau = 0.85 + 0.05 * tanh(log(wc / (0.45 * L)) / 0.6) + 0.004 * seed;
+    for (int k = 0; k <= 200; k++)
+        n += (size_t)snprintf(text + n, sizeof text - n, "%d,%.12g,%.6g,%.6g,0.2,%d\n", k,
+                              plateau - 0.05 * exp(-k / 20.0) + 0.001 * ((k * 7 + seed) % 5),
+                              0.02 * exp(-k / 20.0), wc < 10 ? 0.01 * seed : 0.0, L * L / 3);
+    return ft_trace_parse(text, n, trace, tr, diag);
+}
+
+static ft_sweep_index *sweep_idx;
+
+static ft_error sweep_bootstrap(ft_sweep_analysis **out)
+{
+    const char *folders[1] = {"f"};
+    ft_diag d;
+    ft_error err = ft_sweep_analysis_new((const ft_sweep_index *const *)&sweep_idx, folders, 1, out,
+                                         &d);
+    if (err == FT_OK)
+        err = ft_sweep_analysis_run(*out, 0, 0, sweep_load, NULL, &d);
+    return err;
+}
+
+START_TEST(A6_allocation_failures_are_errors)
+{
+    char text[4096];
+    size_t n = (size_t)snprintf(text, sizeof text, "run,width,w_c,seed,trace\n"), run = 0;
+    static const int wcs[6] = {2, 5, 9, 14, 20, 40};
+    for (int L = 20; L <= 40; L += 20)
+        for (int k = 0; k < 6; k++)
+            for (int s = 1; s <= 2; s++, run++)
+                n += (size_t)snprintf(text + n, sizeof text - n, "%zu,%d,%d,%d,r/%d-%d-%d.csv\n",
+                                      run, L, wcs[k] * L / 20, s, L, wcs[k] * L / 20, s);
+    ft_diag d;
+    ck_assert_int_eq(ft_sweep_index_parse(text, n, "index.csv", &sweep_idx, &d), FT_OK);
+    gsl_set_error_handler(NULL);
+    /* the failures are injected in the bootstrap only: the analysis before
+     * it must stay as it was, and free everything */
+    long k = 0, tried = 0;
+    ft_sweep_analysis *a = NULL;
+    ck_assert_int_eq(sweep_bootstrap(&a), FT_OK);
+    for (;; k += k < 100 ? 1 : 37, tried++) {
+        long before = ts_fail_live();
+        failed_inside_gsl = in_covar = 0;
+        ts_fail_arm(k);
+        ft_error err = ft_sweep_analysis_bootstrap(a, 2, 1, &d);
+        int injected = ts_fail_disarm();
+        failed_inside_gsl |= in_covar;
+        long leaked = ts_fail_live() - before;
+        ck_assert_msg(err == FT_ERR_NOMEM || err == FT_OK, "allocation %ld: error %d", k, err);
+        /* a failed bootstrap leaves the analysis as before the call (it is
+         * tried again with the next k), having freed what it allocated */
+        ck_assert_msg(err == FT_OK || leaked == 0 || failed_inside_gsl,
+                      "allocation %ld: %ld blocks leaked", k, leaked);
+        if (!injected)
+            break;
+        if (err == FT_OK) { /* a failure that changed nothing: a fresh analysis */
+            ft_sweep_analysis_free(a);
+            ck_assert_int_eq(sweep_bootstrap(&a), FT_OK);
+        }
+    }
+    ft_sweep_analysis_free(a);
+    printf("A6: %ld of %ld allocations of the bootstrap failed one at a time\n", tried, k);
+    ck_assert(k > 20);
+    ft_sweep_index_free(sweep_idx);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fits under allocation failure (GSL linked statically)");
     TCase *tc = tcase_create("nomem");
-    tcase_set_timeout(tc, 120);
+    tcase_set_timeout(tc, 240);
     tcase_add_test(tc, F_allocation_failures_in_fits_are_errors_not_aborts);
     tcase_add_test(tc, F_host_error_handler_is_restored);
     tcase_add_test(tc, F6_allocation_failures_are_errors_or_harmless);
+    tcase_add_test(tc, A6_allocation_failures_are_errors);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

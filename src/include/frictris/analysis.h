@@ -59,6 +59,10 @@ typedef struct ft_fit_result {
  * drho, B > 0, tau > 0 (taps). */
 FT_EXPORT ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *sigma,
                                       size_t n, ft_fit_result *r);
+/* F8: rho(t) = rho_inf - drho exp(-(t / tau)^b); parameters rho_inf,
+ * drho, tau > 0 (taps), b > 0 (spec/ANALYSIS.md F8's starts). */
+FT_EXPORT ft_error ft_fit_stretched_exp(const double *t, const double *rho, const double *sigma,
+                                        size_t n, ft_fit_result *r);
 /* F2: rho_inf(w_c) = a + b tanh((ln w_c - ln w_c*) / s); parameters a, b,
  * w_c* > 0, s > 0.  Every w_c must be finite and positive. */
 FT_EXPORT ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma,
@@ -68,7 +72,8 @@ FT_EXPORT ft_error ft_fit_line(const double *x, const double *y, const double *s
                                int through_origin, ft_fit_result *r);
 /* F4: R = 1 - (chi/h)(1 - exp(-h/chi)), chi = chi_0 x with x = w_c / w_c*
  * (> 0) and h[i] the pile's height (rows) at each point; parameter
- * chi_0 > 0 (rows). */
+ * chi_0 > 0 (rows; with x[i] multiplied by a length of point i, H or W,
+ * chi_0 comes out in that unit: ANALYSIS.md F4). */
 FT_EXPORT ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n,
                                   const double *h, ft_fit_result *r);
 /* F5: mu = mu_0 + c (rho_inf - rho)^beta, every rho < rho_inf; parameters
@@ -98,6 +103,7 @@ FT_EXPORT ft_error ft_fit_walls(const double *x, const double *R, const double *
  * (ft_fit_result.value, in the order of its names): F1 at t, F2 at w_c, F5
  * at rho for the point's rho_inf. */
 FT_EXPORT double ft_fit_inverse_log_at(const double *value, double t);
+FT_EXPORT double ft_fit_stretched_exp_at(const double *value, double t);
 FT_EXPORT double ft_fit_tanh_at(const double *value, double w_c);
 FT_EXPORT double ft_fit_mobility_at(const double *value, double rho_inf, double rho);
 /* F4's law: R = 1 - (chi/h)(1 - exp(-h/chi)) for chi, h > 0 (rows). */
@@ -119,6 +125,16 @@ FT_EXPORT void ft_fit_print(const ft_fit_result *r, const char *label, FILE *out
 
 /* ------------------------------------- points (spec/ANALYSIS.md A1-A3) */
 
+/* Which rho_inf a point uses (spec/ANALYSIS.md A5). */
+typedef enum ft_rho_inf_rule {
+    FT_RHO_INF_PLATEAU = 0,   /* saturated: A2's late mean */
+    FT_RHO_INF_F1 = 1,        /* not saturated: F1's asymptote, within its bounds */
+    FT_RHO_INF_UNRESOLVED = 2 /* neither: rho_inf not known (NaN) */
+} ft_rho_inf_rule;
+
+/* The rule's name in tables: "plateau", "F1", "unresolved". */
+FT_EXPORT const char *ft_rho_inf_rule_name(int rule);
+
 /* A point: one scene's runs for several seeds, analysed.  Caller-owned:
  * filled by ft_point_analyze, released by ft_point_analysis_clear. */
 typedef struct ft_point_analysis {
@@ -128,15 +144,21 @@ typedef struct ft_point_analysis {
     size_t windows;
     double *window_t, *window_rho, *window_sigma;
     int weighted;
-    ft_fit_result f1; /* F1 on the windows; for a flat trace (rho_late within
-                         2 errors of the first window) rho_inf = rho_late,
-                         drho = 0, B = tau = NaN; when the fit's rho_inf
-                         lies outside [rho_late, 1] or its error is wider
-                         than that interval, rho_inf is the interval's
-                         midpoint, its error half its width */
-    int flat, bounded;
+    ft_fit_result f1; /* F1 on the windows, as fitted */
     /* A2: means over the last tenth of the taps, with errors over seeds */
     double rho_late, rho_late_err, R_late, R_late_err, phi_late, phi_late_err, mu_late, mu_late_err;
+    /* A5: the drift over the last half (mean of m2 - m1 over seeds, its
+     * standard error), saturation, and the rho_inf every later statistic
+     * uses (NaN when unresolved) with its error and rule */
+    double drift, drift_err;
+    int saturated, rule;
+    double rho_inf, rho_inf_err;
+    /* F8: the stretched exponential on the windows (a), and the per-seed
+     * comparison (b): seeds compared, preferring F8 (dAIC > 2), F1
+     * (dAIC < -2), neither, and the median dAIC (NaN: none compared) */
+    ft_fit_result f8;
+    size_t laws_compared, f8_better, f1_better, laws_neither;
+    double median_daic;
     /* A3: mobility: (rho, mu) of the windows with t >= 1 and rho < rho_inf,
      * and F5 on them (f5.converged = 0 if it could not be fitted) */
     size_t mobility_points;
@@ -144,9 +166,10 @@ typedef struct ft_point_analysis {
     ft_fit_result f5;
 } ft_point_analysis;
 
-/* Analyses the traces tr[0..seeds) of one point (the same taps each).
- * FT_ERR_RANGE if there are none or they differ in length, FT_ERR_NOMEM;
- * the fits' own failures are in f1 and f5 (converged, message). */
+/* Analyses the traces tr[0..seeds) of one point (the same taps each):
+ * A1-A3, A5 (rho_inf by its rule) and F8.  FT_ERR_RANGE if there are none
+ * or they differ in length, FT_ERR_NOMEM; the fits' own failures are in
+ * f1, f8 and f5 (converged, message). */
 FT_EXPORT ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *pa);
 FT_EXPORT void ft_point_analysis_clear(ft_point_analysis *pa);
 
@@ -259,13 +282,26 @@ FT_EXPORT void ft_sweep_analysis_point_name(const ft_sweep_analysis *a, size_t p
 
 /* Loads the replicates first .. first + count - 1 of every point (count 0:
  * all; every point must have them, else FT_ERR_RANGE) through load, and
- * analyses every point (A1-A3), every box (F2, when the indexes have width
- * and w_c columns), the boxes together (F3) and the walls (F4).  Errors,
+ * analyses every point (A1-A3, A5, F8), finds the duplicates of the Tetris
+ * limit (D), then every box (F2 and the rise, when the indexes have width
+ * and w_c columns), the boxes together (F3, with the scaled fit errors
+ * until ft_sweep_analysis_bootstrap) and the walls (F4, F7).  Each point
+ * keeps its seeds' summaries (a few windows' worth of doubles a seed) for
+ * the bootstrap, not its traces.  Errors,
  * with diag: the loader's, FT_ERR_RANGE (runs of a point with different
  * taps), FT_ERR_NOMEM, FT_ERR_STATE when called a second time (once only,
  * whatever the first call returned). */
 FT_EXPORT ft_error ft_sweep_analysis_run(ft_sweep_analysis *a, size_t first, size_t count,
                                          ft_trace_loader load, void *load_ctx, ft_diag *diag);
+
+/* A6: the bootstrap of the sweep's statistics over seeds, after
+ * ft_sweep_analysis_run: `resamples` (2 to 100000) resamples drawn from
+ * seed (1 to 2^32 - 1), once.  Every reported error then becomes the
+ * larger of the bootstrap's and the scaled fit error, and F3 is refitted
+ * with those of w_c*.  FT_ERR_STATE (not run, or bootstrapped already),
+ * FT_ERR_RANGE, FT_ERR_NOMEM (the analysis is then as before the call). */
+FT_EXPORT ft_error ft_sweep_analysis_bootstrap(ft_sweep_analysis *a, size_t resamples,
+                                               unsigned long seed, ft_diag *diag);
 
 /* After ft_sweep_analysis_run: */
 /* Whether the sweep has boxes (width and w_c columns: thresholds.csv). */
@@ -287,6 +323,8 @@ FT_EXPORT ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, F
 FT_EXPORT ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, FILE *out);
 FT_EXPORT ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p,
                                                     FILE *out);
+/* F8's table, laws.csv (ANALYSIS.md F8).  FT_OK or FT_ERR_IO. */
+FT_EXPORT ft_error ft_sweep_analysis_write_laws(const ft_sweep_analysis *a, FILE *out);
 /* F7's tables: walls.csv (every point: x, R, its h and the laws' R there)
  * and walls_at_threshold.csv (every box with a w_c*: R and h at w_c = w_c*,
  * and Janssen's R there with chi_0 = 1).  FT_OK or FT_ERR_IO. */
@@ -312,8 +350,10 @@ FT_EXPORT ft_error ft_sweep_analysis_write_mobility_study(const ft_sweep_analysi
                                                           size_t n_choices,
                                                           const ft_mobility_estimate *est,
                                                           size_t resamples, FILE *out);
-/* x = w_c / w_c* of point p (NaN without a w_c*). */
+/* x = w_c / w_c* of point p (NaN without a w_c*), and whether point p is a
+ * duplicate of its w_c = inf point (ANALYSIS.md D), after the run. */
 FT_EXPORT double ft_sweep_analysis_point_x(const ft_sweep_analysis *a, size_t p);
+FT_EXPORT int ft_sweep_analysis_point_duplicate(const ft_sweep_analysis *a, size_t p);
 
 /* ---------------------- planning: seeds x taps for an error (ANALYSIS.md) */
 
