@@ -514,11 +514,12 @@ static void write_rho_inf(FILE *f, const char *dir, const paper_preset *p, const
     fprintf(f,
             "\n## rho_inf: where the runs settle (A5, F8)\n\n"
             "The bottom quarter's density reaches a plateau in finite time and stays there, or "
-            "flickers between values a grain apart. A5 calls a point *saturated* when the mean "
-            "drift of rho between the third and the last quarter of the taps lies within two of "
-            "its standard errors of 0, and then takes the plateau (the late mean, A2) for "
-            "rho_inf; otherwise F1's asymptote if it lies in [rho_late, 1], else the point is "
-            "*unresolved* and left out (never the midpoint of 1.x). Saturated: %g of %g points "
+            "flickers between values a grain apart. A5 calls a point *saturated* unless the "
+            "mean drift of rho from the third to the last quarter of the taps is positive beyond "
+            "Student's one-sided 95%% bound (still compacting), and then takes the plateau (the "
+            "late mean, A2) for rho_inf; otherwise F1's asymptote if F1 determines its "
+            "parameters and the asymptote lies in [rho_late, 1], else the point is *unresolved* "
+            "and left out (never the midpoint of 1.x). Saturated: %g of %g points "
             "(rain_stop = full) and %g of %g (first_reject); unresolved: %g and %g.\n",
             rd[0].sum[S_SATURATED], rd[0].sum[S_POINTS], rd[1].sum[S_SATURATED],
             rd[1].sum[S_POINTS], rd[0].sum[S_UNRESOLVED], rd[1].sum[S_UNRESOLVED]);

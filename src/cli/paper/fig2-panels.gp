@@ -1,5 +1,5 @@
 set output 'fig2-panels.png'
-set terminal pngcairo size 1500,520 font 'DejaVu Sans,11' noenhanced
+set terminal pngcairo size 2100,760 font 'DejaVu Sans,13' noenhanced
 set multiplot layout 2,6 title 'Figure 2: configurations after @TAPS@ taps (L = @BOX@), and their frozen grains'
 unset key
 unset tics
