@@ -17,7 +17,7 @@ add_custom_command(
   COMMENT "Embedding the gnuplot templates of frictris paper" VERBATIM)
 
 # The accuracy measurements of frictris plan, embedded (embed_accuracy.cmake).
-set(plan_csv_name spec/reports/bench/accuracy-2026-12-23.csv)
+set(plan_csv_name spec/reports/bench/accuracy-2026-12-24.csv)
 set(plan_csv ${PROJECT_SOURCE_DIR}/${plan_csv_name})
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plan_data.c

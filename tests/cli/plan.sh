@@ -55,7 +55,7 @@ grep -q 'w_c = 50 (near w_c\*: round(0.5 L))' "$tmp/out" && ok "the default poin
     ok "--wc 50 at L = 100 is the default" || fail "--wc 50 differs from the default"
 plan_ok near-100-tight 0.005 --target rho_inf:0.005 --width 100
 # the bias rule near w_c* at L = 100: +0.072 at 1000 taps and +0.020 at 3000
-# (accuracy-2026-12-23.md) exceed 0.01/2, so T = 10^4; --taps 1000 plans
+# (accuracy-2026-12-24.md) exceed 0.01/2, so T = 10^4; --taps 1000 plans
 # the seeds alone and says that its bias is beyond target/2
 plan_ok near-100-rule 0.01 --target rho_inf:0.01 --width 100
 grep -q '^plan: [0-9]* seeds x 10000 taps$' "$tmp/out" && grep -q '^bias rule: T >= 10000, ' "$tmp/out" &&
