@@ -92,6 +92,30 @@ if(GSL_STATIC AND GSLCBLAS_STATIC)
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
+# The argument contract of every exported function (tests/contract): its
+# NULL cases generated at build time from the installed headers; the build
+# fails if an exported function has no case.  The installed headers alone
+# (no private header, no test support).
+file(GLOB contract_headers ${PROJECT_SOURCE_DIR}/src/include/frictris/*.h)
+set(contract_gen ${CMAKE_CURRENT_BINARY_DIR}/contract/contract_gen.c)
+add_custom_command(OUTPUT ${contract_gen}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/contract
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/contract/gen_contract.py ${contract_gen}
+          ${CMAKE_CURRENT_SOURCE_DIR}/contract/test_contract.c
+          ${PROJECT_SOURCE_DIR}/src/include/frictris ${PROJECT_BINARY_DIR}/include/frictris
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contract/gen_contract.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/contract/test_contract.c ${contract_headers}
+          ${PROJECT_BINARY_DIR}/include/frictris/version.h
+  COMMENT "Generating the argument-contract cases from the installed headers")
+set_source_files_properties(${contract_gen} PROPERTIES HEADER_FILE_ONLY ON)
+add_executable(test_contract contract/test_contract.c ${contract_gen})
+frictris_target(test_contract)
+target_include_directories(test_contract PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/contract)
+target_link_libraries(test_contract PRIVATE frictris_model frictris_exact frictris_io
+                      frictris_analysis frictris_render frictris_conformance PkgConfig::CHECK)
+add_test(NAME api/contract COMMAND test_contract)
+set_tests_properties(api/contract PROPERTIES LABELS "unit;api" TIMEOUT 300)
+
 # Every rule R1-R15 of spec/MODEL.md is named by at least one test.
 add_test(NAME spec/rules-have-tests
   COMMAND ${CMAKE_COMMAND} -DSPEC=${PROJECT_SOURCE_DIR}/spec/MODEL.md

@@ -53,6 +53,8 @@ static ft_error resample_all(gsl_rng *rng, size_t n, size_t k, size_t resamples,
 ft_error ft_bootstrap(size_t n, size_t k, size_t resamples, unsigned long seed,
                       ft_bootstrap_statistic fn, void *ctx, ft_bootstrap_summary *out)
 {
+    if (fn == NULL || out == NULL)
+        return FT_ERR_ARG;
     if (n == 0 || k == 0 || resamples < 2 || n > 0xffffffffu)
         return FT_ERR_RANGE;
     gsl_error_handler_t *host = gsl_set_error_handler(quiet);

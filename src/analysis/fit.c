@@ -770,6 +770,8 @@ static ft_error fit_mobility_free(const double *rho, const double *mu, const dou
 ft_error ft_fit_walls(const double *x, const double *R, const double *R_err, const double *h,
                       size_t n, ft_fit_result *slope, ft_fit_result *chi0, double *birge)
 {
+    if (x == NULL || R == NULL || h == NULL || slope == NULL || chi0 == NULL || birge == NULL)
+        return FT_ERR_ARG;
     memset(slope, 0, sizeof *slope);
     memset(chi0, 0, sizeof *chi0);
     *birge = NAN;
@@ -816,6 +818,8 @@ ft_error ft_fit_walls(const double *x, const double *R, const double *R_err, con
 
 size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t max, size_t *start)
 {
+    if (t == NULL || start == NULL)
+        return 0;
     /* Window k (k >= 0) holds the t in [10^(k/m), 10^((k+1)/m)), m =
      * per_decade; each t < 1 is a window of its own; empty windows are
      * skipped.  Edges come from pow() for each k (exact at the powers of
@@ -856,6 +860,8 @@ size_t ft_fit_log_windows(const double *t, size_t n, size_t per_decade, size_t m
 ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *sigma, size_t n,
                             ft_fit_result *r)
 {
+    if (t == NULL || rho == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_inverse_log(t, rho, sigma, n, r));
     return err;
@@ -864,6 +870,8 @@ ft_error ft_fit_inverse_log(const double *t, const double *rho, const double *si
 ft_error ft_fit_stretched_exp(const double *t, const double *rho, const double *sigma, size_t n,
                               ft_fit_result *r)
 {
+    if (t == NULL || rho == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_stretched(t, rho, sigma, n, r));
     return err;
@@ -872,6 +880,8 @@ ft_error ft_fit_stretched_exp(const double *t, const double *rho, const double *
 ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sigma, size_t n,
                      ft_fit_result *r)
 {
+    if (w_c == NULL || rho_inf == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_tanh(w_c, rho_inf, sigma, n, r));
     return err;
@@ -880,6 +890,8 @@ ft_error ft_fit_tanh(const double *w_c, const double *rho_inf, const double *sig
 ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size_t n,
                      int through_origin, ft_fit_result *r)
 {
+    if (x == NULL || y == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_line(x, y, sigma, n, through_origin, r));
     return err;
@@ -888,6 +900,8 @@ ft_error ft_fit_line(const double *x, const double *y, const double *sigma, size
 ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, size_t n,
                         const double *h, ft_fit_result *r)
 {
+    if (x == NULL || R == NULL || h == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_janssen(x, R, sigma, n, h, r));
     return err;
@@ -896,6 +910,8 @@ ft_error ft_fit_janssen(const double *x, const double *R, const double *sigma, s
 ft_error ft_fit_mobility(const double *rho, const double *mu, const double *sigma, size_t n,
                          double rho_inf, ft_fit_result *r)
 {
+    if (rho == NULL || mu == NULL || r == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_mobility(rho, mu, sigma, n, rho_inf, NULL, 0, r));
     return err;
@@ -913,6 +929,8 @@ ft_error ft_fit_mobility_from(const double *rho, const double *mu, const double 
 ft_error ft_fit_mobility_free(const double *rho, const double *mu, const double *sigma, size_t n,
                               ft_fit_result *r)
 {
+    if (rho == NULL)
+        return FT_ERR_ARG;
     ft_error err;
     GUARDED(r, fit_mobility_free(rho, mu, sigma, n, r));
     return err;
@@ -925,16 +943,22 @@ double ft_student_t68(double dof) { return gsl_cdf_tdist_Pinv(0.8413447460685429
 
 double ft_fit_inverse_log_at(const double *v, double t)
 {
+    if (v == NULL)
+        return NAN;
     return v[0] - v[1] / (1.0 + v[2] * log1p(t / v[3]));
 }
 
 double ft_fit_stretched_exp_at(const double *v, double t)
 {
+    if (v == NULL)
+        return NAN;
     return v[0] - v[1] * exp(-pow(t / v[2], v[3]));
 }
 
 double ft_fit_tanh_at(const double *v, double w_c)
 {
+    if (v == NULL)
+        return NAN;
     return v[0] + v[1] * tanh((log(w_c) - log(v[2])) / v[3]);
 }
 
@@ -950,11 +974,15 @@ double ft_fit_janssen_at(double chi, double h)
 
 double ft_fit_mobility_at(const double *v, double rho_inf, double rho)
 {
+    if (v == NULL)
+        return NAN;
     return v[0] + v[1] * pow(rho_inf - rho, v[2]);
 }
 
 void ft_fit_print(const ft_fit_result *r, const char *label, FILE *out)
 {
+    if (r == NULL || out == NULL)
+        return;
     if (!r->converged) {
         fprintf(out, "%s: not fitted: %s\n", label, r->message);
         return;

@@ -29,6 +29,8 @@ static const ft_mobility_choice CHOICES[] = {
 
 size_t ft_mobility_choices(const ft_mobility_choice **choices)
 {
+    if (choices == NULL)
+        return 0;
     *choices = CHOICES;
     return sizeof CHOICES / sizeof CHOICES[0];
 }
@@ -313,6 +315,8 @@ ft_error ft_mobility_study(const ft_trace *tr, size_t seeds, const ft_mobility_c
                            size_t n_choices, size_t resamples, unsigned long seed,
                            ft_mobility_estimate *est)
 {
+    if (tr == NULL || ch == NULL || est == NULL)
+        return FT_ERR_ARG;
     memset(est, 0, n_choices * sizeof *est);
     if (seeds == 0 || n_choices == 0)
         return FT_ERR_RANGE;

@@ -163,7 +163,8 @@ static size_t usable_range(const ft_plan_row *rows, size_t n, ft_plan_law *law)
 ft_error ft_plan_fit(const ft_plan_row *rows, size_t n, int fit_alpha, ft_plan_noise noise,
                      ft_plan_law *law)
 {
-    if (law == NULL || (rows == NULL && n > 0))
+    if (law == NULL || (rows == NULL && n > 0) ||
+        (noise != FT_PLAN_LOGNORMAL && noise != FT_PLAN_CHI))
         return FT_ERR_ARG;
     memset(law, 0, sizeof *law);
     for (size_t i = 0; i < n; i++)

@@ -407,5 +407,7 @@ ft_error ft_point_analyze_laws(const ft_trace *tr, size_t seeds, int laws, ft_po
 
 ft_error ft_point_analyze(const ft_trace *tr, size_t seeds, ft_point_analysis *pa)
 {
+    if (tr == NULL || pa == NULL)
+        return FT_ERR_ARG;
     return ft_point_analyze_laws(tr, seeds, 1, pa);
 }

@@ -140,6 +140,10 @@ static ft_error pool(ft_sweep_analysis *a, ft_diag *diag)
 ft_error ft_sweep_analysis_new(const ft_sweep_index *const *index, const char *const *folder,
                                size_t n, ft_sweep_analysis **out, ft_diag *diag)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (index == NULL || folder == NULL || out == NULL)
+        return FT_ERR_ARG;
     *out = NULL;
     ft_diag_clear(diag);
     if (n == 0) {
@@ -193,22 +197,28 @@ void ft_sweep_analysis_free(ft_sweep_analysis *a)
     free(a);
 }
 
-size_t ft_sweep_analysis_points(const ft_sweep_analysis *a) { return a->n_pts; }
-size_t ft_sweep_analysis_runs(const ft_sweep_analysis *a) { return a->runs; }
-int ft_sweep_analysis_has_boxes(const ft_sweep_analysis *a) { return a->has_boxes; }
+size_t ft_sweep_analysis_points(const ft_sweep_analysis *a) { return a == NULL ? 0 : a->n_pts; }
+size_t ft_sweep_analysis_runs(const ft_sweep_analysis *a) { return a == NULL ? 0 : a->runs; }
+int ft_sweep_analysis_has_boxes(const ft_sweep_analysis *a) { return a == NULL ? 0 : a->has_boxes; }
 
 size_t ft_sweep_analysis_replicates(const ft_sweep_analysis *a, size_t p)
 {
+    if (a == NULL)
+        return 0;
     return a->pt[p].members;
 }
 
 void ft_sweep_analysis_point_name(const ft_sweep_analysis *a, size_t p, char *buf, size_t size)
 {
+    if (a == NULL || buf == NULL)
+        return;
     ft_sweep_name_of(a, a->pt[p].tab, a->pt[p].first_row, buf, size);
 }
 
 const ft_point_analysis *ft_sweep_analysis_point(const ft_sweep_analysis *a, size_t p)
 {
+    if (a == NULL)
+        return NULL;
     return &a->pt[p].pa;
 }
 
@@ -329,6 +339,8 @@ ft_error ft_sweep_analysis_mobility_study(const ft_sweep_analysis *a, size_t p, 
                                           ft_trace_loader load, void *load_ctx,
                                           ft_mobility_estimate *est, ft_diag *diag)
 {
+    if (a == NULL || ch == NULL || est == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     if (!a->ran || p >= a->n_pts) {
         ft_diag_set(diag, FT_ERR_STATE, "", 0, 0, "no such point of an analysis that has run");
@@ -347,11 +359,15 @@ ft_error ft_sweep_analysis_mobility_study(const ft_sweep_analysis *a, size_t p, 
 
 double ft_sweep_analysis_point_x(const ft_sweep_analysis *a, size_t p)
 {
+    if (a == NULL)
+        return NAN;
     return a->ran && a->has_boxes ? ft_sweep_x(a, &a->st, p) : NAN;
 }
 
 int ft_sweep_analysis_point_duplicate(const ft_sweep_analysis *a, size_t p)
 {
+    if (a == NULL)
+        return 0;
     return a->pt[p].duplicate;
 }
 
@@ -499,6 +515,8 @@ static ft_error full_stats(ft_sweep_analysis *a)
 ft_error ft_sweep_analysis_run(ft_sweep_analysis *a, size_t first, size_t count,
                                ft_trace_loader load, void *load_ctx, ft_diag *diag)
 {
+    if (a == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     if (a->ran) {
         ft_diag_set(diag, FT_ERR_STATE, "", 0, 0, "the sweep analysis has run already");

@@ -450,6 +450,8 @@ static ft_error run_bootstrap(boot_run *br, unsigned long seed)
 ft_error ft_sweep_analysis_bootstrap(ft_sweep_analysis *a, size_t resamples, unsigned long seed,
                                      ft_diag *diag)
 {
+    if (a == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     if (!a->ran || a->boot) {
         ft_diag_set(diag, FT_ERR_STATE, "", 0, 0,

@@ -57,6 +57,8 @@ static double birge(const ft_fit_result *r)
 
 void ft_sweep_analysis_print_boxes(const ft_sweep_analysis *a, FILE *out)
 {
+    if (out == NULL || a == NULL)
+        return;
     for (size_t b = 0; b < a->n_boxes; b++) {
         char label[96];
         const sweep_box *bx = &a->boxes[b];
@@ -85,6 +87,8 @@ static void print_reported(FILE *out, const ft_sweep_analysis *a, const char *la
 
 void ft_sweep_analysis_print_summary(const ft_sweep_analysis *a, FILE *out)
 {
+    if (a == NULL || out == NULL)
+        return;
     if (a->f3_origin.n >= 2)
         ft_fit_print(&a->f3_origin, "F3 w_c* = slope L", out);
     if (a->f3_line.n >= 3)
@@ -106,6 +110,8 @@ void ft_sweep_analysis_print_summary(const ft_sweep_analysis *a, FILE *out)
 
 ft_error ft_sweep_analysis_write_thresholds(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     fputs("width,height,points,a,a_err,b,b_err,wc_star,wc_star_fit_err,s,s_err,chi2_dof,"
           "wc_star_err,wc_star_boot_median,wc_star_boot_lo,wc_star_boot_hi,wc_star_boot_n,"
           "f3_pull,rise,rise_fit_err,rise_err,rise_boot_median,rise_boot_lo,rise_boot_hi,"
@@ -163,6 +169,8 @@ static void summary_quantity(FILE *f, const ft_sweep_analysis *a, const char *ke
 
 ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     size_t fitted = 0, saturated = 0, unresolved = 0, duplicates = 0;
     for (size_t b = 0; b < a->n_boxes; b++)
         fitted += a->st.box[b].f2.converged ? 1u : 0u;
@@ -238,6 +246,8 @@ static void point_row(const ft_sweep_analysis *a, size_t p, FILE *f)
 
 ft_error ft_sweep_analysis_write_points(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     const ft_sweep_index *t = a->index[0];
     fputs("point", f);
     for (size_t c = 0; c < ft_sweep_index_columns(t); c++)
@@ -265,6 +275,8 @@ static bool determined(const ft_fit_result *r)
 
 ft_error ft_sweep_analysis_write_laws(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     fputs("point,seeds_compared,f8_better,f1_better,neither,median_dAIC,f1_chi2,f8_chi2,"
           "f8_rho_inf,f8_rho_inf_err,f8_b,f8_tau\n",
           f);
@@ -292,6 +304,8 @@ ft_error ft_sweep_analysis_write_laws(const ft_sweep_analysis *a, FILE *f)
 
 ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     const ft_point_analysis *pa = &a->pt[p].pa;
     fputs("t,rho,sigma,f1,f8\n", f);
     for (size_t k = 0; k < pa->windows; k++) {
@@ -306,6 +320,8 @@ ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, F
 
 ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     const ft_point_analysis *pa = &a->pt[p].pa;
     fputs("rho,mu,sigma,f5\n", f);
     for (size_t k = 0; k < pa->mobility_points; k++) {
@@ -321,6 +337,8 @@ ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p, 
 /* walls.csv: every point with its x, R, h and the laws' R there. */
 ft_error ft_sweep_analysis_write_walls(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     fputs("point,width,height,w_c,x,R_late,R_late_err,h,R_janssen_chi0_1,R_F4,R_F7,duplicate\n", f);
     const ft_fit_result *f4 = &a->st.f4[0], *f7 = &a->st.f7_chi0;
     for (size_t p = 0; p < a->n_pts; p++) {
@@ -390,6 +408,8 @@ static double x_zero(const ft_sweep_analysis *a, size_t b)
  * Janssen's R there with chi_0 = 1 (chi = 1 row), and x_zero. */
 ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a, FILE *f)
 {
+    if (a == NULL || f == NULL)
+        return FT_ERR_ARG;
     fputs("width,height,wc_star,R,R_err,h,R_janssen_chi0_1,x_zero\n", f);
     for (size_t b = 0; b < a->n_boxes; b++) {
         double wc_star = a->st.box[b].wc_star;
@@ -421,6 +441,8 @@ ft_error ft_sweep_analysis_write_mobility_study(const ft_sweep_analysis *a,
                                                 const ft_mobility_estimate *est, size_t resamples,
                                                 FILE *f)
 {
+    if (a == NULL || ch == NULL || est == NULL || f == NULL)
+        return FT_ERR_ARG;
     static const char *const par[4] = {"mu_0", "c", "beta", "rho_inf"};
     fputs("point,width,height,w_c,x,duplicate,choice,points,beta,beta_err", f);
     for (size_t j = 0; j < 4; j++)

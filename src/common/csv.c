@@ -4,6 +4,8 @@
 
 size_t ft_csv_split(char *line, char **cell, size_t max)
 {
+    if (line == NULL || cell == NULL)
+        return 0;
     size_t n = 0;
     char *r = line;
     for (;;) {

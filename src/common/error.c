@@ -39,7 +39,7 @@ void ft_diag_clear(ft_diag *diag)
 void ft_diag_set(ft_diag *diag, ft_error code, const char *file, size_t line, size_t column,
                  const char *fmt, ...)
 {
-    if (diag == NULL)
+    if (fmt == NULL || diag == NULL)
         return;
     diag->code = code;
     snprintf(diag->file, sizeof diag->file, "%s", file ? file : "");
@@ -68,7 +68,7 @@ static void append(char *buf, size_t size, size_t *used, const char *fmt, ...)
 
 void ft_diag_format(const ft_diag *diag, char *buf, size_t size)
 {
-    if (size == 0)
+    if (buf == NULL || size == 0)
         return;
     buf[0] = '\0';
     size_t used = 0;

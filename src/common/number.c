@@ -21,6 +21,8 @@ static bool is_hex(char c)
 
 ft_number_verdict ft_number_uint(const char *s, size_t len, uint64_t *out, size_t *stop)
 {
+    if (out == NULL || s == NULL)
+        return FT_NUMBER_NONE;
     *stop = 0;
     if (len > 0 && (s[0] == '-' || s[0] == '+'))
         return FT_NUMBER_SIGN;
@@ -57,6 +59,8 @@ static size_t scan_digits(const char *s, size_t len, size_t i, bool hex, size_t 
 
 size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero)
 {
+    if (s == NULL)
+        return 0;
     size_t digits = 0;
     bool nz = false;
     bool hex = len >= 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
@@ -84,6 +88,8 @@ size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero)
 
 ft_number_verdict ft_number_real(const char *s, size_t len, double *out, size_t *stop)
 {
+    if (out == NULL || s == NULL)
+        return FT_NUMBER_NONE;
     bool nonzero = false;
     *stop = 0;
     if (len > 0 && (s[0] == '-' || s[0] == '+'))

@@ -8,7 +8,7 @@
 
 int ft_text_next_line(const char *text, size_t len, size_t *pos, size_t *number, ft_text_line *out)
 {
-    if (*pos >= len)
+    if (text == NULL || pos == NULL || number == NULL || out == NULL || *pos >= len)
         return 0;
     const char *nl = memchr(text + *pos, '\n', len - *pos);
     size_t ll = nl ? (size_t)(nl - (text + *pos)) : len - *pos;
@@ -40,6 +40,8 @@ static ft_error check_byte(unsigned char c, const char *file, size_t line, size_
 ft_error ft_text_check_line(const char *text, size_t len, const char *file, size_t line,
                             size_t max_line, ft_diag *diag)
 {
+    if (text == NULL || file == NULL)
+        return FT_ERR_ARG;
     if (line == 1 && len >= 3 && (unsigned char)text[0] == 0xef && (unsigned char)text[1] == 0xbb &&
         (unsigned char)text[2] == 0xbf) {
         ft_diag_set(diag, FT_ERR_SYNTAX, file, 1, 1,
@@ -80,6 +82,8 @@ static size_t skip_quoted(const char *ln, size_t len, size_t j)
 
 size_t ft_text_word_end(const char *s, size_t len, size_t i)
 {
+    if (s == NULL)
+        return 0;
     while (i < len && s[i] != ' ')
         i = opens_quote(s, i) ? skip_quoted(s, len, i) : i + 1;
     return i;
@@ -96,6 +100,8 @@ static int hex_value(char c)
 long ft_text_unquote(const char *s, size_t len, char *out, size_t size, size_t *stop,
                      const char **why)
 {
+    if (s == NULL || out == NULL)
+        return -1;
     size_t n = 0, k = 1;
     *why = NULL;
     for (; k < len && s[k] != '"'; k++) {
@@ -137,6 +143,8 @@ long ft_text_unquote(const char *s, size_t len, char *out, size_t size, size_t *
 
 bool ft_text_needs_quotes(const char *s)
 {
+    if (s == NULL)
+        return 0;
     size_t n = strlen(s);
     if (n == 0 || s[0] == '"' || s[n - 1] == ' ' || strstr(s, " #") != NULL)
         return true;
@@ -150,6 +158,8 @@ bool ft_text_needs_quotes(const char *s)
 
 size_t ft_text_quote(const char *s, char *out, size_t size)
 {
+    if (s == NULL)
+        return 0;
     static const char hex[] = "0123456789abcdef";
     size_t n = 0;
 #define PUT(ch)                                                                                    \
@@ -181,6 +191,8 @@ size_t ft_text_quote(const char *s, char *out, size_t size)
 
 void ft_text_kv_lex(const char *ln, size_t len, ft_text_kv *out)
 {
+    if (ln == NULL || out == NULL)
+        return;
     memset(out, 0, sizeof *out);
     size_t i = 0;
     while (i < len && ln[i] == ' ')

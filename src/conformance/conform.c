@@ -116,6 +116,8 @@ static unsigned random_record(ft_rng *r)
 
 ft_error ft_conform_scene_random(uint32_t seed, uint64_t index, ft_conform_scene *s)
 {
+    if (s == NULL)
+        return FT_ERR_ARG;
     memset(s, 0, sizeof *s);
     ft_rng *r = NULL;
     ft_error err = ft_rng_new(scene_seed(seed, index), &r);
@@ -144,6 +146,8 @@ ft_error ft_conform_scene_random(uint32_t seed, uint64_t index, ft_conform_scene
 
 ft_error ft_conform_scene_copy(ft_conform_scene *dst, const ft_conform_scene *src)
 {
+    if (dst == NULL || src == NULL)
+        return FT_ERR_ARG;
     *dst = *src;
     dst->map = NULL;
     if (src->map != NULL && (dst->map = strdup(src->map)) == NULL)
@@ -153,6 +157,8 @@ ft_error ft_conform_scene_copy(ft_conform_scene *dst, const ft_conform_scene *sr
 
 void ft_conform_scene_clear(ft_conform_scene *s)
 {
+    if (s == NULL)
+        return;
     free(s->map);
     memset(s, 0, sizeof *s);
 }
@@ -182,6 +188,8 @@ static void record_text(unsigned record, char *buf, size_t size)
 ft_error ft_conform_scene_write(const ft_conform_scene *s, const char *map_name,
                                 const char *comment, FILE *out)
 {
+    if (s == NULL || map_name == NULL || out == NULL)
+        return FT_ERR_ARG;
     char wc[40], q[40], pup[40], rec[64];
     real_text(s->w_c, wc, sizeof wc);
     real_text(s->q, q, sizeof q);
@@ -207,6 +215,8 @@ ft_error ft_conform_scene_write(const ft_conform_scene *s, const char *map_name,
 
 void ft_conform_scene_describe(const ft_conform_scene *s, char *buf, size_t size)
 {
+    if (s == NULL || buf == NULL)
+        return;
     char wc[32], q[32], pup[32], rec[32], cap[40] = "";
     real_text(s->w_c, wc, sizeof wc);
     real_text(s->q, q, sizeof q);
@@ -315,6 +325,8 @@ static int shrink_keys(const ft_conform_scene *s, size_t k, ft_conform_scene *ou
 int ft_conform_shrink(const ft_conform_scene *s, uint64_t first_tap, size_t k,
                       ft_conform_scene *out)
 {
+    if (s == NULL || out == NULL)
+        return -1;
     uint64_t taps[4] = {first_tap, 0, s->taps / 2, s->taps > 0 ? s->taps - 1 : 0};
     if (k < 4) {
         if (taps[k] >= s->taps)
@@ -337,6 +349,8 @@ int ft_conform_shrink(const ft_conform_scene *s, uint64_t first_tap, size_t k,
 
 ft_area ft_area_of_verdict(const ft_verdict *v)
 {
+    if (v == NULL)
+        return FT_AREA_COUNT;
     if (strcmp(v->note, "format only") == 0 || strncmp(v->rule, "FORMATS", 7) == 0)
         return FT_AREA_FORMATS; /* a file that does not read as its format says */
     for (const char *p = v->rule; (p = strchr(p, 'R')) != NULL; p++) {
@@ -366,6 +380,8 @@ const char *ft_area_name(ft_area a)
 
 uint64_t ft_verdict_tap(const ft_verdict *v)
 {
+    if (v == NULL)
+        return UINT64_MAX;
     const char *t = strstr(v->where, "t = ");
     return t != NULL ? strtoull(t + 4, NULL, 10) : UINT64_MAX;
 }
@@ -421,6 +437,8 @@ static void draw_purpose(const char *rec, size_t len, char *buf, size_t size)
 uint64_t ft_conform_first_draw(const ft_verify_file *expected, const ft_verify_file *actual,
                                char *buf, size_t size)
 {
+    if (expected == NULL || actual == NULL)
+        return UINT64_MAX;
     size_t pe = 0, pa = 0, count = 0;
     const char *re = NULL, *ra = NULL, *last = NULL;
     size_t le = 0, la = 0, llast = 0;

@@ -1213,6 +1213,8 @@ static ft_error write_index(const char *dir, ft_diag *diag)
 
 ft_error ft_vectors_generate(const char *dir, ft_diag *diag)
 {
+    if (dir == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     static const char *const subdirs[] = {".", "maps", "loads", "rain"};
     for (size_t k = 0; k < 4; k++) {

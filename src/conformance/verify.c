@@ -158,6 +158,8 @@ static const char *column_rule(const char *col, uint64_t t)
 ft_error ft_verify_trace(const ft_verify_file *expected, const ft_verify_file *actual,
                          ft_verdict *v)
 {
+    if (expected == NULL || actual == NULL || v == NULL)
+        return FT_ERR_ARG;
     lines e, a;
     ft_error err = read_pair(expected, actual, &e, &a, v);
     if (err != FT_OK)
@@ -260,6 +262,8 @@ static void compare_sites(const ft_config *e, const ft_config *a, const char *ac
 ft_error ft_verify_map(const ft_verify_file *expected, const ft_verify_file *actual,
                        const char *rule, ft_verdict *v, ft_diag *diag)
 {
+    if (expected == NULL || actual == NULL || v == NULL)
+        return FT_ERR_ARG;
     ft_config *e = NULL, *a = NULL;
     ft_error err = ft_map_parse(expected->text, expected->len, expected->name, &e, diag);
     if (err != FT_OK)
@@ -319,6 +323,8 @@ static const char *loads_rule(const char *key)
 ft_error ft_verify_loads(const ft_verify_file *expected, const ft_verify_file *actual,
                          ft_verdict *v)
 {
+    if (expected == NULL || actual == NULL || v == NULL)
+        return FT_ERR_ARG;
     lines e, a;
     ft_error err = read_pair(expected, actual, &e, &a, v);
     if (err != FT_OK)
@@ -398,6 +404,8 @@ static const char *draw_rule(const char *line)
 ft_error ft_verify_draws(const ft_verify_file *expected, const ft_verify_file *actual,
                          ft_verdict *v)
 {
+    if (expected == NULL || actual == NULL || v == NULL)
+        return FT_ERR_ARG;
     lines e, a;
     ft_error err = read_pair(expected, actual, &e, &a, v);
     if (err != FT_OK)
@@ -431,6 +439,8 @@ ft_error ft_verify_draws(const ft_verify_file *expected, const ft_verify_file *a
 
 void ft_verdict_print(const ft_verdict *v, const char *what, FILE *out)
 {
+    if (v == NULL || out == NULL)
+        return;
     if (v->pass) {
         fprintf(out, "PASS %s %s\n", what, v->file);
         return;

@@ -324,6 +324,8 @@ static uint64_t fixed_bytes(uint64_t sites, uint64_t e_tot, uint64_t m, uint64_t
 
 uint64_t ft_exact_memory_estimate(const ft_params *p)
 {
+    if (p == NULL)
+        return 0;
     size_t sites = 0;
     if (ft_config_check_box(p->width, p->height, &sites) != FT_OK)
         return UINT64_MAX;
@@ -345,6 +347,8 @@ uint64_t ft_exact_memory_estimate(const ft_params *p)
 ft_error ft_exact_memory_estimate_config(const ft_config *cfg, double w_c, double q,
                                          uint64_t *bytes)
 {
+    if (cfg == NULL || bytes == NULL)
+        return FT_ERR_ARG;
     *bytes = 0;
     size_t sites = ft_config_site_count(cfg);
     ft_loads_step *st = malloc((sites ? sites : 1) * sizeof *st);
@@ -467,6 +471,8 @@ void ft_exact_set_out_of_memory(ft_exact_oom_handler handler, size_t cap)
 
 void ft_exact_memory_use(size_t *in_use, size_t *peak)
 {
+    if (in_use == NULL || peak == NULL)
+        return;
     bool ours = oom_handler != NULL;
     *in_use = ours ? atomic_load(&held) : 0;
     *peak = ours ? atomic_load(&held_peak) : 0;
@@ -549,6 +555,8 @@ static void measure(const ft_config *cfg, const ft_loads_step *st, size_t k, dy 
 ft_error ft_exact_compare(const ft_config *cfg, double w_c, double q, ft_precision p,
                           ft_exact_error *out)
 {
+    if (cfg == NULL)
+        return FT_ERR_ARG;
     memset(out, 0, sizeof *out);
     size_t sites = ft_config_site_count(cfg), n = sites + 4;
     ft_loads_step *st = malloc((sites ? sites : 1) * sizeof *st);

@@ -20,6 +20,8 @@
 
 void ft_checkpoint_init(ft_checkpoint *c)
 {
+    if (c == NULL)
+        return;
     memset(c, 0, sizeof *c);
     ft_scene_init(&c->scene);
 }
@@ -36,6 +38,8 @@ void ft_checkpoint_clear(ft_checkpoint *c)
 
 void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim)
 {
+    if (c == NULL || sim == NULL)
+        return;
     snprintf(c->program, sizeof c->program, "%s", FT_VERSION);
     snprintf(c->spec, sizeof c->spec, "%s", FT_SPEC_VERSION);
     c->last = *ft_sim_observe(sim);
@@ -82,6 +86,8 @@ static size_t line_count(const char *text)
 
 ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out)
 {
+    if (c == NULL || out == NULL || c->scene_text == NULL || c->cfg == NULL)
+        return FT_ERR_ARG;
     hashed_out h = {out, FT_CHECKSUM_INIT, false};
     const ft_obs *o = &c->last;
     put(&h, "frictris checkpoint %d\nprogram %s\nspec %s\n", FT_CHECKPOINT_FORMAT, c->program,
@@ -102,7 +108,7 @@ ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out)
     }
     put(&h, "trace %" PRIu64 " %016" PRIx64 "\n", c->trace_bytes, c->trace_sum);
     put(&h, "every %" PRIu64 " %" PRIu64 "\n", c->every, c->seconds);
-    const char *scene = c->scene_text ? c->scene_text : "";
+    const char *scene = c->scene_text;
     put(&h, "scene %zu\n", line_count(scene));
     (void)hashed_sink(&h, scene, strlen(scene));
     put(&h, "map\n");
@@ -517,6 +523,8 @@ static ft_error read_agreement(reader *r, ft_checkpoint *c)
 ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file, ft_checkpoint *c,
                              ft_diag *diag)
 {
+    if (text == NULL || c == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, 0, 0, 0};
     ft_error err = read_format(&r);

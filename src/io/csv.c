@@ -5,6 +5,8 @@
 
 ft_error ft_csv_write_field(const char *value, FILE *out)
 {
+    if (value == NULL || out == NULL)
+        return FT_ERR_ARG;
     int bad = 0;
     if (strpbrk(value, ",\"") == NULL) {
         bad = fputs(value, out) == EOF;

@@ -39,6 +39,10 @@ static void write_header(FILE *out, const ft_params *p)
 
 ft_error ft_drawlog_new(FILE *out, const ft_params *p, ft_drawlog **log)
 {
+    if (log != NULL)
+        *log = NULL;
+    if (out == NULL || p == NULL || log == NULL)
+        return FT_ERR_ARG;
     *log = calloc(1, sizeof **log);
     if (*log == NULL)
         return FT_ERR_NOMEM;
@@ -123,6 +127,8 @@ static void on_step(void *ctx, const ft_config *cfg, ft_step what, int64_t grain
 
 void ft_drawlog_attach(ft_drawlog *log, ft_sim_options *options)
 {
+    if (log == NULL || options == NULL)
+        return;
     options->hook = on_step;
     options->hook_ctx = log;
     options->observer = on_draw;

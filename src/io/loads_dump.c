@@ -10,6 +10,10 @@
 
 ft_error ft_loads_dump_write(const ft_config *cfg, const ft_loads *loads, FILE *out)
 {
+    if (cfg == NULL || loads == NULL || out == NULL)
+        return FT_ERR_ARG;
+    if (loads->n_sites != ft_config_site_count(cfg))
+        return FT_ERR_STATE;
     const ft_totals *t = &loads->totals;
     int bad = fprintf(out, "N %zu\nF %a\nWL %a\nWR %a\nU %a\n", ft_config_grain_count(cfg), t->F,
                       t->WL, t->WR, t->U) < 0;
@@ -111,6 +115,8 @@ static int in_site_order(const ft_loads_dump_grain *g, size_t k)
 ft_error ft_loads_dump_parse(const char *text, size_t len, const char *file, ft_loads_dump *dump,
                              ft_diag *diag)
 {
+    if (text == NULL || dump == NULL)
+        return FT_ERR_ARG;
     memset(dump, 0, sizeof *dump);
     ft_diag_clear(diag);
     static const char *const keys[5] = {"N", "F", "WL", "WR", "U"};

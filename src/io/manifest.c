@@ -14,6 +14,8 @@
 
 uint64_t ft_checksum(uint64_t h, const void *data, size_t len)
 {
+    if (data == NULL)
+        return h;
     const unsigned char *p = data;
     for (size_t i = 0; i < len; i++) {
         h ^= p[i];
@@ -47,11 +49,14 @@ void ft_manifest_free(ft_manifest *m)
     free(m);
 }
 
-const char *ft_manifest_sweep(const ft_manifest *m) { return m->sweep_text; }
-const char *ft_manifest_scene(const ft_manifest *m) { return m->scene_text; }
-const char *ft_manifest_maps(const ft_manifest *m) { return m->map_text; }
-ft_manifest_file ft_manifest_index(const ft_manifest *m) { return m->index; }
-size_t ft_manifest_runs(const ft_manifest *m) { return m->n_names; }
+const char *ft_manifest_sweep(const ft_manifest *m) { return m == NULL ? NULL : m->sweep_text; }
+const char *ft_manifest_scene(const ft_manifest *m) { return m == NULL ? NULL : m->scene_text; }
+const char *ft_manifest_maps(const ft_manifest *m) { return m == NULL ? NULL : m->map_text; }
+ft_manifest_file ft_manifest_index(const ft_manifest *m)
+{
+    return m == NULL ? (ft_manifest_file){0, 0} : m->index;
+}
+size_t ft_manifest_runs(const ft_manifest *m) { return m == NULL ? 0 : m->n_names; }
 
 static int cmp_run(const void *a, const void *b)
 {
@@ -62,11 +67,15 @@ static int cmp_run(const void *a, const void *b)
 
 const ft_manifest_run *ft_manifest_run_at(const ft_manifest *m, size_t k)
 {
+    if (m == NULL)
+        return NULL;
     return k < m->n_names ? m->by_name[k] : NULL;
 }
 
 const ft_manifest_run *ft_manifest_find(const ft_manifest *m, const char *name)
 {
+    if (name == NULL || m == NULL)
+        return NULL;
     size_t lo = 0, hi = m->n_names;
     while (lo < hi) {
         size_t mid = lo + (hi - lo) / 2;
@@ -361,6 +370,10 @@ static ft_error sort_names(ft_manifest *m)
 ft_error ft_manifest_parse(const char *text, size_t len, const char *file, ft_manifest **out,
                            ft_diag *diag)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (text == NULL || out == NULL)
+        return FT_ERR_ARG;
     *out = NULL;
     ft_diag_clear(diag);
     ft_manifest *m = calloc(1, sizeof *m);
@@ -426,6 +439,8 @@ static void write_lines(const char *prefix, const char *text, FILE *out)
 ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
                                 const char *map_text, ft_manifest_file index, FILE *out)
 {
+    if (sweep_text == NULL || scene_text == NULL || out == NULL)
+        return FT_ERR_ARG;
     fputs(MANIFEST_HEADER "\n", out);
     write_lines("sweep", sweep_text, out);
     write_lines("scene", scene_text, out);
@@ -437,6 +452,8 @@ ft_error ft_manifest_write_head(const char *sweep_text, const char *scene_text,
 
 ft_error ft_manifest_write_run(const ft_manifest_run *run, FILE *out)
 {
+    if (run == NULL || out == NULL)
+        return FT_ERR_ARG;
     fprintf(out, "run %s trace %llu %016llx", run->name, (unsigned long long)run->trace.size,
             (unsigned long long)run->trace.sum);
     if (run->has_map)

@@ -121,6 +121,10 @@ static ft_error parse_rows(const char *text, size_t len, size_t *pos, size_t *nu
 ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config **out,
                       ft_diag *diag)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (text == NULL || out == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     *out = NULL;
     if (file == NULL)
@@ -206,6 +210,8 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
 
 size_t ft_map_row(const ft_config *cfg, int32_t y, char *buf)
 {
+    if (cfg == NULL || buf == NULL)
+        return 0;
     size_t n = 0;
     for (int32_t x = 0; x <= 2 * ft_config_width(cfg) - 2; x++) {
         switch (ft_config_cell(cfg, x, y)) {
@@ -247,5 +253,7 @@ static int file_sink(void *ctx, const char *bytes, size_t n)
 
 ft_error ft_map_write(const ft_config *cfg, FILE *out)
 {
+    if (cfg == NULL || out == NULL)
+        return FT_ERR_ARG;
     return ft_io_map_emit(cfg, file_sink, out);
 }

@@ -15,6 +15,8 @@
 
 void ft_scene_init(ft_scene *scene)
 {
+    if (scene == NULL)
+        return;
     ft_params_init(&scene->params);
     scene->init_map = NULL;
 }
@@ -42,6 +44,8 @@ static ft_error copy_string(const char *s, char **out)
 
 ft_error ft_scene_copy(ft_scene *dst, const ft_scene *src)
 {
+    if (dst == NULL || src == NULL)
+        return FT_ERR_ARG;
     char *map = NULL;
     ft_error err = copy_string(src->init_map, &map);
     if (err != FT_OK)
@@ -54,6 +58,8 @@ ft_error ft_scene_copy(ft_scene *dst, const ft_scene *src)
 
 ft_error ft_scene_set_map(ft_scene *scene, const char *path)
 {
+    if (scene == NULL)
+        return FT_ERR_ARG;
     if (path != NULL && strlen(path) >= FT_PATH_MAX)
         return FT_ERR_RANGE;
     char *map = NULL;
@@ -463,6 +469,8 @@ const char *ft_scene_key_name(size_t k) { return k < FT_SCENE_KEY_COUNT ? keys[k
 
 int ft_scene_key_find(const char *name, size_t len)
 {
+    if (name == NULL)
+        return -1;
     for (size_t k = 0; k < FT_SCENE_KEY_COUNT; k++)
         if (strlen(keys[k].name) == len && strncmp(keys[k].name, name, len) == 0)
             return (int)k;
@@ -534,6 +542,8 @@ static ft_error parse_line(ft_scene *sc, const char *ln, size_t len, const char 
 ft_error ft_scene_parse(ft_scene *scene, const char *text, size_t len, const char *file,
                         const char *base_dir, ft_scene_keys *keys_out, ft_diag *diag)
 {
+    if (scene == NULL || text == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     ft_scene_keys seen;
     memset(&seen, 0, sizeof seen);
@@ -606,6 +616,8 @@ static ft_error check_assignment(const char *a, const char *origin, const char *
 ft_error ft_scene_set(ft_scene *scene, const char *assignment, const char *origin, unsigned *key,
                       ft_diag *diag)
 {
+    if (scene == NULL || assignment == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     char label[FT_SCENE_MAX_LINE + 64];
     snprintf(label, sizeof label, "%s%s%s", origin ? origin : "", origin ? " " : "", assignment);
@@ -641,6 +653,8 @@ ft_error ft_scene_set(ft_scene *scene, const char *assignment, const char *origi
 
 ft_error ft_scene_check(const ft_scene *scene, ft_diag *diag)
 {
+    if (scene == NULL)
+        return FT_ERR_ARG;
     if (scene->params.init == FT_INIT_MAP && scene->init_map == NULL) {
         ft_diag_set(diag, FT_ERR_ARG, "", 0, 0, "init = map without a map path");
         return FT_ERR_ARG;
@@ -650,6 +664,8 @@ ft_error ft_scene_check(const ft_scene *scene, ft_diag *diag)
 
 unsigned ft_scene_conflict(const ft_scene *scene)
 {
+    if (scene == NULL)
+        return 0;
     const ft_params *p = &scene->params;
     if (ft_config_check_box(p->width, p->height, NULL) != FT_OK)
         return FT_KEY_WIDTH | FT_KEY_HEIGHT;
@@ -683,6 +699,8 @@ static int put_map_path(FILE *out, const char *path)
 
 ft_error ft_scene_write(const ft_scene *scene, FILE *out)
 {
+    if (scene == NULL || out == NULL)
+        return FT_ERR_ARG;
     const ft_params *p = &scene->params;
     int bad = fprintf(out, "width = %ld\nheight = %ld\n", (long)p->width, (long)p->height) < 0;
     bad |= put_real(out, "w_c", p->w_c) < 0;
@@ -722,7 +740,7 @@ ft_error ft_scene_write(const ft_scene *scene, FILE *out)
 
 int ft_scene_equal(const ft_scene *a, const ft_scene *b)
 {
-    if (!ft_params_equal(&a->params, &b->params))
+    if (a == NULL || b == NULL || !ft_params_equal(&a->params, &b->params))
         return 0;
     if (a->params.init != FT_INIT_MAP)
         return 1;

@@ -484,6 +484,10 @@ static ft_error check_names(const ft_sweep *sw, ft_diag *diag)
 ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const char *base_dir,
                         ft_sweep **out, ft_diag *diag)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (text == NULL || out == NULL)
+        return FT_ERR_ARG;
     ft_diag_clear(diag);
     *out = NULL;
     ft_sweep *sw = calloc(1, sizeof *sw);
@@ -538,6 +542,8 @@ ft_error ft_sweep_parse(const char *text, size_t len, const char *file, const ch
 
 ft_error ft_sweep_write(const ft_sweep *sw, FILE *out)
 {
+    if (sw == NULL || out == NULL)
+        return FT_ERR_ARG;
     fprintf(out, "seed = %lu\nseeds = %lu\nmaps = %s\n", (unsigned long)sw->seed,
             (unsigned long)sw->seeds, sw->maps ? "yes" : "no");
     for (size_t k = 0; k < sw->n_cols; k++) {
@@ -562,22 +568,32 @@ ft_error ft_sweep_write(const ft_sweep *sw, FILE *out)
     return ferror(out) ? FT_ERR_IO : FT_OK;
 }
 
-const char *ft_sweep_base_scene(const ft_sweep *sw) { return sw->base_scene; }
+const char *ft_sweep_base_scene(const ft_sweep *sw) { return sw == NULL ? NULL : sw->base_scene; }
 
 void ft_sweep_path_place(const ft_sweep *sw, int out, size_t *line, size_t *col)
 {
+    if (sw == NULL)
+        return;
     *line = sw->own_line[out != 0];
     *col = sw->own_col[out != 0];
 }
-const char *ft_sweep_out_dir(const ft_sweep *sw) { return sw->out; }
-int ft_sweep_maps(const ft_sweep *sw) { return sw->maps; }
-uint64_t ft_sweep_checkpoint_every(const ft_sweep *sw) { return sw->checkpoint_every; }
-uint64_t ft_sweep_checkpoint_seconds(const ft_sweep *sw) { return sw->checkpoint_seconds; }
-size_t ft_sweep_runs(const ft_sweep *sw) { return sw->runs; }
-size_t ft_sweep_columns(const ft_sweep *sw) { return sw->n_cols + 1; }
+const char *ft_sweep_out_dir(const ft_sweep *sw) { return sw == NULL ? NULL : sw->out; }
+int ft_sweep_maps(const ft_sweep *sw) { return sw == NULL ? 0 : sw->maps; }
+uint64_t ft_sweep_checkpoint_every(const ft_sweep *sw)
+{
+    return sw == NULL ? 0 : sw->checkpoint_every;
+}
+uint64_t ft_sweep_checkpoint_seconds(const ft_sweep *sw)
+{
+    return sw == NULL ? 0 : sw->checkpoint_seconds;
+}
+size_t ft_sweep_runs(const ft_sweep *sw) { return sw == NULL ? 0 : sw->runs; }
+size_t ft_sweep_columns(const ft_sweep *sw) { return sw == NULL ? 0 : sw->n_cols + 1; }
 
 const char *ft_sweep_column(const ft_sweep *sw, size_t k)
 {
+    if (sw == NULL)
+        return NULL;
     return k < sw->n_cols ? sw->col[k].key : k == sw->n_cols ? "seed" : NULL;
 }
 
@@ -593,7 +609,7 @@ static size_t coordinate(const ft_sweep *sw, size_t i, size_t c)
 
 void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t size)
 {
-    if (size == 0)
+    if (sw == NULL || buf == NULL || size == 0)
         return;
     if (i >= sw->runs || k > sw->n_cols) {
         buf[0] = '\0';
@@ -609,6 +625,8 @@ void ft_sweep_value(const ft_sweep *sw, size_t i, size_t k, char *buf, size_t si
 
 void ft_sweep_place(const ft_sweep *sw, size_t i, size_t k, size_t *line, size_t *col)
 {
+    if (sw == NULL)
+        return;
     *line = *col = 0;
     if (i >= sw->runs || k >= sw->n_cols)
         return;
@@ -621,6 +639,8 @@ void ft_sweep_place(const ft_sweep *sw, size_t i, size_t k, size_t *line, size_t
 
 void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size)
 {
+    if (sw == NULL || buf == NULL)
+        return;
     /* key=value pairs joined by '_'; characters other than letters, digits
      * and . + - = become '_' (a map path's slashes, say). */
     size_t used = 0;
@@ -641,6 +661,8 @@ void ft_sweep_name(const ft_sweep *sw, size_t i, char *buf, size_t size)
 
 void ft_sweep_name_sanitize(char *name)
 {
+    if (name == NULL)
+        return;
     for (char *p = name; *p; p++) {
         char ch = *p;
         int ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
@@ -653,6 +675,8 @@ void ft_sweep_name_sanitize(char *name)
 ft_error ft_sweep_scene(const ft_sweep *sw, size_t i, const ft_scene *base, ft_scene *scene,
                         ft_diag *diag)
 {
+    if (sw == NULL || base == NULL || scene == NULL)
+        return FT_ERR_ARG;
     ft_error err = ft_scene_copy(scene, base);
     if (err != FT_OK)
         return err;

@@ -9,6 +9,8 @@
 
 ft_error ft_sweep_index_write(const ft_sweep *sw, FILE *out)
 {
+    if (sw == NULL || out == NULL)
+        return FT_ERR_ARG;
     fputs("run", out);
     for (size_t k = 0; k < ft_sweep_columns(sw); k++)
         fprintf(out, ",%s", ft_sweep_column(sw, k));
@@ -203,6 +205,10 @@ static ft_error check_cells(const ft_sweep_index *t, const char *file, ft_diag *
 ft_error ft_sweep_index_parse(const char *text, size_t len, const char *file, ft_sweep_index **out,
                               ft_diag *diag)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (text == NULL || out == NULL)
+        return FT_ERR_ARG;
     *out = NULL;
     ft_diag_clear(diag);
     ft_sweep_index *t = calloc(1, sizeof *t);
@@ -236,20 +242,26 @@ ft_error ft_sweep_index_parse(const char *text, size_t len, const char *file, ft
     return FT_OK;
 }
 
-size_t ft_sweep_index_columns(const ft_sweep_index *idx) { return idx->n_cols; }
-size_t ft_sweep_index_rows(const ft_sweep_index *idx) { return idx->n_rows; }
+size_t ft_sweep_index_columns(const ft_sweep_index *idx) { return idx == NULL ? 0 : idx->n_cols; }
+size_t ft_sweep_index_rows(const ft_sweep_index *idx) { return idx == NULL ? 0 : idx->n_rows; }
 const char *ft_sweep_index_header(const ft_sweep_index *idx, size_t c)
 {
+    if (idx == NULL)
+        return NULL;
     return c < idx->n_cols ? idx->header[c] : NULL;
 }
 
 const char *ft_sweep_index_cell(const ft_sweep_index *idx, size_t r, size_t c)
 {
+    if (idx == NULL)
+        return NULL;
     return r < idx->n_rows && c < idx->n_cols ? idx->rows[r].cell[c] : NULL;
 }
 
 int ft_sweep_index_find(const ft_sweep_index *idx, const char *name)
 {
+    if (name == NULL || idx == NULL)
+        return -1;
     for (size_t c = 0; c < idx->n_cols; c++)
         if (strcmp(idx->header[c], name) == 0)
             return (int)c;

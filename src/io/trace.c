@@ -12,6 +12,8 @@
 
 size_t ft_trace_format_header(unsigned record, char *buf)
 {
+    if (buf == NULL)
+        return 0;
     size_t n = 0;
     buf[n++] = 't';
     for (size_t k = 0; k < FT_OBS_COUNT; k++)
@@ -24,6 +26,8 @@ size_t ft_trace_format_header(unsigned record, char *buf)
 
 ft_error ft_trace_write_header(unsigned record, FILE *out)
 {
+    if (out == NULL)
+        return FT_ERR_ARG;
     char line[FT_TRACE_LINE_MAX];
     size_t n = ft_trace_format_header(record, line);
     return fwrite(line, 1, n, out) == n ? FT_OK : FT_ERR_IO;
@@ -31,6 +35,8 @@ ft_error ft_trace_write_header(unsigned record, FILE *out)
 
 size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
 {
+    if (obs == NULL || buf == NULL)
+        return 0;
     /* "%.17g" reads back to the same binary64 (FORMATS.md section 3): at
      * most 24 bytes a real; t <= 10^12 (13 digits), N <= 2^24 (8): so
      * 13 + 5 * 25 + 9 + 2 = 149 < 160. */
@@ -50,6 +56,8 @@ size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
 
 ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out)
 {
+    if (obs == NULL || out == NULL)
+        return FT_ERR_ARG;
     char line[FT_TRACE_LINE_MAX];
     size_t n = ft_trace_format_line(record, obs, line);
     return fwrite(line, 1, n, out) == n ? FT_OK : FT_ERR_IO;
@@ -88,6 +96,10 @@ struct ft_trace_reader {
 
 ft_error ft_trace_reader_new(const char *file, ft_trace_reader **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (out == NULL)
+        return FT_ERR_ARG;
     *out = calloc(1, sizeof **out);
     if (*out == NULL)
         return FT_ERR_NOMEM;
@@ -260,6 +272,8 @@ static ft_error end_line(ft_trace_reader *r)
 
 ft_error ft_trace_reader_feed(ft_trace_reader *r, const char *bytes, size_t n, ft_diag *diag)
 {
+    if (r == NULL || bytes == NULL)
+        return FT_ERR_ARG;
     for (size_t i = 0; i < n && r->err == FT_OK; i++) {
         if (bytes[i] == '\n') {
             r->err = end_line(r);
@@ -280,6 +294,8 @@ ft_error ft_trace_reader_feed(ft_trace_reader *r, const char *bytes, size_t n, f
 
 ft_error ft_trace_reader_finish(ft_trace_reader *r, ft_trace *tr, ft_diag *diag)
 {
+    if (r == NULL || tr == NULL)
+        return FT_ERR_ARG;
     memset(tr, 0, sizeof *tr);
     if (r->err == FT_OK && (r->len > 0 || r->too_long))
         r->err = end_line(r); /* the last line, without its LF */
@@ -308,6 +324,8 @@ ft_error ft_trace_reader_finish(ft_trace_reader *r, ft_trace *tr, ft_diag *diag)
 
 ft_error ft_trace_parse(const char *text, size_t len, const char *file, ft_trace *tr, ft_diag *diag)
 {
+    if (text == NULL || tr == NULL)
+        return FT_ERR_ARG;
     memset(tr, 0, sizeof *tr);
     ft_diag_clear(diag);
     ft_trace_reader *r = NULL;

@@ -5,6 +5,8 @@
 
 size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook, void *hook_ctx)
 {
+    if (cfg == NULL || rng == NULL)
+        return 0;
     size_t moves = 0;
     for (;;) {
         ft_grain gr = cfg->grains[g];
@@ -48,12 +50,16 @@ static int top_pairs(const ft_config *cfg, int32_t x)
 ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng, ft_step_hook hook,
                          void *hook_ctx)
 {
+    if (cfg == NULL || rng == NULL)
+        return FT_ERR_ARG;
     return ft_deposit_rain_until(cfg, max_grains, FT_RAIN_FULL, rng, hook, hook_ctx);
 }
 
 ft_error ft_deposit_rain_until(ft_config *cfg, uint64_t max_grains, ft_rain_stop stop, ft_rng *rng,
                                ft_step_hook hook, void *hook_ctx)
 {
+    if (cfg == NULL || rng == NULL || (unsigned)stop >= FT_RAIN_STOP_COUNT)
+        return FT_ERR_ARG;
     int32_t y = cfg->H - 1;
     uint32_t row = (uint32_t)ft_config_row_sites(cfg, y);
     uint64_t drop = 0;

@@ -28,6 +28,10 @@ ft_error ft_config_check_box(int64_t width, int64_t height, size_t *sites)
 
 ft_error ft_config_new(int32_t width, int32_t height, ft_config **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (out == NULL)
+        return FT_ERR_ARG;
     size_t n_sites = 0;
     *out = NULL;
     ft_error err = ft_config_check_box(width, height, &n_sites);
@@ -53,6 +57,10 @@ ft_error ft_config_new(int32_t width, int32_t height, ft_config **out)
 
 ft_error ft_config_new_ground(int32_t width, int32_t height, ft_config **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (out == NULL)
+        return FT_ERR_ARG;
     ft_error err = ft_config_new(width, height, out);
     if (err != FT_OK)
         return err;
@@ -66,6 +74,10 @@ ft_error ft_config_new_ground(int32_t width, int32_t height, ft_config **out)
 
 ft_error ft_config_copy(const ft_config *src, ft_config **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (src == NULL || out == NULL)
+        return FT_ERR_ARG;
     ft_error err = ft_config_new(src->L, src->H, out);
     if (err != FT_OK)
         return err;
@@ -84,38 +96,42 @@ void ft_config_free(ft_config *cfg)
     free(cfg);
 }
 
-int32_t ft_config_width(const ft_config *cfg) { return cfg->L; }
-int32_t ft_config_height(const ft_config *cfg) { return cfg->H; }
-size_t ft_config_site_count(const ft_config *cfg) { return cfg->n_sites; }
-size_t ft_config_grain_count(const ft_config *cfg) { return cfg->n; }
+int32_t ft_config_width(const ft_config *cfg) { return cfg == NULL ? 0 : cfg->L; }
+int32_t ft_config_height(const ft_config *cfg) { return cfg == NULL ? 0 : cfg->H; }
+size_t ft_config_site_count(const ft_config *cfg) { return cfg == NULL ? 0 : cfg->n_sites; }
+size_t ft_config_grain_count(const ft_config *cfg) { return cfg == NULL ? 0 : cfg->n; }
 
 size_t ft_config_row_sites(const ft_config *cfg, int32_t y)
 {
-    if (y < 0 || y >= cfg->H)
+    if (cfg == NULL || y < 0 || y >= cfg->H)
         return 0;
     return (y & 1) ? (size_t)(cfg->L - 1) : (size_t)cfg->L;
 }
 
 int ft_config_is_site(const ft_config *cfg, int32_t x, int32_t y)
 {
+    if (cfg == NULL)
+        return 0;
     return ft_is_site(cfg->L, cfg->H, x, y);
 }
 
 size_t ft_config_site_index(const ft_config *cfg, int32_t x, int32_t y)
 {
+    if (cfg == NULL || !ft_is_site(cfg->L, cfg->H, x, y))
+        return SIZE_MAX;
     return ft_site_index(cfg->L, x, y);
 }
 
 int64_t ft_config_grain_at(const ft_config *cfg, int32_t x, int32_t y)
 {
-    if (!ft_is_site(cfg->L, cfg->H, x, y))
+    if (cfg == NULL || !ft_is_site(cfg->L, cfg->H, x, y))
         return -1;
     return cfg->grain_at[ft_site_index(cfg->L, x, y)];
 }
 
 ft_cell ft_config_cell(const ft_config *cfg, int32_t x, int32_t y)
 {
-    if (!ft_is_site(cfg->L, cfg->H, x, y))
+    if (cfg == NULL || !ft_is_site(cfg->L, cfg->H, x, y))
         return FT_CELL_NOT_SITE;
     int32_t g = cfg->grain_at[ft_site_index(cfg->L, x, y)];
     if (g < 0)
@@ -123,7 +139,12 @@ ft_cell ft_config_cell(const ft_config *cfg, int32_t x, int32_t y)
     return cfg->grains[g].o == FT_A ? FT_CELL_A : FT_CELL_B;
 }
 
-ft_grain ft_config_grain(const ft_config *cfg, size_t i) { return cfg->grains[i]; }
+ft_grain ft_config_grain(const ft_config *cfg, size_t i)
+{
+    if (cfg == NULL || i >= cfg->n)
+        return (ft_grain){0, 0, FT_A};
+    return cfg->grains[i];
+}
 
 /* True if (x, y) holds a grain of orientation o other than grain `self`. */
 static bool holds_other(const ft_config *cfg, int32_t x, int32_t y, ft_orient o, int64_t self)
@@ -136,6 +157,8 @@ static bool holds_other(const ft_config *cfg, int32_t x, int32_t y, ft_orient o,
 
 int ft_config_admissible(const ft_config *cfg, int32_t x, int32_t y, ft_orient o, int64_t self)
 {
+    if (cfg == NULL || (o != FT_A && o != FT_B))
+        return 0;
     /* R4: a site ... */
     if (!ft_is_site(cfg->L, cfg->H, x, y))
         return 0;
@@ -169,6 +192,8 @@ static bool agrees_around(const ft_config *cfg, size_t g)
 
 ft_error ft_config_place_unchecked(ft_config *cfg, int32_t x, int32_t y, ft_orient o)
 {
+    if (cfg == NULL || (o != FT_A && o != FT_B))
+        return FT_ERR_ARG;
     if (!ft_is_site(cfg->L, cfg->H, x, y))
         return FT_ERR_NOT_SITE;
     size_t s = ft_site_index(cfg->L, x, y);
@@ -183,6 +208,8 @@ ft_error ft_config_place_unchecked(ft_config *cfg, int32_t x, int32_t y, ft_orie
 
 ft_error ft_config_place(ft_config *cfg, int32_t x, int32_t y, ft_orient o)
 {
+    if (cfg == NULL || (o != FT_A && o != FT_B))
+        return FT_ERR_ARG;
     if (!ft_is_site(cfg->L, cfg->H, x, y))
         return FT_ERR_NOT_SITE;
     if (cfg->grain_at[ft_site_index(cfg->L, x, y)] >= 0)
@@ -196,6 +223,8 @@ ft_error ft_config_place(ft_config *cfg, int32_t x, int32_t y, ft_orient o)
 
 ft_error ft_config_check_exclusion(const ft_config *cfg, int32_t *x, int32_t *y)
 {
+    if (cfg == NULL)
+        return FT_ERR_ARG;
     /* R3: it suffices to look up along each grain's axis (UR for A, UL for
      * B); every touching pair is found from its lower member. */
     for (int32_t yy = 0; yy < cfg->H; yy++) {
@@ -236,6 +265,8 @@ void ft_config_turn_grain(ft_config *cfg, size_t g, ft_orient o)
 
 void ft_config_renumber(ft_config *cfg)
 {
+    if (cfg == NULL)
+        return;
     /* R11(a): grains numbered in site order.  First each occupied site's
      * orientation is parked in the site map (-2 for A, -3 for B), so that
      * the list can then be rebuilt in place while walking the sites. */
@@ -261,6 +292,10 @@ void ft_config_renumber(ft_config *cfg)
 
 ft_error ft_config_mirror(const ft_config *cfg, ft_config **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (cfg == NULL || out == NULL)
+        return FT_ERR_ARG;
     ft_error err = ft_config_new(cfg->L, cfg->H, out);
     if (err != FT_OK)
         return err;
@@ -274,7 +309,7 @@ ft_error ft_config_mirror(const ft_config *cfg, ft_config **out)
 
 int ft_config_equal(const ft_config *a, const ft_config *b)
 {
-    if (a->L != b->L || a->H != b->H || a->n != b->n)
+    if (a == NULL || b == NULL || a->L != b->L || a->H != b->H || a->n != b->n)
         return 0;
     for (size_t i = 0; i < a->n; i++) {
         ft_grain g = a->grains[i];
@@ -286,6 +321,8 @@ int ft_config_equal(const ft_config *a, const ft_config *b)
 
 ft_error ft_config_check(const ft_config *cfg, const char **why)
 {
+    if (cfg == NULL)
+        return FT_ERR_ARG;
     const char *dummy;
     if (why == NULL)
         why = &dummy;

@@ -22,7 +22,11 @@ static bool blocks(const ft_config *cfg, int32_t x, int32_t y, ft_orient o, int3
 
 ft_obstacle ft_config_obstacle(const ft_config *cfg, int32_t x, int32_t y, ft_dir d)
 {
+    if (cfg == NULL || (d != FT_DL && d != FT_DR) || !ft_is_site(cfg->L, cfg->H, x, y))
+        return (ft_obstacle){FT_OBS_NONE, 0, 0};
     int32_t self = cfg->grain_at[ft_site_index(cfg->L, x, y)];
+    if (self < 0)
+        return (ft_obstacle){FT_OBS_NONE, 0, 0};
     ft_orient o = cfg->grains[self].o;
     int32_t tx = x + ft_dx(d), ty = y - 1;
     /* R9, in the order it lists the cases. */
@@ -49,12 +53,16 @@ ft_obstacle ft_config_obstacle(const ft_config *cfg, int32_t x, int32_t y, ft_di
 
 int ft_config_stable(const ft_config *cfg, int32_t x, int32_t y)
 {
+    if (cfg == NULL)
+        return 0;
     return ft_config_obstacle(cfg, x, y, FT_DL).kind != FT_OBS_NONE &&
            ft_config_obstacle(cfg, x, y, FT_DR).kind != FT_OBS_NONE;
 }
 
 size_t ft_config_unstable_count(const ft_config *cfg)
 {
+    if (cfg == NULL)
+        return 0;
     size_t count = 0;
     for (size_t i = 0; i < cfg->n; i++)
         if (!ft_config_stable(cfg, cfg->grains[i].x, cfg->grains[i].y))
@@ -64,6 +72,8 @@ size_t ft_config_unstable_count(const ft_config *cfg)
 
 ft_error ft_loads_init(ft_loads *loads, const ft_config *cfg)
 {
+    if (loads == NULL || cfg == NULL)
+        return FT_ERR_ARG;
     memset(loads, 0, sizeof *loads);
     loads->load = calloc(cfg->n_sites, sizeof *loads->load);
     loads->frozen = calloc(cfg->n_sites, sizeof *loads->frozen);
@@ -157,6 +167,8 @@ static void visit_give(void *ctx, int32_t x, int32_t y, ft_orient o)
 
 ft_error ft_loads_compute(const ft_config *cfg, double w_c, double q, ft_loads *loads)
 {
+    if (cfg == NULL || loads == NULL)
+        return FT_ERR_ARG;
     if (loads->n_sites != cfg->n_sites)
         return FT_ERR_STATE;
     if (!ft_rule_loads_domain(w_c, q))
@@ -183,6 +195,8 @@ static void visit_plan(void *ctx, int32_t x, int32_t y, ft_orient o)
 
 size_t ft_loads_plan(const ft_config *cfg, ft_loads_step *steps)
 {
+    if (steps == NULL || cfg == NULL)
+        return 0;
     pass p = {cfg, 0.0, 0.0, NULL, steps, 0};
     ft_rule_order(cfg->L, cfg->H, visit_plan, &p);
     return p.k;

@@ -6,6 +6,8 @@
 
 void ft_params_init(ft_params *p)
 {
+    if (p == NULL)
+        return;
     memset(p, 0, sizeof *p);
     p->width = 40;
     p->height = 40;
@@ -49,6 +51,8 @@ static ft_error check_box(const ft_params *p, ft_diag *diag)
 
 ft_error ft_params_check(const ft_params *p, ft_diag *diag)
 {
+    if (p == NULL)
+        return FT_ERR_ARG;
     ft_error err = check_box(p, diag);
     if (err != FT_OK)
         return err;
@@ -76,6 +80,8 @@ static int same_double(double a, double b) { return memcmp(&a, &b, sizeof a) == 
 
 int ft_params_equal(const ft_params *a, const ft_params *b)
 {
+    if (a == NULL || b == NULL)
+        return 0;
     return a->width == b->width && a->height == b->height && same_double(a->w_c, b->w_c) &&
            same_double(a->p_up, b->p_up) && same_double(a->q, b->q) && a->seed == b->seed &&
            a->taps == b->taps && a->init == b->init && a->max_grains == b->max_grains &&

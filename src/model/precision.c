@@ -164,6 +164,8 @@ void ft_precision_work_compute(ft_precision_work *w, const ft_config *cfg, doubl
 ft_error ft_loads_compute_in(const ft_config *cfg, double w_c, double q, ft_precision p,
                              const ft_loads_backend *exact, ft_loads *loads)
 {
+    if (cfg == NULL || loads == NULL)
+        return FT_ERR_ARG;
     if (loads->n_sites != cfg->n_sites)
         return FT_ERR_STATE;
     if (!ft_rule_loads_domain(w_c, q))
@@ -198,6 +200,8 @@ static void widen(const ft_config *cfg, const ft_precision_work *w, const ft_loa
 ft_error ft_loads_compute_wide(const ft_config *cfg, double w_c, double q, ft_precision p,
                                long double *values, uint8_t *frozen, size_t *n_frozen)
 {
+    if (cfg == NULL || values == NULL || frozen == NULL || n_frozen == NULL)
+        return FT_ERR_ARG;
     if (p == FT_PRECISION_EXACT || (unsigned)p >= FT_PRECISION_COUNT)
         return FT_ERR_UNSUPPORTED;
     ft_precision_work *w = NULL;

@@ -60,6 +60,10 @@ void ft_mt_temper_all(ft_mt *m)
 
 ft_error ft_rng_new(uint32_t seed, ft_rng **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (out == NULL)
+        return FT_ERR_ARG;
     *out = NULL;
     /* R6: seed 0 is refused; gsl_rng_set would silently replace it by 4357. */
     if (seed == 0)
@@ -76,6 +80,8 @@ void ft_rng_free(ft_rng *rng) { free(rng); }
 
 void ft_rng_copy(ft_rng *dst, const ft_rng *src)
 {
+    if (dst == NULL || src == NULL)
+        return;
     ft_rng_observer fn = dst->observer;
     void *ctx = dst->observer_ctx;
     *dst = *src;
@@ -87,6 +93,8 @@ _Static_assert(FT_RNG_WORDS == FT_MT_N, "ft_rng_state holds MT19937's words");
 
 void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out)
 {
+    if (rng == NULL || out == NULL)
+        return;
     memcpy(out->words, rng->mt.s, sizeof out->words);
     out->index = rng->mt.i;
     out->count = rng->count;
@@ -94,6 +102,8 @@ void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out)
 
 ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st)
 {
+    if (rng == NULL || st == NULL)
+        return FT_ERR_ARG;
     if (st->index > FT_MT_N)
         return FT_ERR_RANGE;
     memcpy(rng->mt.s, st->words, sizeof rng->mt.s);
@@ -105,19 +115,26 @@ ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st)
 
 void ft_rng_set_observer(ft_rng *rng, ft_rng_observer fn, void *ctx)
 {
+    if (rng == NULL)
+        return;
     rng->observer = fn;
     rng->observer_ctx = ctx;
 }
 
-uint64_t ft_rng_count(const ft_rng *rng) { return rng->count; }
+uint64_t ft_rng_count(const ft_rng *rng) { return rng == NULL ? 0 : rng->count; }
 
 void ft_rng_set_purpose(ft_rng *rng, ft_purpose what, uint64_t tap, uint64_t step, int64_t grain,
                         int frozen)
 {
+    if (rng == NULL)
+        return;
     rng->purpose = (ft_draw_purpose){what, tap, step, grain, frozen};
 }
 
-const ft_draw_purpose *ft_rng_purpose(const ft_rng *rng) { return &rng->purpose; }
+const ft_draw_purpose *ft_rng_purpose(const ft_rng *rng)
+{
+    return rng == NULL ? NULL : &rng->purpose;
+}
 
 const char *ft_purpose_name(ft_purpose what)
 {
@@ -156,23 +173,36 @@ static uint32_t next_raw(ft_rng *rng, ft_primitive primitive, uint32_t n)
     return raw;
 }
 
-uint32_t ft_rng_raw(ft_rng *rng) { return next_raw(rng, FT_PRIMITIVE_RAW, 0); }
+uint32_t ft_rng_raw(ft_rng *rng) { return rng == NULL ? 0 : next_raw(rng, FT_PRIMITIVE_RAW, 0); }
 
 /* R6: U() = raw / 2^32, exact in binary64 (gsl_rng_uniform); I(n) as
  * gsl_rng_uniform_int: scale = floor((2^32 - 1) / n), k = floor(raw /
  * scale), redrawn while k >= n; coin() = (U() < 0.5), which is raw < 2^31. */
 double ft_rng_uniform_of(uint32_t raw) { return ft_u_of(raw); }
-int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k) { return ft_index_of(raw, n, k); }
+int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k)
+{
+    if (k == NULL || n == 0)
+        return 0;
+    return ft_index_of(raw, n, k);
+}
 int ft_rng_coin_of(uint32_t raw) { return ft_coin_of(raw); }
 
-double ft_rng_uniform(ft_rng *rng) { return ft_u_of(next_raw(rng, FT_PRIMITIVE_U, 0)); }
+double ft_rng_uniform(ft_rng *rng)
+{
+    return rng == NULL ? 0 : ft_u_of(next_raw(rng, FT_PRIMITIVE_U, 0));
+}
 
 uint32_t ft_rng_index(ft_rng *rng, uint32_t n)
 {
+    if (rng == NULL || n == 0)
+        return 0;
     uint32_t k;
     while (!ft_index_of(next_raw(rng, FT_PRIMITIVE_I, n), n, &k))
         ; /* rejected: draw again */
     return k;
 }
 
-int ft_rng_coin(ft_rng *rng) { return ft_coin_of(next_raw(rng, FT_PRIMITIVE_COIN, 0)); }
+int ft_rng_coin(ft_rng *rng)
+{
+    return rng == NULL ? 0 : ft_coin_of(next_raw(rng, FT_PRIMITIVE_COIN, 0));
+}

@@ -4,8 +4,12 @@
 #include "rules.h"
 #include "model_internal.h"
 
+#include <math.h>
+
 void ft_excitation_target(double u1, double u2, double p_up, int32_t *dx, int32_t *dy)
 {
+    if (dx == NULL || dy == NULL)
+        return;
     ft_rule_target(u1, u2, p_up, dx, dy);
 }
 
@@ -24,6 +28,8 @@ const char *ft_obs_name(size_t k)
 
 double ft_config_bottom_density(const ft_config *cfg)
 {
+    if (cfg == NULL)
+        return NAN;
     /* R12: grains in the region over sites in the region. */
     int32_t rows = ft_rule_region_rows(cfg->H);
     size_t grains = 0;

@@ -81,6 +81,10 @@ static ft_error sim_create(const ft_params *run, const ft_params *shown, const f
 ft_error ft_sim_new(const ft_params *p, const ft_config *initial, const ft_sim_options *options,
                     ft_sim **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (p == NULL || out == NULL)
+        return FT_ERR_ARG;
     static const ft_sim_options none = {NULL, NULL, NULL, NULL, NULL};
     *out = NULL;
     if (options == NULL)
@@ -117,6 +121,10 @@ static bool same_obs(const ft_obs *a, const ft_obs *b, unsigned record)
 ft_error ft_sim_resume(const ft_params *p, const ft_config *cfg, const ft_rng_state *rng,
                        const ft_obs *last, const ft_sim_options *options, ft_sim **out)
 {
+    if (out != NULL)
+        *out = NULL;
+    if (p == NULL || cfg == NULL || rng == NULL || last == NULL || out == NULL)
+        return FT_ERR_ARG;
     static const ft_sim_options none = {NULL, NULL, NULL, NULL, NULL};
     *out = NULL;
     if (options == NULL)
@@ -163,11 +171,15 @@ void ft_sim_free(ft_sim *sim)
 
 ft_error ft_sim_set_hook(ft_sim *sim, ft_step_hook fn, void *ctx)
 {
+    if (sim == NULL)
+        return FT_ERR_ARG;
     return sim->ops->set_hook(sim->state, fn, ctx);
 }
 
 void ft_sim_tap(ft_sim *sim)
 {
+    if (sim == NULL)
+        return;
     uint64_t t = sim->obs.t + 1;
     size_t in_region = 0, moved = 0, moved_pile = 0;
     sim->ops->tap(sim->state, t, &in_region, &moved, &moved_pile);
@@ -179,16 +191,27 @@ void ft_sim_tap(ft_sim *sim)
             n > 0 ? (double)moved_pile / (double)n : 0.0);
 }
 
-const ft_obs *ft_sim_observe(const ft_sim *sim) { return &sim->obs; }
+const ft_obs *ft_sim_observe(const ft_sim *sim) { return sim == NULL ? NULL : &sim->obs; }
 const ft_params *ft_sim_params(const ft_sim *sim) { return &sim->p; }
-const ft_config *ft_sim_config(ft_sim *sim) { return sim->ops->config(sim->state); }
-ft_rng *ft_sim_rng(ft_sim *sim) { return sim->ops->rng(sim->state); }
-const ft_loads *ft_sim_loads(ft_sim *sim) { return sim->ops->loads(sim->state); }
-uint64_t ft_sim_load_passes(const ft_sim *sim) { return sim->ops->load_passes(sim->state); }
+const ft_config *ft_sim_config(ft_sim *sim)
+{
+    return sim == NULL ? NULL : sim->ops->config(sim->state);
+}
+ft_rng *ft_sim_rng(ft_sim *sim) { return sim == NULL ? NULL : sim->ops->rng(sim->state); }
+const ft_loads *ft_sim_loads(ft_sim *sim)
+{
+    return sim == NULL ? NULL : sim->ops->loads(sim->state);
+}
+uint64_t ft_sim_load_passes(const ft_sim *sim)
+{
+    return sim == NULL ? 0 : sim->ops->load_passes(sim->state);
+}
 
 ft_error ft_sim_loads_of(const ft_params *p, const ft_sim_options *options, const ft_config *cfg,
                          ft_loads *loads)
 {
+    if (p == NULL || cfg == NULL || loads == NULL)
+        return FT_ERR_ARG;
     static const ft_sim_options none = {NULL, NULL, NULL, NULL, NULL};
     if (options == NULL)
         options = &none;

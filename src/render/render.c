@@ -16,6 +16,8 @@
 
 void ft_render_options_init(ft_render_options *opt)
 {
+    if (opt == NULL)
+        return;
     opt->view = FT_VIEW_GRAINS;
     opt->cell = FT_RENDER_CELL_DEFAULT;
     opt->w_c = 12.0;
@@ -31,6 +33,8 @@ const char *ft_render_view_name(ft_render_view view)
 
 ft_error ft_render_view_parse(const char *name, ft_render_view *view)
 {
+    if (name == NULL || view == NULL)
+        return FT_ERR_ARG;
     for (unsigned k = 0; k < 3u; k++)
         if (strcmp(name, view_names[k]) == 0) {
             *view = (ft_render_view)k;
@@ -49,6 +53,8 @@ static const uint8_t ramp_stops[9][3] = {{68, 1, 84},    {71, 45, 123},  {59, 82
 
 void ft_render_ramp(double t, uint8_t rgb[3])
 {
+    if (rgb == NULL)
+        return;
     if (!(t > 0.0)) /* also NaN */
         t = 0.0;
     if (t > 1.0)
@@ -90,6 +96,8 @@ static ft_error size_check(uint64_t w, uint64_t h)
 ft_error ft_render_size(const ft_config *cfg, const ft_render_options *opt, uint32_t *width,
                         uint32_t *height)
 {
+    if (cfg == NULL || opt == NULL || width == NULL || height == NULL)
+        return FT_ERR_ARG;
     ft_error err = check_options(opt);
     if (err != FT_OK)
         return err;
@@ -180,6 +188,10 @@ static void paint_grains(const ft_config *cfg, const ft_render_options *opt, con
 ft_error ft_render_rgb(const ft_config *cfg, const ft_render_options *opt, uint8_t **pixels,
                        uint32_t *width, uint32_t *height)
 {
+    if (pixels != NULL)
+        *pixels = NULL;
+    if (cfg == NULL || opt == NULL || pixels == NULL || width == NULL || height == NULL)
+        return FT_ERR_ARG;
     *pixels = NULL;
     uint32_t w = 0, h = 0;
     ft_error err = ft_render_size(cfg, opt, &w, &h);
@@ -326,6 +338,8 @@ static void write_png(png_state *st, const uint8_t *pixels, uint32_t w, uint32_t
 
 ft_error ft_render_write_png(const uint8_t *pixels, uint32_t width, uint32_t height, FILE *out)
 {
+    if (pixels == NULL || out == NULL)
+        return FT_ERR_ARG;
     ft_error err = size_check(width, height);
     if (err != FT_OK)
         return err;
@@ -340,6 +354,8 @@ ft_error ft_render_write_png(const uint8_t *pixels, uint32_t width, uint32_t hei
 
 ft_error ft_render_png(const ft_config *cfg, const ft_render_options *opt, FILE *out)
 {
+    if (cfg == NULL || opt == NULL || out == NULL)
+        return FT_ERR_ARG;
     uint8_t *px = NULL;
     uint32_t w = 0, h = 0;
     ft_error err = ft_render_rgb(cfg, opt, &px, &w, &h);

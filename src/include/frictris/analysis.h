@@ -409,7 +409,7 @@ typedef struct ft_plan_law {
 /* Fits the law to rows[0 .. n) (those with groups >= 2 and sd > 0), and
  * gathers the bias of the rows with pairs > 0 (of any groups) by T, at
  * each T that of the largest S.
- * FT_ERR_ARG (NULL), FT_ERR_RANGE: a row with a non-finite or
+ * FT_ERR_ARG (NULL, a noise outside the enum), FT_ERR_RANGE: a row with a non-finite or
  * out-of-range value, fewer usable rows than parameters + 1 or data that
  * do not determine them (one T, or one S with alpha fitted), or a bias
  * measured at more than FT_PLAN_MAX_BIAS distinct T. */

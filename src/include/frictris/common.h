@@ -27,6 +27,19 @@
  *    contract are FT_ERR_ARG, calls in the wrong state FT_ERR_STATE, values
  *    outside their ranges FT_ERR_RANGE, input that does not read
  *    FT_ERR_SYNTAX (and kin) with an ft_diag naming file, line and column.
+ *  - What is checked (tests/contract generates its cases from these
+ *    headers): every pointer argument must point to a valid object unless
+ *    its function says it may be NULL; a diag (ft_diag *) and a ctx
+ *    (void *) always may.  A NULL where none is allowed, an enum outside
+ *    its values, or a struct only initialised where a filled one is needed
+ *    is refused at the function's entry, before anything is read or
+ *    written: a function returning an ft_error returns FT_ERR_ARG (a new
+ *    handle's pointer, when that argument is not the NULL, is set to
+ *    NULL); a void function does nothing; any other returns 0 (a count, a
+ *    flag, a size), a null pointer, or the value its declaration names for
+ *    "none" (SIZE_MAX for a site index, -1 for a number or a column that is
+ *    not there, FT_CELL_NOT_SITE, FT_OBS_NONE, NaN for a real).  A pointer
+ *    and a length: the pointer is required even when the length is 0.
  *  - The libraries never print, never exit and never abort on any input or
  *    argument they document.  What can still stop the process: a broken
  *    invariant in a Debug build (FT_ASSERT, compiled out in release builds;
@@ -115,7 +128,7 @@ FT_EXPORT void ft_diag_set(ft_diag *diag, ft_error code, const char *file, size_
 /* Formats "file:line:column: error: text" into buf, leaving out the parts
  * that are unknown (an empty file, line or column 0; an empty text is the
  * code's message).  buf is NUL-terminated when size > 0, truncated if need
- * be; nothing is written when size = 0. */
+ * be; nothing is written when size = 0 (buf is required even then). */
 FT_EXPORT void ft_diag_format(const ft_diag *diag, char *buf, size_t size);
 
 /* ---------------------------------------------------------------- buffers */
@@ -172,7 +185,7 @@ FT_EXPORT void ft_text_kv_lex(const char *line, size_t len, ft_text_kv *out);
  * for a comment. */
 
 /* The end of the space-separated word of s[0 .. len) that starts at i,
- * a quoted string counting as part of its word. */
+ * a quoted string counting as part of its word (i itself when i >= len). */
 FT_EXPORT size_t ft_text_word_end(const char *s, size_t len, size_t i);
 
 /* Unquotes s[0 .. len), which starts with '"' and must end with the
@@ -228,7 +241,8 @@ FT_EXPORT ft_number_verdict ft_number_real(const char *s, size_t len, double *ou
  * mantissa is not 0. */
 FT_EXPORT size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero);
 
-/* A static phrase for a verdict ("not a number", "too large", ...). */
+/* A static phrase for a verdict ("not a number", "too large", ...;
+ * "not a number" outside the enum). */
 FT_EXPORT const char *ft_number_verdict_text(ft_number_verdict v);
 
 /* ------------------------------------------------------------------- CSV */

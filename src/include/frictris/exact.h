@@ -80,7 +80,8 @@ typedef void (*ft_exact_oom_handler)(size_t in_use, size_t request);
 FT_EXPORT void ft_exact_set_out_of_memory(ft_exact_oom_handler handler, size_t cap);
 
 /* The bytes GMP holds through the functions of ft_exact_set_out_of_memory
- * now and at most since they were installed (0 and 0 if they are not). */
+ * now and at most since they were installed (0 and 0 if they are not).
+ * Both pointers are required. */
 FT_EXPORT void ft_exact_memory_use(size_t *in_use, size_t *peak);
 
 #ifdef __cplusplus

@@ -132,7 +132,8 @@ FT_EXPORT size_t ft_map_row(const ft_config *cfg, int32_t y, char *buf);
 
 /* ------------------------------------------------ traces (FORMATS.md 3) */
 
-/* Writes the header "t,rho,mu,R,phi,N" restricted to record (FT_REC_*). */
+/* Writes the header "t,rho,mu,R,phi,N" restricted to record (FT_REC_*;
+ * bits that name no observable are ignored, here and below). */
 FT_EXPORT ft_error ft_trace_write_header(unsigned record, FILE *out);
 /* Writes one line for obs: integers in decimal, reals with "%.17g". */
 FT_EXPORT ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out);
@@ -179,7 +180,8 @@ FT_EXPORT void ft_trace_reader_free(ft_trace_reader *r);
 
 /* -------------------------------------------- loads dumps (FORMATS.md 4) */
 
-/* Writes the loads dump of cfg and its loads (exact "%a" values). */
+/* Writes the loads dump of cfg and its loads (exact "%a" values);
+ * FT_ERR_STATE, writing nothing, if loads was not prepared for cfg's box. */
 FT_EXPORT ft_error ft_loads_dump_write(const ft_config *cfg, const ft_loads *loads, FILE *out);
 
 /* One grain of a dump read back. */
@@ -317,7 +319,7 @@ FT_EXPORT int ft_sweep_index_find(const ft_sweep_index *idx, const char *name);
 /* --------------------------- sweep folders' manifests (FORMATS.md 8) */
 
 /* The checksum of the manifest: 64-bit FNV-1a over len bytes, continuing
- * from h (FT_CHECKSUM_INIT to start). */
+ * from h (FT_CHECKSUM_INIT to start); data NULL: h. */
 #define FT_CHECKSUM_INIT UINT64_C(0xcbf29ce484222325)
 FT_EXPORT uint64_t ft_checksum(uint64_t h, const void *data, size_t len);
 
@@ -405,7 +407,9 @@ FT_EXPORT void ft_checkpoint_of_sim(ft_checkpoint *c, ft_sim *sim);
 
 /* Writes c (its scene_text, cfg and numbers; program and spec as they
  * are; last's mu_pile as a sixth field when c->record has FT_REC_MU_PILE)
- * with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM. */
+ * with its checksum line.  FT_OK, FT_ERR_IO or FT_ERR_NOMEM; FT_ERR_ARG,
+ * before writing anything, for a checkpoint without scene_text or cfg (one
+ * only initialised, or cleared). */
 FT_EXPORT ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out);
 
 /* Reads a checkpoint from len bytes: the first line (another format

@@ -77,14 +77,14 @@ FT_EXPORT size_t ft_config_grain_count(const ft_config *cfg);
 /* Sites in row y: L for even rows, L - 1 for odd rows, 0 outside 0..H-1. */
 FT_EXPORT size_t ft_config_row_sites(const ft_config *cfg, int32_t y);
 /* The index of site (x, y) in site order (y ascending, then x ascending);
- * (x, y) must be a site. */
+ * SIZE_MAX when (x, y) is not a site. */
 FT_EXPORT size_t ft_config_site_index(const ft_config *cfg, int32_t x, int32_t y);
 
 /* 1 if (x, y) is a site of the box (R1), else 0. */
 FT_EXPORT int ft_config_is_site(const ft_config *cfg, int32_t x, int32_t y);
 /* What (x, y) holds (any position). */
 FT_EXPORT ft_cell ft_config_cell(const ft_config *cfg, int32_t x, int32_t y);
-/* Grain number i, 0 <= i < N (i is not checked). */
+/* Grain number i, 0 <= i < N; {0, 0, FT_A} for i >= N. */
 FT_EXPORT ft_grain ft_config_grain(const ft_config *cfg, size_t i);
 /* The number of the grain on (x, y), or -1 if there is none (any position). */
 FT_EXPORT int64_t ft_config_grain_at(const ft_config *cfg, int32_t x, int32_t y);
@@ -94,12 +94,14 @@ FT_EXPORT int64_t ft_config_grain_at(const ft_config *cfg, int32_t x, int32_t y)
 FT_EXPORT int ft_config_admissible(const ft_config *cfg, int32_t x, int32_t y, ft_orient o,
                                    int64_t self);
 
-/* Places a new grain (it gets number N): FT_ERR_NOT_SITE, FT_ERR_OCCUPIED,
- * or FT_ERR_INADMISSIBLE when R4 forbids it; unchanged on error. */
+/* Places a new grain (it gets number N): FT_ERR_ARG for an o that is
+ * neither FT_A nor FT_B, FT_ERR_NOT_SITE, FT_ERR_OCCUPIED, or
+ * FT_ERR_INADMISSIBLE when R4 forbids it; unchanged on error.  (A grain of
+ * another orientation is not admissible either: ft_config_admissible is 0.) */
 FT_EXPORT ft_error ft_config_place(ft_config *cfg, int32_t x, int32_t y, ft_orient o);
 /* Places a grain without R3's check, for readers that check R3 once for
  * the whole configuration and for tests that build forbidden states:
- * FT_ERR_NOT_SITE or FT_ERR_OCCUPIED. */
+ * FT_ERR_ARG (o as ft_config_place), FT_ERR_NOT_SITE or FT_ERR_OCCUPIED. */
 FT_EXPORT ft_error ft_config_place_unchecked(ft_config *cfg, int32_t x, int32_t y, ft_orient o);
 
 /* R1-R3: every grain on a site, one grain per site, list and map in
@@ -134,7 +136,7 @@ typedef struct ft_obstacle {
 } ft_obstacle;
 
 /* R9: the obstacle of the grain on (x, y) in direction d (FT_DL or FT_DR).
- * There must be a grain on (x, y). */
+ * FT_OBS_NONE for another d or when there is no grain on (x, y). */
 FT_EXPORT ft_obstacle ft_config_obstacle(const ft_config *cfg, int32_t x, int32_t y, ft_dir d);
 /* R9: 1 if the grain on (x, y) is stable (neither obstacle is NONE). */
 FT_EXPORT int ft_config_stable(const ft_config *cfg, int32_t x, int32_t y);
@@ -156,14 +158,15 @@ FT_EXPORT void ft_rng_free(ft_rng *rng);
 FT_EXPORT uint32_t ft_rng_raw(ft_rng *rng);
 /* U() = raw / 2^32, in [0, 1). */
 FT_EXPORT double ft_rng_uniform(ft_rng *rng);
-/* I(n), 1 <= n <= 2^32 - 1 (not checked): uniform in 0..n-1, consuming one
- * raw output or more (rejection). */
+/* I(n), 1 <= n <= 2^32 - 1: uniform in 0..n-1, consuming one raw output
+ * or more (rejection).  n = 0: returns 0 and draws nothing. */
 FT_EXPORT uint32_t ft_rng_index(ft_rng *rng, uint32_t n);
 /* coin() = (U() < 0.5), i.e. raw < 2^31. */
 FT_EXPORT int ft_rng_coin(ft_rng *rng);
 /* The primitives as functions of one raw output: U(raw) = raw / 2^32; I(n):
  * *k = floor(raw / floor((2^32 - 1) / n)), accepted (returns 1) when
- * k < n; coin(raw) = (U(raw) < 0.5). */
+ * k < n; coin(raw) = (U(raw) < 0.5).  ft_rng_index_of with n = 0 (no
+ * scale) returns 0 and leaves *k. */
 FT_EXPORT double ft_rng_uniform_of(uint32_t raw);
 FT_EXPORT int ft_rng_index_of(uint32_t raw, uint32_t n, uint32_t *k);
 FT_EXPORT int ft_rng_coin_of(uint32_t raw);
@@ -280,7 +283,8 @@ FT_EXPORT const char *ft_rain_stop_name(ft_rain_stop s);
  * of ft_config_new (FT_OK).  rain_stop = full. */
 FT_EXPORT ft_error ft_deposit_rain(ft_config *cfg, uint64_t max_grains, ft_rng *rng,
                                    ft_step_hook hook, void *hook_ctx);
-/* R8 with either reading of its stop (ft_deposit_rain is FT_RAIN_FULL). */
+/* R8 with either reading of its stop (ft_deposit_rain is FT_RAIN_FULL);
+ * FT_ERR_ARG for a stop outside the enum. */
 FT_EXPORT ft_error ft_deposit_rain_until(ft_config *cfg, uint64_t max_grains, ft_rain_stop stop,
                                          ft_rng *rng, ft_step_hook hook, void *hook_ctx);
 
