@@ -5,7 +5,7 @@
 
 size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook, void *hook_ctx)
 {
-    if (cfg == NULL || rng == NULL)
+    if (cfg == NULL || rng == NULL || g >= ft_config_grain_count(cfg))
         return 0;
     size_t moves = 0;
     for (;;) {

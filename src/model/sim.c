@@ -192,7 +192,7 @@ void ft_sim_tap(ft_sim *sim)
 }
 
 const ft_obs *ft_sim_observe(const ft_sim *sim) { return sim == NULL ? NULL : &sim->obs; }
-const ft_params *ft_sim_params(const ft_sim *sim) { return &sim->p; }
+const ft_params *ft_sim_params(const ft_sim *sim) { return sim == NULL ? NULL : &sim->p; }
 const ft_config *ft_sim_config(ft_sim *sim)
 {
     return sim == NULL ? NULL : sim->ops->config(sim->state);

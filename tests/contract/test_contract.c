@@ -625,10 +625,11 @@ START_TEST(reinitialised_objects)
     CASE(ft_point_analyze, (&tr, 1, &pa), FT_ERR_RANGE);
     ft_point_analysis_clear(&pa);
     ft_point_analysis_clear(&pa);
-    ft_mobility_estimate est;
+    ft_mobility_estimate est[16];
     const ft_mobility_choice *ch = NULL;
     size_t n_ch = ft_mobility_choices(&ch);
-    CASE(ft_mobility_study, (&tr, 1, ch, n_ch, 10, 1, &est), FT_ERR_RANGE);
+    ck_assert_uint_le(n_ch, 16);
+    CASE(ft_mobility_study, (&tr, 1, ch, n_ch, 10, 1, est), FT_ERR_RANGE);
 
     ft_loads loads; /* cleared: prepared for no box */
     const ft_config *cfg = ft_sim_config(s);

@@ -267,7 +267,8 @@ FT_EXPORT const char *ft_step_name(ft_step what);
 typedef void (*ft_step_hook)(void *ctx, const ft_config *cfg, ft_step what, int64_t grain);
 
 /* R7: lets grain number g fall until neither DL nor DR is admissible;
- * returns the moves made.  hook may be NULL. */
+ * returns the moves made (0, drawing nothing, for g >= N).  hook may be
+ * NULL. */
 FT_EXPORT size_t ft_deposit_fall(ft_config *cfg, size_t g, ft_rng *rng, ft_step_hook hook,
                                  void *hook_ctx);
 /* R8's two readings of when the rain stops: rain_stop = full (the default)
