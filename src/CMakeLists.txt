@@ -43,7 +43,7 @@ endfunction()
 # ------------------------------------------------ common (libc only)
 add_library(frictris_common OBJECT
   common/error.c common/buffer.c common/version.c common/text.c common/csv.c common/assert.c
-  common/number.c)
+  common/number.c common/format.c)
 frictris_target(frictris_common)
 target_include_directories(frictris_common PRIVATE
   ${FRICTRIS_INCLUDE} ${FRICTRIS_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -76,7 +76,7 @@ endif()
 # ------------------------------------------- io (the formats of FORMATS.md)
 frictris_layer(io
   io/scene.c io/map.c io/trace.c io/loads_dump.c io/drawlog.c io/sweep_file.c
-  io/sweep_index.c io/csv.c io/path.c io/manifest.c io/checkpoint.c)
+  io/sweep_index.c io/csv.c io/path.c io/manifest.c io/checkpoint.c io/print.c)
 target_link_libraries(frictris_io PUBLIC frictris_model)
 list(APPEND FRICTRIS_LIBRARIES io)
 

@@ -223,8 +223,8 @@ static ft_error verdict(ft_fit_result *r)
     for (size_t j = 0; j < r->p; j++)
         if (!isfinite(r->value[j]) || !isfinite(r->error[j])) {
             r->converged = 0;
-            snprintf(r->message, sizeof r->message, "degenerate data: %s came out as %g +- %g",
-                     r->names[j], r->value[j], r->error[j]);
+            ft_snprintf(r->message, sizeof r->message, "degenerate data: %s came out as %g +- %g",
+                        r->names[j], r->value[j], r->error[j]);
             return FT_ERR_RANGE;
         }
     return FT_OK;
@@ -338,7 +338,7 @@ static ft_error time_law_data(const double *t, const double *rho, const double *
         tmax = fmax(tmax, t[i]);
     }
     if (!(hi - lo > FT_RHO_ROUNDING)) { /* a frozen pile: no law to fit, parameters free */
-        snprintf(r->message, sizeof r->message, "every rho is %g: no law of rho(t) to fit", hi);
+        ft_snprintf(r->message, sizeof r->message, "every rho is %g: no law of rho(t) to fit", hi);
         return FT_ERR_RANGE;
     }
     *tr = (time_range){hi, fmax(hi - lo, 1e-3), first, tmax};
@@ -598,8 +598,8 @@ static ft_error fit_janssen(const double *x, const double *R, const double *sigm
     double hmean = 0;
     for (size_t i = 0; i < n; i++) {
         if (!(h[i] > 0) || !isfinite(h[i])) {
-            snprintf(r->message, sizeof r->message,
-                     "the height h = %g must be positive (point %zu)", h[i], i);
+            ft_snprintf(r->message, sizeof r->message,
+                        "the height h = %g must be positive (point %zu)", h[i], i);
             return FT_ERR_RANGE;
         }
         if (!(x[i] > 0)) {
@@ -696,8 +696,8 @@ static ft_error fit_mobility(const double *rho, const double *mu, const double *
     double dmax = 0, mlo = INFINITY, mhi = -INFINITY;
     for (size_t i = 0; i < n; i++) {
         if (!(rho[i] < rho_inf)) {
-            snprintf(r->message, sizeof r->message,
-                     "rho = %g at point %zu is not below rho_inf = %g", rho[i], i, rho_inf);
+            ft_snprintf(r->message, sizeof r->message,
+                        "rho = %g at point %zu is not below rho_inf = %g", rho[i], i, rho_inf);
             return FT_ERR_RANGE;
         }
         dmax = fmax(dmax, rho_inf - rho[i]);
@@ -961,8 +961,8 @@ void ft_fit_print(const ft_fit_result *r, const char *label, FILE *out)
     }
     fprintf(out, "%s:", label);
     for (size_t j = 0; j < r->p; j++)
-        fprintf(out, " %s = %.6g +- %.2g%s", r->names[j], r->value[j], r->error[j],
-                j + 1 < r->p ? "," : "");
-    fprintf(out, " (chi2/dof %.3g, %zu points)%s%s\n", r->chi2_dof, r->n, r->message[0] ? "; " : "",
-            r->message);
+        ft_fprintf(out, " %s = %.6g +- %.2g%s", r->names[j], r->value[j], r->error[j],
+                   j + 1 < r->p ? "," : "");
+    ft_fprintf(out, " (chi2/dof %.3g, %zu points)%s%s\n", r->chi2_dof, r->n,
+               r->message[0] ? "; " : "", r->message);
 }

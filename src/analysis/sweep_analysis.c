@@ -90,7 +90,7 @@ static double cell_value(const ft_sweep_index *t, size_t r, int c)
     if (c < 0)
         return NAN;
     const char *s = ft_sweep_index_cell(t, r, (size_t)c);
-    return strcmp(s, "inf") == 0 ? INFINITY : strtod(s, NULL);
+    return strcmp(s, "inf") == 0 ? INFINITY : ft_number_strtod(s, NULL);
 }
 
 /* The point that starts at row r of index d: every run not yet taken, in

@@ -16,14 +16,14 @@ static void num_or_empty(FILE *f, double v)
     if (isnan(v))
         fputc(',', f);
     else
-        fprintf(f, ",%.17g", v);
+        ft_fprintf(f, ",%.17g", v);
 }
 
 /* A fit's parameter j as ",value,error", or ",," when it was not fitted. */
 static void value_or_empty(FILE *f, const ft_fit_result *r, size_t j)
 {
     if (r->converged && j < r->p)
-        fprintf(f, ",%.17g,%.17g", r->value[j], r->error[j]);
+        ft_fprintf(f, ",%.17g,%.17g", r->value[j], r->error[j]);
     else
         fputs(",,", f);
 }
@@ -61,9 +61,9 @@ void ft_sweep_analysis_print_boxes(const ft_sweep_analysis *a, FILE *out)
         char label[96];
         const sweep_box *bx = &a->boxes[b];
         if (isfinite(bx->height) && bx->height != bx->width)
-            snprintf(label, sizeof label, "F2 W = %g, H = %g", bx->width, bx->height);
+            ft_snprintf(label, sizeof label, "F2 W = %g, H = %g", bx->width, bx->height);
         else
-            snprintf(label, sizeof label, "F2 L = %g", bx->width);
+            ft_snprintf(label, sizeof label, "F2 L = %g", bx->width);
         ft_fit_print(&a->st.box[b].f2, label, out);
     }
 }
@@ -75,11 +75,11 @@ static void print_reported(FILE *out, const ft_sweep_analysis *a, const char *la
     if (!r->converged)
         return;
     double e = ft_sweep_reported_err(a->boot ? &a->q[q] : NULL, r->error[j] * birge(r));
-    fprintf(out, "%s: %.6g +- %.2g (fit error %.2g, chi2/dof %.3g", label, r->value[j], e,
-            r->error[j], r->chi2_dof);
+    ft_fprintf(out, "%s: %.6g +- %.2g (fit error %.2g, chi2/dof %.3g", label, r->value[j], e,
+               r->error[j], r->chi2_dof);
     if (a->boot)
-        fprintf(out, "; bootstrap 16-84%%: %.4g .. %.4g of %zu", a->q[q].lo, a->q[q].hi,
-                a->q[q].fitted);
+        ft_fprintf(out, "; bootstrap 16-84%%: %.4g .. %.4g of %zu", a->q[q].lo, a->q[q].hi,
+                   a->q[q].fitted);
     fputs(")\n", out);
 }
 
@@ -117,7 +117,7 @@ ft_error ft_sweep_analysis_write_thresholds(const ft_sweep_analysis *a, FILE *f)
         for (int side = 0; side < 2; side++) { /* a box the sweep does not list is empty */
             double v = side == 0 ? bx->width : bx->height;
             if (isfinite(v))
-                fprintf(f, "%s%.17g", side ? "," : "", v);
+                ft_fprintf(f, "%s%.17g", side ? "," : "", v);
             else
                 fputs(side ? "," : "", f);
         }
@@ -151,12 +151,12 @@ static void summary_quantity(FILE *f, const ft_sweep_analysis *a, const char *ke
     if (!r->converged)
         return;
     const ft_bootstrap_summary *q = a->boot ? &a->q[Q_AT(a, g)] : NULL;
-    fprintf(f, "%s %.17g\n%s_fit_err %.17g\n%s_chi2_dof %.17g\n%s_err %.17g\n", key, r->value[j],
-            key, r->error[j], key, r->chi2_dof, key,
-            ft_sweep_reported_err(q, r->error[j] * birge(r)));
+    ft_fprintf(f, "%s %.17g\n%s_fit_err %.17g\n%s_chi2_dof %.17g\n%s_err %.17g\n", key, r->value[j],
+               key, r->error[j], key, r->chi2_dof, key,
+               ft_sweep_reported_err(q, r->error[j] * birge(r)));
     if (q != NULL && q->fitted > 0)
-        fprintf(f, "%s_boot_median %.17g\n%s_boot_lo %.17g\n%s_boot_hi %.17g\n", key, q->median,
-                key, q->lo, key, q->hi);
+        ft_fprintf(f, "%s_boot_median %.17g\n%s_boot_lo %.17g\n%s_boot_hi %.17g\n", key, q->median,
+                   key, q->lo, key, q->hi);
     if (q != NULL)
         fprintf(f, "%s_boot_n %zu\n", key, q->fitted);
 }
@@ -188,8 +188,8 @@ ft_error ft_sweep_analysis_write_summary(const ft_sweep_analysis *a, FILE *f)
     if (s7->converged)
         fprintf(f, "F7_points %zu\n", s7->n);
     if (c7->converged)
-        fprintf(f, "F7_chi0 %.17g\nF7_chi0_err %.17g\nF7_birge %.17g\n", c7->value[0], c7->error[0],
-                a->st.f7_birge);
+        ft_fprintf(f, "F7_chi0 %.17g\nF7_chi0_err %.17g\nF7_birge %.17g\n", c7->value[0],
+                   c7->error[0], a->st.f7_birge);
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
 
@@ -296,7 +296,7 @@ ft_error ft_sweep_analysis_write_windows(const ft_sweep_analysis *a, size_t p, F
     fputs("t,rho,sigma,f1,f8\n", f);
     for (size_t k = 0; k < pa->windows; k++) {
         double t = pa->window_t[k];
-        fprintf(f, "%.17g,%.17g,%.17g", t, pa->window_rho[k], pa->window_sigma[k]);
+        ft_fprintf(f, "%.17g,%.17g,%.17g", t, pa->window_rho[k], pa->window_sigma[k]);
         num_or_empty(f, pa->f1.converged ? ft_fit_inverse_log_at(pa->f1.value, t) : NAN);
         num_or_empty(f, pa->f8.converged ? ft_fit_stretched_exp_at(pa->f8.value, t) : NAN);
         fputc('\n', f);
@@ -312,8 +312,8 @@ ft_error ft_sweep_analysis_write_mobility(const ft_sweep_analysis *a, size_t p, 
         double fit = pa->f5.converged
                          ? ft_fit_mobility_at(pa->f5.value, pa->rho_inf, pa->mobility_rho[k])
                          : NAN;
-        fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", pa->mobility_rho[k], pa->mobility_mu[k],
-                pa->mobility_sigma[k], fit);
+        ft_fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", pa->mobility_rho[k], pa->mobility_mu[k],
+                   pa->mobility_sigma[k], fit);
     }
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
@@ -407,7 +407,7 @@ ft_error ft_sweep_analysis_write_walls_at_threshold(const ft_sweep_analysis *a, 
         const double row[8] = {a->boxes[b].width,         a->boxes[b].height, wc_star, R, Re, h,
                                ft_fit_janssen_at(1.0, h), x_zero(a, b)};
         if (!isnan(row[0]))
-            fprintf(f, "%.17g", row[0]);
+            ft_fprintf(f, "%.17g", row[0]);
         for (size_t j = 1; j < 8; j++)
             num_or_empty(f, row[j]);
         fputc('\n', f);

@@ -47,7 +47,7 @@ void ft_diag_set(ft_diag *diag, ft_error code, const char *file, size_t line, si
     diag->column = column;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(diag->text, sizeof diag->text, fmt, ap);
+    ft_vsnprintf(diag->text, sizeof diag->text, fmt, ap);
     va_end(ap);
 }
 
@@ -60,7 +60,7 @@ static void append(char *buf, size_t size, size_t *used, const char *fmt, ...)
         return;
     va_list ap;
     va_start(ap, fmt);
-    int k = vsnprintf(buf + *used, size - *used, fmt, ap);
+    int k = ft_vsnprintf(buf + *used, size - *used, fmt, ap);
     va_end(ap);
     if (k > 0)
         *used += (size_t)k < size - *used ? (size_t)k : size - *used;

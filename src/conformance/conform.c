@@ -163,7 +163,7 @@ static void real_text(double v, char *buf, size_t size)
     if (isinf(v))
         snprintf(buf, size, "inf");
     else
-        snprintf(buf, size, "%.17g", v);
+        ft_snprintf(buf, size, "%.17g", v);
 }
 
 /* "rho,mu,N", "none". */

@@ -95,7 +95,7 @@ static void json_hex(FILE *f, double v)
     if (isinf(v))
         fputs("\"inf\"", f);
     else
-        fprintf(f, "\"%a\"", v);
+        ft_fprintf(f, "\"%a\"", v);
 }
 
 /* The rows of a map, top first, as a JSON array of strings. */
@@ -224,11 +224,12 @@ static void rng_edges(FILE *f)
             int32_t dx, dy;
             double u = ft_rng_uniform_of(uraw[r]);
             ft_excitation_target(u, u, pups[k], &dx, &dy); /* u3: with 4 free neighbours */
-            fprintf(f,
-                    "%s\n      {\"p_up\": %g, \"raw\": %lu, \"u1\": \"%s\", \"u2\": \"%s\", "
-                    "\"u3\": \"%s\"}",
-                    first ? "" : ",", pups[k], (unsigned long)uraw[r], dy > 0 ? "up" : "down",
-                    dx < 0 ? "left" : "right", ft_drawlog_turn_outcome(ft_excitation_turns(4, u)));
+            ft_fprintf(f,
+                       "%s\n      {\"p_up\": %g, \"raw\": %lu, \"u1\": \"%s\", \"u2\": \"%s\", "
+                       "\"u3\": \"%s\"}",
+                       first ? "" : ",", pups[k], (unsigned long)uraw[r], dy > 0 ? "up" : "down",
+                       dx < 0 ? "left" : "right",
+                       ft_drawlog_turn_outcome(ft_excitation_turns(4, u)));
             first = 0;
         }
     fputs("\n    ]\n  }\n}\n", f);
@@ -510,8 +511,8 @@ static const char *shortest(double v, char *buf, size_t size)
         return buf;
     }
     for (int digits = 1; digits <= 17; digits++) {
-        snprintf(buf, size, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v)
+        ft_snprintf(buf, size, "%.*g", digits, v);
+        if (ft_number_strtod(buf, NULL) == v)
             break;
     }
     return buf;

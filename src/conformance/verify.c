@@ -115,13 +115,14 @@ static size_t split(char *s, char sep, char **field, size_t max)
     return n;
 }
 
-/* Same number?  Both read with strtod; equal bit for bit.  *parsed = 0 if
- * either is not a number. */
+/* Same number?  Both read as strtod reads them in the C locale
+ * (ft_number_strtod, whatever the locale); equal bit for bit.  *parsed = 0
+ * if either is not a number. */
 static bool same_value(const char *a, const char *b, bool *parsed)
 {
     char *ea, *eb;
     errno = 0;
-    double x = strtod(a, &ea), y = strtod(b, &eb);
+    double x = ft_number_strtod(a, &ea), y = ft_number_strtod(b, &eb);
     *parsed = *a != '\0' && *b != '\0' && *ea == '\0' && *eb == '\0';
     if (!*parsed)
         return strcmp(a, b) == 0;

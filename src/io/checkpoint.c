@@ -66,7 +66,7 @@ static void put(hashed_out *h, const char *fmt, ...)
     char line[256];
     va_list ap;
     va_start(ap, fmt);
-    int n = vsnprintf(line, sizeof line, fmt, ap);
+    int n = ft_vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
     (void)hashed_sink(h, line, (size_t)n);
 }

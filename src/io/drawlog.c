@@ -26,10 +26,10 @@ static void write_header(FILE *out, const ft_params *p)
     if (isinf(p->w_c))
         fputs(" w_c=inf", out);
     else
-        fprintf(out, " w_c=%.17g", p->w_c);
-    fprintf(out, " p_up=%.17g q=%.17g seed=%lu taps=%llu init=%s schedule=%s", p->p_up, p->q,
-            (unsigned long)p->seed, (unsigned long long)p->taps, ft_init_name(p->init),
-            ft_schedule_name(p->schedule));
+        ft_fprintf(out, " w_c=%.17g", p->w_c);
+    ft_fprintf(out, " p_up=%.17g q=%.17g seed=%lu taps=%llu init=%s schedule=%s", p->p_up, p->q,
+               (unsigned long)p->seed, (unsigned long long)p->taps, ft_init_name(p->init),
+               ft_schedule_name(p->schedule));
     if (p->rain_stop != FT_RAIN_FULL) /* R8: as the scene's text, only when not the default */
         fprintf(out, " rain_stop=%s", ft_rain_stop_name(p->rain_stop));
     fputc('\n', out);
@@ -91,7 +91,7 @@ static void outcome(const ft_drawlog *log, const ft_draw *d, char *buf, size_t s
     else if (w == FT_PURPOSE_U3)
         snprintf(buf, size, "%s", ft_drawlog_turn_outcome(u < 0.5));
     else
-        snprintf(buf, size, "U=%a", u);
+        ft_snprintf(buf, size, "U=%a", u);
 }
 
 static void on_draw(void *ctx, const ft_draw *d)

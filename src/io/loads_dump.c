@@ -11,15 +11,16 @@
 ft_error ft_loads_dump_write(const ft_config *cfg, const ft_loads *loads, FILE *out)
 {
     const ft_totals *t = &loads->totals;
-    int bad = fprintf(out, "N %zu\nF %a\nWL %a\nWR %a\nU %a\n", ft_config_grain_count(cfg), t->F,
-                      t->WL, t->WR, t->U) < 0;
+    int bad = ft_fprintf(out, "N %zu\nF %a\nWL %a\nWR %a\nU %a\n", ft_config_grain_count(cfg), t->F,
+                         t->WL, t->WR, t->U) < 0;
     int32_t L = ft_config_width(cfg), H = ft_config_height(cfg);
     for (int32_t y = 0; y < H && !bad; y++)
         for (int32_t x = y & 1; x <= 2 * L - 2; x += 2) {
             ft_cell c = ft_config_cell(cfg, x, y);
             if (c == FT_CELL_A || c == FT_CELL_B)
-                bad |= fprintf(out, "%ld %ld %c %a\n", (long)x, (long)y, c == FT_CELL_A ? 'A' : 'B',
-                               loads->load[ft_config_site_index(cfg, x, y)]) < 0;
+                bad |= ft_fprintf(out, "%ld %ld %c %a\n", (long)x, (long)y,
+                                  c == FT_CELL_A ? 'A' : 'B',
+                                  loads->load[ft_config_site_index(cfg, x, y)]) < 0;
         }
     return bad ? FT_ERR_IO : FT_OK;
 }

@@ -662,7 +662,7 @@ static int put_real(FILE *out, const char *key, double v)
 {
     if (isinf(v))
         return fprintf(out, "%s = inf\n", key);
-    return fprintf(out, "%s = %.17g\n", key, v);
+    return ft_fprintf(out, "%s = %.17g\n", key, v);
 }
 
 /* init = map:PATH, quoted when the line syntax could not carry PATH as it

@@ -38,11 +38,11 @@ size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf)
     int n = snprintf(buf, FT_TRACE_LINE_MAX, "%" PRIu64, obs->t);
     for (int k = 0; k < 4; k++)
         if (record & (1u << k))
-            n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", v[k]);
+            n += ft_snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", v[k]);
     if (record & FT_REC_N)
         n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%zu", obs->N);
     if (record & FT_REC_MU_PILE) /* R12: last, after N */
-        n += snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", obs->mu_pile);
+        n += ft_snprintf(buf + n, FT_TRACE_LINE_MAX - (size_t)n, ",%.17g", obs->mu_pile);
     buf[n++] = '\n';
     buf[n] = '\0';
     return (size_t)n;

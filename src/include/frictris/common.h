@@ -35,6 +35,10 @@
  *    (ft_exact_set_out_of_memory, exact.h).  They keep no global state but
  *    GSL's error handler, swapped during a fit (analysis.h), and GMP's
  *    memory functions with their counters once that handler is installed.
+ *  - Locale: no reader or writer depends on it.  Numbers are read by
+ *    ft_number_real and ft_number_strtod and written by ft_snprintf (and
+ *    io.h's ft_fprintf), as the C locale spells them, whatever
+ *    setlocale or uselocale the host called (spec/FORMATS.md section 0).
  *  - Units: positions are lattice points (x, y) of spec/MODEL.md R1; loads
  *    are in grain weights (w_b = 1); times are in taps.
  */
@@ -43,6 +47,7 @@
 
 #include "frictris/export.h"
 
+#include <stdarg.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -203,8 +208,10 @@ typedef enum ft_number_verdict {
     FT_NUMBER_OVERFLOW,  /* an integer above 2^64 - 1, a real that
                            overflows binary64 (1e999) */
     FT_NUMBER_UNDERFLOW, /* a non-zero real that rounds to 0 */
-    FT_NUMBER_LOCALE,    /* strtod disagrees with the grammar (LC_NUMERIC) */
-    FT_NUMBER_NOMEM,     /* a copy of a very long field could not be made */
+    FT_NUMBER_LOCALE,    /* never returned: the reader does not depend on
+                           the locale (kept so that the values keep their
+                           numbers) */
+    FT_NUMBER_NOMEM,     /* never returned: the reader allocates nothing */
     FT_NUMBER_SIGN       /* a leading '-' or '+': no field has a sign */
 } ft_number_verdict;
 
@@ -215,8 +222,9 @@ typedef enum ft_number_verdict {
  * only.  Ranges are the caller's. */
 FT_EXPORT ft_number_verdict ft_number_uint(const char *s, size_t len, uint64_t *out, size_t *stop);
 
-/* The whole of s[0 .. len) as a finite binary64, rounded to nearest by
- * strtod in the C locale: decimal (digits, an optional fraction '.', an
+/* The whole of s[0 .. len) as a finite binary64, rounded to nearest as
+ * strtod rounds in the C locale, whatever the locale (LC_NUMERIC is never
+ * consulted; thread-safe, no allocation): decimal (digits, an optional fraction '.', an
  * optional exponent e[+-]digits; at least one digit before or after the
  * point) or C99 hexadecimal (0x, hex digits, an optional fraction, an
  * optional exponent p[+-]digits).  No sign, no "inf" or "nan" (readers
@@ -230,6 +238,49 @@ FT_EXPORT size_t ft_number_real_prefix(const char *s, size_t len, bool *nonzero)
 
 /* A static phrase for a verdict ("not a number", "too large", ...). */
 FT_EXPORT const char *ft_number_verdict_text(ft_number_verdict v);
+
+/* strtod in the C locale, whatever the process's or the thread's locale:
+ * leading C spaces (" \t\n\v\f\r"), an optional sign, then "inf",
+ * "infinity", "nan", "nan(CHARS)" (any case), a decimal or a hexadecimal
+ * number (the grammar above, as long a prefix as it reads); *end (may be
+ * NULL) past what was read, s when nothing was (the result is then 0).
+ * errno: ERANGE as strtod sets it.  Correctly rounded however long the
+ * digits; thread-safe; no allocation. */
+FT_EXPORT double ft_number_strtod(const char *s, char **end);
+
+/* ------------------------------------------------- locale-free formatting */
+
+/* printf in the C locale, whatever the process's or the thread's locale
+ * (no LC_NUMERIC, no setlocale or uselocale; thread-safe, no allocation):
+ * every library writer and message formats through these, so that "%.17g"
+ * and "%a" spell a double as printf does in the C locale, byte for byte,
+ * for every double (subnormal, -0, "inf", "-inf", "nan", "-nan"; decimal
+ * ties rounded to even, as glibc in the default rounding mode).
+ * Conversions: d i o u x X p c s % with their flags, width, precision and
+ * length modifiers (hh h l ll z j t), and the reals a A e E g G (with l or
+ * no length modifier; flags - + space 0, and # for e E g G; a width; a
+ * precision except for a A).  A width or a precision above
+ * FT_FORMAT_PRECISION_MAX (except the precision of s), %f, %n, long double
+ * (L), wide characters (%lc, %ls) and the locale's flags (' and I) are
+ * refused: -1 with errno EINVAL, what came before the refused conversion
+ * having been written. */
+#define FT_FORMAT_PRECISION_MAX 120
+
+/* A sink: writes text[0 .. len) (not NUL-terminated); 0, or non-zero to
+ * stop the formatting (which returns -1, errno being the sink's). */
+typedef int (*ft_format_put)(void *ctx, const char *text, size_t len);
+
+/* Formats into put; returns the number of bytes given to it, or -1
+ * (EINVAL: a refused conversion; EOVERFLOW: more than INT_MAX bytes; or
+ * the sink's failure). */
+FT_EXPORT int ft_format_to(ft_format_put put, void *ctx, const char *fmt, va_list ap)
+    FT_PRINTF(3, 0);
+
+/* As vsnprintf and snprintf: at most size - 1 bytes and a NUL into buf
+ * (nothing when size = 0); returns the length the whole needs, or -1
+ * (EINVAL, EOVERFLOW). */
+FT_EXPORT int ft_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap) FT_PRINTF(3, 0);
+FT_EXPORT int ft_snprintf(char *buf, size_t size, const char *fmt, ...) FT_PRINTF(3, 4);
 
 /* ------------------------------------------------------------------- CSV */
 

@@ -6,8 +6,9 @@
  * (the caller reads files, with its own caps and messages) and refuse
  * anything the format does not allow with a diagnostic naming the file,
  * line and column; writers take a stdio stream and report FT_ERR_IO when
- * writing fails.  Nothing here opens, creates or renames files.  The
- * conventions are common.h's.
+ * writing fails.  Nothing here opens, creates or renames files.  No reader
+ * or writer depends on the locale (common.h).  The conventions are
+ * common.h's.
  */
 #ifndef FRICTRIS_IO_H
 #define FRICTRIS_IO_H
@@ -19,6 +20,16 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* ------------------------------------------- locale-free stream output */
+
+/* fprintf in the C locale, whatever the host's locale: common.h's
+ * ft_snprintf written to out (no allocation, no locale; the conversions
+ * and refusals are ft_format_to's).  Every writer of io, analysis and
+ * conformance writes its numbers through it.  Returns the bytes written,
+ * or -1 (errno: the stream's, or EINVAL for a refused conversion). */
+FT_EXPORT int ft_fprintf(FILE *out, const char *fmt, ...) FT_PRINTF(2, 3);
+FT_EXPORT int ft_vfprintf(FILE *out, const char *fmt, va_list ap) FT_PRINTF(2, 0);
 
 /* ------------------------------------------------ scenes (FORMATS.md 1) */
 
