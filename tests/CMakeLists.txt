@@ -38,6 +38,7 @@ frictris_check_test(unit/test_tap unit)
 frictris_check_test(unit/test_scene unit)
 frictris_check_test(unit/test_map unit)
 frictris_check_test(unit/test_io unit)
+frictris_check_test(unit/test_number unit)
 frictris_check_test(unit/test_fit unit)
 frictris_check_test(unit/test_plan unit)
 frictris_check_test(unit/test_analysis unit)
@@ -219,3 +220,14 @@ set_tests_properties(bench/accuracy-quick PROPERTIES LABELS "bench" TIMEOUT 300)
 # and coverage on synthetic sweeps (label python: the default preset only).
 add_subdirectory(analysis2)
 add_subdirectory(known)
+
+# Issue 22, bug 5: every format the libraries write, through the public API,
+# under de_DE.UTF-8 and fr_FR.UTF-8 (decimal comma) has the C locale's bytes
+# and reads back (FORMATS.md section 0, "Locale"); a missing locale fails
+# (.ci/install-deps generates both).
+add_executable(locale_formats locale.c)
+frictris_target(locale_formats)
+target_link_libraries(locale_formats PRIVATE frictris_conformance frictris_analysis frictris_io
+                      frictris_model m)
+add_test(NAME locale/formats COMMAND locale_formats)
+set_tests_properties(locale/formats PROPERTIES LABELS "unit" TIMEOUT 120)
