@@ -1,7 +1,7 @@
 /* format.c - the one formatter of every library writer and message
  * (common.h, "Locale-free formatting"; spec/FORMATS.md section 0,
  * "Numbers"): printf's conversions into a buffer or a caller's sink, with
- * every real ("%.17g", "%g", "%e", "%a") written here from the exact
+ * every real ("%.17g", "%g", "%e", "%f", "%a") written here from the exact
  * binary value, digit by digit, so that no writer follows LC_NUMERIC and
  * the bytes are those of printf in the C locale (ties of decimal rounding
  * to even, as glibc in the default rounding mode).  No global state, no
@@ -143,7 +143,7 @@ typedef struct spec {
 } spec;
 
 /* The text of one conversion, in a piece that is padded to the width. */
-#define PIECE_MAX (FT_FORMAT_PRECISION_MAX + 40)
+#define PIECE_MAX (DIGITS_MAX + FT_FORMAT_PRECISION_MAX + 40) /* %f of DBL_MAX: 309 digits */
 typedef struct piece {
     char text[PIECE_MAX];
     size_t len;
@@ -222,6 +222,46 @@ static void put_decimal(piece *p, double a, char conv, int prec, bool hash)
     }
 }
 
+/* %f of |v| (finite) at precision prec: the digits rounded at the
+ * prec-th place after the point, ties to even. */
+static void put_fixed(piece *p, double a, int prec, bool hash)
+{
+    char dig[DIGITS_MAX + FT_FORMAT_PRECISION_MAX + 2];
+    if (prec < 0)
+        prec = 6;
+    int point = 1;
+    size_t n = 0;
+    if (a != 0.0)
+        n = exact_digits(a, dig, &point);
+    long sig = (long)point + prec; /* the digits kept */
+    if (sig >= 1) {
+        int before = point;
+        round_digits(dig, n, (size_t)sig, &point);
+        if (point != before) /* 9...9 became 10...0: one more integer digit */
+            dig[sig++] = '0';
+    } else {
+        bool up = false;
+        for (size_t i = 1; sig == 0 && i < n && !up; i++)
+            up = dig[i] != '0';
+        up = sig == 0 && n > 0 && (dig[0] > '5' || (dig[0] == '5' && up));
+        dig[0] = up ? '1' : '0'; /* 10^-prec, or 0 */
+        point = up ? 1 - prec : 1;
+        sig = up ? 1 : 1 + prec;
+        memset(dig + 1, '0', (size_t)sig - 1);
+    }
+    if (point > 0) {
+        put_text(p, dig, (size_t)point);
+    } else {
+        put_char(p, '0');
+    }
+    if (prec > 0 || hash)
+        put_char(p, '.');
+    for (int i = point; i < 0 && i - point < prec; i++)
+        put_char(p, '0');
+    size_t from = point > 0 ? (size_t)point : 0;
+    put_text(p, dig + from, (size_t)sig - from);
+}
+
 /* %a of |v| (finite): glibc's spelling, exact (0x1.8p+1, 0x0.0000000000001p-1022,
  * 0x0p+0). */
 static void put_hex(piece *p, double a, bool upper)
@@ -247,7 +287,7 @@ static ft_error real_conversion(const spec *s, va_list *ap, piece *p)
     if (strcmp(s->length, "") != 0 && strcmp(s->length, "l") != 0)
         return FT_ERR_ARG; /* long double: not written by any format */
     double v = va_arg(*ap, double);
-    bool upper = s->conv == 'A' || s->conv == 'E' || s->conv == 'G';
+    bool upper = s->conv == 'A' || s->conv == 'E' || s->conv == 'F' || s->conv == 'G';
     if (signbit(v))
         put_char(p, '-');
     else if (s->plus || s->space)
@@ -260,6 +300,8 @@ static ft_error real_conversion(const spec *s, va_list *ap, piece *p)
         if (s->precision >= 0 || s->hash)
             return FT_ERR_ARG;
         put_hex(p, fabs(v), upper);
+    } else if (s->conv == 'f' || s->conv == 'F') {
+        put_fixed(p, fabs(v), s->precision, s->hash);
     } else {
         put_decimal(p, fabs(v), s->conv, s->precision, s->hash);
     }
@@ -357,7 +399,7 @@ static ft_error parse_spec(const char **fmt, va_list *ap, spec *s)
     }
     s->conv = *f;
     *fmt = *f != '\0' ? f + 1 : f;
-    if (w > FT_FORMAT_PRECISION_MAX || *f == '\0' || strchr("diouxXpcsaAeEgG%", *f) == NULL)
+    if (w > FT_FORMAT_PRECISION_MAX || *f == '\0' || strchr("diouxXpcsaAeEfFgG%", *f) == NULL)
         return FT_ERR_ARG;
     if (strchr("sc%", *f) == NULL && prec > FT_FORMAT_PRECISION_MAX)
         return FT_ERR_ARG;
@@ -430,7 +472,7 @@ static ft_error conversion(out *o, const spec *s, va_list *ap)
         return FT_OK;
     }
     piece p = {{0}, 0, 0};
-    bool real = strchr("aAeEgG", s->conv) != NULL;
+    bool real = strchr("aAeEfFgG", s->conv) != NULL;
     ft_error err = real ? real_conversion(s, ap, &p) : int_conversion(s, ap, &p);
     if (err != FT_OK)
         return err;

@@ -75,9 +75,10 @@ static void enter(const char *name)
     ck_assert(c_locale != (locale_t)0);
 }
 
-static const char *const formats[] = {"%.17g", "%a",    "%g",     "%.6g",    "%.2g", "%.3g",
-                                      "%.4g",  "%e",    "%.0e",   "%.20g",   "%A",   "%G",
-                                      "%+g",   "% .5e", "%12.4g", "%-9.3g|", "%#g",  "%.*g"};
+static const char *const formats[] = {"%.17g",  "%a",      "%g",    "%.6g", "%.2g", "%.3g", "%.4g",
+                                      "%e",     "%.0e",    "%.20g", "%A",   "%G",   "%+g",  "% .5e",
+                                      "%12.4g", "%-9.3g|", "%#g",   "%f",   "%.1f", "%.0f", "%.3f",
+                                      "%#.0f",  "%.20f",   "%F",    "%.*g"};
 
 static void format_under(const char *name)
 {
@@ -186,7 +187,8 @@ START_TEST(refused_conversions)
     char buf[32];
     const char *quote = "%'d"; /* not a literal: the compiler refuses the flag */
     ck_assert_int_eq(ft_snprintf(buf, sizeof buf, quote, 1000), -1);
-    ck_assert_int_eq(ft_snprintf(buf, sizeof buf, "%f", 1.0), -1);
+    ck_assert_int_eq(ft_snprintf(buf, sizeof buf, "%f", 1.0), 8);
+    ck_assert_str_eq(buf, "1.000000");
     ck_assert_int_eq(ft_snprintf(buf, sizeof buf, "%Lg", 1.0L), -1);
     ck_assert_int_eq(
         ft_snprintf(buf, sizeof buf, "x%s %zu %llx %c%%", "ab", (size_t)7, 0xabcull, 'q'), 12);

@@ -257,10 +257,10 @@ FT_EXPORT double ft_number_strtod(const char *s, char **end);
  * for every double (subnormal, -0, "inf", "-inf", "nan", "-nan"; decimal
  * ties rounded to even, as glibc in the default rounding mode).
  * Conversions: d i o u x X p c s % with their flags, width, precision and
- * length modifiers (hh h l ll z j t), and the reals a A e E g G (with l or
- * no length modifier; flags - + space 0, and # for e E g G; a width; a
- * precision except for a A).  A width or a precision above
- * FT_FORMAT_PRECISION_MAX (except the precision of s), %f, %n, long double
+ * length modifiers (hh h l ll z j t), and the reals a A e E f F g G (with l
+ * or no length modifier; flags - + space 0, and # for e E f F g G; a
+ * width; a precision except for a A).  A width or a precision above
+ * FT_FORMAT_PRECISION_MAX (except the precision of s), %n, long double
  * (L), wide characters (%lc, %ls) and the locale's flags (' and I) are
  * refused: -1 with errno EINVAL, what came before the refused conversion
  * having been written. */
