@@ -483,6 +483,10 @@ static ft_error conversion(out *o, const spec *s, va_list *ap)
 
 int ft_format_to(ft_format_put put, void *ctx, const char *fmt, va_list ap)
 {
+    if (put == NULL || fmt == NULL) {
+        errno = EINVAL;
+        return -1;
+    }
     out o = {put, ctx, 0, false};
     va_list args;
     va_copy(args, ap);
@@ -532,6 +536,12 @@ static int put_buffer(void *ctx, const char *text, size_t len)
 
 int ft_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap)
 {
+    if ((buf == NULL && size > 0) || fmt == NULL) {
+        if (buf != NULL && size > 0)
+            buf[0] = '\0';
+        errno = EINVAL;
+        return -1;
+    }
     buffer_sink b = {buf, size, 0};
     int n = ft_format_to(put_buffer, &b, fmt, ap);
     if (size > 0)

@@ -9,6 +9,7 @@
 
 #include "common/assert.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
@@ -199,6 +200,12 @@ static bool starts_with_word(const char *s, const char *w)
 
 double ft_number_strtod(const char *s, char **end)
 {
+    if (s == NULL) {
+        if (end != NULL)
+            *end = NULL;
+        errno = EINVAL;
+        return 0;
+    }
     const char *p = s;
     while (*p == ' ' || (*p >= '\t' && *p <= '\r'))
         p++;

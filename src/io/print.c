@@ -2,6 +2,7 @@
  * a stream, for every writer of io, analysis and conformance. */
 #include "frictris/io.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 
@@ -12,6 +13,10 @@ static int put_stream(void *ctx, const char *text, size_t len)
 
 int ft_vfprintf(FILE *out, const char *fmt, va_list ap)
 {
+    if (out == NULL) {
+        errno = EINVAL;
+        return -1;
+    }
     return ft_format_to(put_stream, out, fmt, ap);
 }
 

@@ -106,6 +106,12 @@ def main(argv):
         allowed = ALWAYS_NULL_OK | null_ok.get(f["name"], set())
         parsed = [parse_param(p) for p in f["params"]]
         frees = re.search(r"_(free|clear)$", f["name"]) is not None
+        if any(b == "va_list" for (_, _, b, _) in parsed):
+            # no va_list can be made outside a variadic function: the
+            # hand-written cases of TEST.c cover these
+            if hand.get(f["name"], 0) == 0:
+                uncovered.append(f["name"])
+            continue
         for k, p in enumerate(f["params"]):
             if not is_pointer(p, fnptrs):
                 continue

@@ -21,7 +21,9 @@
 #include <frictris/frictris.h>
 
 #include <check.h>
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,6 +68,7 @@ NULL_OK(ft_sweep_path_place, line, col)
 NULL_OK(ft_sweep_place, line, col)
 NULL_OK(ft_manifest_write_head, map_text)
 NULL_OK(ft_checksum, data)
+NULL_OK(ft_number_strtod, end)
 NULL_OK(ft_config_check_box, sites)
 NULL_OK(ft_config_check, why)
 NULL_OK(ft_config_check_exclusion, x, y)
@@ -108,6 +111,8 @@ NULL_RESULT(ft_fit_mobility_at, NAN)
 NULL_RESULT(ft_sweep_analysis_point_x, NAN)
 NULL_RESULT(ft_conform_shrink, -1)
 NULL_RESULT(ft_text_word_end, 0)
+NULL_RESULT(ft_snprintf, -1)
+NULL_RESULT(ft_fprintf, -1)
 
 /* ------------------------------------------------------------ fixtures */
 
@@ -254,6 +259,39 @@ typedef struct gen_case {
     const char *function, *argument;
     void (*run)(fx *f);
 } gen_case;
+
+/* The va_list functions, called through variadic fronts (a va_list can be
+ * made only there): CASE_VA(fn, args, want) calls via_fn(args). */
+static int put_none(void *ctx, const char *text, size_t len)
+{
+    (void)ctx, (void)text, (void)len;
+    return 0;
+}
+static int via_ft_format_to(bool put, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = ft_format_to(put ? put_none : NULL, NULL, fmt, ap);
+    va_end(ap);
+    return n;
+}
+static int via_ft_vsnprintf(char *buf, size_t size, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = ft_vsnprintf(buf, size, fmt, ap);
+    va_end(ap);
+    return n;
+}
+static int via_ft_vfprintf(FILE *out, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = ft_vfprintf(out, fmt, ap);
+    va_end(ap);
+    return n;
+}
+#define CASE_VA(fn, args, want) ck_assert_int_eq(via_##fn args, want)
 
 #include "contract_gen.c"
 
@@ -544,6 +582,42 @@ START_TEST(zero_sizes)
     CASE_INT(ft_csv_split, (csv, cell, 0), 1); /* more than max = 0 fields */
     CASE_INT(ft_checksum, (FT_CHECKSUM_INIT, NULL, 0), FT_CHECKSUM_INIT);
     CASE_INT(ft_checksum, (FT_CHECKSUM_INIT, NULL, 9), FT_CHECKSUM_INIT);
+    /* the locale-free formatter: NULL where the contract forbids it is -1
+     * and EINVAL; buf = NULL with size 0 measures, as snprintf */
+    char small[8] = "xxxxxxx";
+    errno = 0;
+    CASE_INT(ft_snprintf, (NULL, 0, "%d", 12345), 5);
+    CASE_INT(ft_snprintf, (small, sizeof small, "%s", "ok"), 2);
+    CASE_INT(ft_snprintf, (small, 0, "%d", 1), 1);
+    ck_assert_str_eq(small, "ok");
+    CASE_INT(ft_snprintf, (NULL, 4, "%d", 1), -1);
+    ck_assert_int_eq(errno, EINVAL);
+    /* refused conversions (formats not literal: the compiler would check
+     * them; each is refused before its argument is read): a locale flag,
+     * %n, long double, a precision above FT_FORMAT_PRECISION_MAX */
+    static const char *refused[] = {"%'d", "%n", "%Lg", "%.121g", "%ls"};
+    for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
+        errno = 0;
+        const char *volatile fmt = refused[k];
+        ck_assert_msg(ft_snprintf(small, sizeof small, fmt, 1) == -1 && errno == EINVAL, "%s",
+                      refused[k]);
+    }
+    CASE_VA(ft_format_to, (true, NULL), -1);
+    CASE_VA(ft_format_to, (false, "x"), -1);
+    CASE_VA(ft_format_to, (true, "%.17g", 0.1), 19);
+    CASE_VA(ft_vsnprintf, (small, sizeof small, NULL), -1);
+    ck_assert_str_eq(small, "");
+    CASE_VA(ft_vsnprintf, (NULL, 3, "x"), -1);
+    CASE_VA(ft_vsnprintf, (NULL, 0, "%a", 1.0), 6);
+    CASE_VA(ft_vfprintf, (NULL, "x"), -1);
+    CASE_VA(ft_vfprintf, (sink, NULL), -1);
+    CASE_INT(ft_fprintf, (sink, "%s", ""), 0);
+    char *end = small;
+    errno = 0;
+    CASE_REAL(ft_number_strtod, (NULL, &end), 0.0);
+    ck_assert_ptr_null(end);
+    ck_assert_int_eq(errno, EINVAL);
+    CASE_REAL(ft_number_strtod, ("2.5", NULL), 2.5);
 
     ft_config *cfg = NULL;
     ft_diag_clear(&d);

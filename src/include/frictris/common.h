@@ -259,7 +259,8 @@ FT_EXPORT const char *ft_number_verdict_text(ft_number_verdict v);
  * number (the grammar above, as long a prefix as it reads); *end (may be
  * NULL) past what was read, s when nothing was (the result is then 0).
  * errno: ERANGE as strtod sets it.  Correctly rounded however long the
- * digits; thread-safe; no allocation. */
+ * digits; thread-safe; no allocation.  s = NULL: 0, *end = NULL, errno
+ * EINVAL. */
 FT_EXPORT double ft_number_strtod(const char *s, char **end);
 
 /* ------------------------------------------------- locale-free formatting */
@@ -286,13 +287,14 @@ typedef int (*ft_format_put)(void *ctx, const char *text, size_t len);
 
 /* Formats into put; returns the number of bytes given to it, or -1
  * (EINVAL: a refused conversion; EOVERFLOW: more than INT_MAX bytes; or
- * the sink's failure). */
+ * the sink's failure; EINVAL too for put = NULL or fmt = NULL). */
 FT_EXPORT int ft_format_to(ft_format_put put, void *ctx, const char *fmt, va_list ap)
     FT_PRINTF(3, 0);
 
 /* As vsnprintf and snprintf: at most size - 1 bytes and a NUL into buf
- * (nothing when size = 0); returns the length the whole needs, or -1
- * (EINVAL, EOVERFLOW). */
+ * (nothing when size = 0; buf may be NULL then); returns the length the
+ * whole needs, or -1 (EINVAL: also fmt = NULL, or buf = NULL with size > 0;
+ * EOVERFLOW). */
 FT_EXPORT int ft_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap) FT_PRINTF(3, 0);
 FT_EXPORT int ft_snprintf(char *buf, size_t size, const char *fmt, ...) FT_PRINTF(3, 4);
 

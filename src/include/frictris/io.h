@@ -27,7 +27,8 @@ extern "C" {
  * ft_snprintf written to out (no allocation, no locale; the conversions
  * and refusals are ft_format_to's).  Every writer of io, analysis and
  * conformance writes its numbers through it.  Returns the bytes written,
- * or -1 (errno: the stream's, or EINVAL for a refused conversion). */
+ * or -1 (errno: the stream's, or EINVAL for a refused conversion, out =
+ * NULL or fmt = NULL). */
 FT_EXPORT int ft_fprintf(FILE *out, const char *fmt, ...) FT_PRINTF(2, 3);
 FT_EXPORT int ft_vfprintf(FILE *out, const char *fmt, va_list ap) FT_PRINTF(2, 0);
 
