@@ -151,6 +151,11 @@ frictris_script_test(cli/exact-memory cli 300 ${T}/cli/exact_memory.sh)
 frictris_script_test(cli/help cli 60 ${T}/cli/help.sh)
 frictris_script_test(cli/checkpoint cli 600 ${T}/cli/checkpoint.sh
                      ${PROJECT_SOURCE_DIR}/spec/vectors)
+# A checkpointed run's locks (a second process refused), its trace never cut
+# before tap 0, umask 0222 (issue 22); and two processes on one run, 40
+# times under random delays and signals.
+frictris_script_test(cli/run-locks cli 120 ${T}/cli/run_locks.sh)
+frictris_script_test(cli/run-concurrency cli 300 ${T}/cli/run_concurrency.sh)
 # A sweep sharded under GNU parallel, killed with SIGKILL midway, rerun,
 # merged and compared with a single sweep (label parallel: the default
 # preset only; Debian's parallel package, .ci/install-deps).

@@ -112,8 +112,8 @@ static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size
 }
 
 /* A resumed trace: the bytes the checkpoint continues, checked (their
- * checksum, and their last line is the checkpoint's tap), and the rest cut
- * (FORMATS.md section 11). */
+ * checksum, and their last line is the checkpoint's tap; FORMATS.md
+ * section 11). */
 static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
 {
     struct stat st;
@@ -144,44 +144,91 @@ static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
                 path, (unsigned long long)from->trace_bytes, last, want);
         return EXIT_INPUT;
     }
-    if (ftruncate(fd, (off_t)from->trace_bytes) != 0 ||
-        lseek(fd, (off_t)from->trace_bytes, SEEK_SET) < 0) {
-        cli_say("%s: error: cannot cut the trace to its checkpoint's %llu bytes: %s", path,
-                (unsigned long long)from->trace_bytes, strerror(errno));
-        return EXIT_RUNTIME;
-    }
-    return 0;
+    return 0; /* cut when the run goes on (cli_trace_begin), not before */
 }
 
-int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *from, uint64_t *bytes,
-                       uint64_t *sum)
+/* The trace of a checkpointed run is a regular file (or absent): not a
+ * descriptor, a device or a pipe, which cannot be cut back. */
+static int trace_is_regular(const char *path)
 {
-    memset(o, 0, sizeof *o);
     struct stat st;
-    bool exists = stat(path, &st) == 0;
-    if (cli_descriptor_of(path) >= 0 || (exists && !S_ISREG(st.st_mode))) {
+    if (cli_descriptor_of(path) >= 0 || (stat(path, &st) == 0 && !S_ISREG(st.st_mode))) {
         cli_say("%s: error: not a regular file: a checkpointed run writes its trace in place, "
                 "to be continued",
                 path);
         return EXIT_INPUT;
     }
-    if (from != NULL && !exists) {
+    return 0;
+}
+
+/* The lock of the trace: the file it is (a link's target, a hard link's
+ * inode), created if a new run's is absent, never the checkpoint's lock
+ * file. */
+static int lock_trace(cli_run_lock *rl, const char *trace, bool create, const cli_lock_use *use)
+{
+    char target[PATH_MAX];
+    int st = trace_is_regular(trace);
+    if (st == 0)
+        st = cli_output_target(trace, target, sizeof target);
+    const char *file = st == 0 && target[0] != '\0' ? target : trace;
+    struct stat a, b;
+    if (st == 0 && stat(file, &a) == 0 && fstat(rl->ckpt.fd, &b) == 0 && a.st_dev == b.st_dev &&
+        a.st_ino == b.st_ino)
+        return cli_usage_error("--trace %s and the checkpoint's lock %s are the same file: one "
+                               "would be lost",
+                               trace, rl->ckpt.path);
+    return st != 0 ? st : cli_lock_in_place(&rl->trace, file, create, use);
+}
+
+int cli_run_lock_take(cli_run_lock *rl, const char *ckpt, const char *resumed, const char *trace)
+{
+    static const char hint[] = "wait for its run to end, or stop it first";
+    rl->ckpt.fd = rl->from.fd = rl->trace.fd = -1;
+    char path[PATH_MAX + 8];
+    const char *const files[2] = {ckpt,
+                                  resumed != NULL && strcmp(resumed, ckpt) != 0 ? resumed : NULL};
+    cli_lock *const locks[2] = {&rl->ckpt, &rl->from};
+    int st = 0;
+    for (int k = 0; k < 2 && st == 0 && files[k] != NULL; k++) {
+        const cli_lock_use use = {files[k], "checkpoint", hint};
+        snprintf(path, sizeof path, "%s.lock", files[k]);
+        st = cli_path_check(path, "a checkpoint's lock");
+        if (st == 0) /* exclusive for the checkpoint written, shared for one only read */
+            st = cli_lock_take(locks[k], path, k == 0, false, &use);
+    }
+    const cli_lock_use use = {trace, "trace", hint};
+    if (st == 0 && trace != NULL && strcmp(trace, "-") != 0)
+        st = lock_trace(rl, trace, resumed == NULL, &use);
+    if (st != 0)
+        cli_run_lock_release(rl);
+    return st;
+}
+
+void cli_run_lock_release(cli_run_lock *rl)
+{
+    cli_lock_release(&rl->trace);
+    cli_lock_release(&rl->from);
+    cli_lock_release(&rl->ckpt);
+}
+
+int cli_trace_in_place(cli_output *o, const cli_lock *lock, const char *path,
+                       const ft_checkpoint *from, uint64_t *bytes, uint64_t *sum)
+{
+    memset(o, 0, sizeof *o);
+    if (lock->fd < 0) { /* a resume's, absent (a new run's is created by its lock) */
+        struct stat st;
+        int saved = stat(path, &st) == 0 ? ENOENT : errno;
         cli_say("%s: error: cannot read: %s (the trace its checkpoint continues, %llu bytes)", path,
-                strerror(errno), (unsigned long long)from->trace_bytes);
+                strerror(saved), from != NULL ? (unsigned long long)from->trace_bytes : 0ull);
         return EXIT_INPUT;
     }
-    int fd = open(path, from != NULL ? O_RDWR : O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        int saved = errno;
-        cli_say("%s: error: cannot %s: %s", path, from != NULL ? "open" : "create",
-                strerror(saved));
-        return cli_exit_status(ft_error_of_errno(saved));
-    }
-    int st_cont = from != NULL ? trace_continue(fd, path, from) : 0;
-    o->f = st_cont == 0 ? fdopen(fd, "wb") : NULL;
+    int fd = dup(lock->fd); /* the stream's; the lock keeps its own */
+    int st_cont = fd >= 0 && from != NULL ? trace_continue(fd, path, from) : 0;
+    o->f = fd >= 0 && st_cont == 0 ? fdopen(fd, "wb") : NULL;
     if (o->f == NULL) {
         int saved = errno;
-        close(fd);
+        if (fd >= 0)
+            close(fd);
         if (st_cont != 0)
             return st_cont;
         cli_say("%s: error: cannot write: %s", path, strerror(saved));
@@ -191,5 +238,21 @@ int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *fro
     o->path = o->path_copy;
     *bytes = from != NULL ? from->trace_bytes : 0;
     *sum = from != NULL ? from->trace_sum : FT_CHECKSUM_INIT;
+    return 0;
+}
+
+int cli_trace_begin(cli_output *o, cli_lock *lock, uint64_t bytes)
+{
+    if (fflush(o->f) != 0 || ftruncate(fileno(o->f), (off_t)bytes) != 0 ||
+        fseeko(o->f, (off_t)bytes, SEEK_SET) != 0) {
+        int saved = errno;
+        if (bytes == 0)
+            cli_say("%s: error: cannot empty the trace: %s", o->path, strerror(saved));
+        else
+            cli_say("%s: error: cannot cut the trace to its checkpoint's %llu bytes: %s", o->path,
+                    (unsigned long long)bytes, strerror(saved));
+        return EXIT_RUNTIME;
+    }
+    cli_lock_keep(lock); /* the run's trace now, whatever happens to the run */
     return 0;
 }

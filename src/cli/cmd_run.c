@@ -150,6 +150,7 @@ typedef struct run_state {
     uint64_t bytes, sum;         /* the trace written so far */
     double last_saved;           /* when the last checkpoint was written */
     uint64_t saved_tap;          /* the tap of the checkpoint at the path (UINT64_MAX: none) */
+    cli_lock *trace_lock;        /* the trace's, when checkpointed (ck->lock) */
 } run_state;
 
 /* The trace's bytes: written, counted and hashed (the checkpoints record
@@ -256,8 +257,9 @@ static int run_taps(run_state *rs)
     cli_progress progress = rs->progress;
     uint64_t first = ft_sim_observe(rs->sim)->t; /* 0, or the checkpoint's tap */
     bool ok = true;
-    int st = 0;
-    if (rs->ck == NULL || rs->ck->from == NULL) { /* a new run: the header and tap 0 */
+    /* the trace in place is cut only now, the run under way */
+    int st = rs->ck != NULL ? cli_trace_begin(&rs->outs[OUT_TRACE], rs->trace_lock, rs->bytes) : 0;
+    if (st == 0 && (rs->ck == NULL || rs->ck->from == NULL)) { /* a new run: the header and tap 0 */
         char head[FT_TRACE_LINE_MAX];
         size_t n = ft_trace_format_header(p->record, head);
         ok = trace_put(rs, head, n) && trace_line(rs);
@@ -383,8 +385,9 @@ static const char *resumed_input(const cli_checkpointing *ck)
 /* What a checkpointed run prepares before its initial packing: the stop
  * signals (a stop during the rain waits for tap 0's checkpoint), the
  * scene's text, the checkpoint's folder probed and the trace in place (a
- * resume's checked and cut); its outputs are synchronised to the disk when
- * they are finished, before the checkpoint is removed. */
+ * resume's checked; cut when the run is under way, run_taps); its outputs
+ * are synchronised to the disk when they are finished, before the
+ * checkpoint is removed. */
 static int start_checkpointing(run_state *rs, const ft_scene *scene)
 {
     const cli_checkpointing *ck = rs->ck;
@@ -395,8 +398,9 @@ static int start_checkpointing(run_state *rs, const ft_scene *scene)
     if (st == 0)
         st = probe_checkpoint(ck);
     if (st == 0)
-        st = cli_trace_in_place(&rs->outs[OUT_TRACE], rs->paths->trace, ck->from, &rs->bytes,
-                                &rs->sum);
+        st = cli_trace_in_place(&rs->outs[OUT_TRACE], &ck->lock->trace, rs->paths->trace, ck->from,
+                                &rs->bytes, &rs->sum);
+    rs->trace_lock = &ck->lock->trace;
     for (int k = 0; k < N_OUT; k++)
         rs->outs[k].sync = true;
     return st;
@@ -418,11 +422,10 @@ static int report_start(ft_error err, const cli_checkpointing *ck)
     return cli_exit_status(err);
 }
 
-int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
-            cli_progress progress, const cli_checkpointing *ck)
+/* cli_run, its locks held when checkpointed. */
+static int run_locked(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
+                      cli_progress progress, const cli_checkpointing *ck)
 {
-    if (ck != NULL && ck->path == NULL)
-        ck = NULL;
     const ft_params *p = &scene->params;
     if (out->draws != NULL && p->engine == FT_ENGINE_FAST)
         return cli_usage_error("--draws needs engine = ref: the fast engine draws from its own "
@@ -450,8 +453,8 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     if (outs[OUT_DRAWS].f != NULL && (err = ft_drawlog_new(outs[OUT_DRAWS].f, p, &log)) == FT_OK)
         ft_drawlog_attach(log, &options);
     ft_sim *sim = NULL;
-    run_state rs = {NULL,      p,         outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT,
-                    cli_now(), UINT64_MAX};
+    run_state rs = {NULL,      p,          outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT,
+                    cli_now(), UINT64_MAX, NULL};
     if (err == FT_OK && ck != NULL) /* before the rain, which would be lost */
         status = start_checkpointing(&rs, scene);
     if (err == FT_OK && status == 0)
@@ -473,6 +476,25 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     if (ran != 0)
         return ran;
     return closing != 0 ? EXIT_RUNTIME : 0;
+}
+
+int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outputs *out,
+            cli_progress progress, const cli_checkpointing *ck)
+{
+    if (ck != NULL && ck->path == NULL)
+        ck = NULL;
+    if (ck == NULL || ck->lock != NULL)
+        return run_locked(scene, origin, out, progress, ck);
+    cli_run_lock lock; /* a caller that took none (a sweep's run) */
+    cli_checkpointing own = *ck;
+    own.lock = &lock;
+    install_ck_signals(); /* a stop while locked ends through the release */
+    int st = cli_run_lock_take(&lock, ck->path, ck->from != NULL ? ck->from_path : NULL,
+                               out->trace);
+    if (st == 0)
+        st = run_locked(scene, origin, out, progress, &own);
+    cli_run_lock_release(&lock);
+    return st;
 }
 
 /* --checkpoint-every T and --checkpoint-seconds S, or the checkpoint's
@@ -536,14 +558,20 @@ int cmd_run(int argc, char **argv)
                                                 : CLI_PROGRESS_NONE;
     ft_checkpoint from;
     ft_checkpoint_init(&from);
+    cli_run_lock lock = {.ckpt.fd = -1, .from.fd = -1, .trace.fd = -1};
     cli_checkpointing ck = {
-        op.checkpoint ? op.checkpoint : op.resume, 0, 0, NULL, op.resume, false};
+        op.checkpoint ? op.checkpoint : op.resume, 0, 0, NULL, op.resume, false, &lock};
+    if (status == 0 && ck.path != NULL) { /* before the checkpoint or the trace is read */
+        install_ck_signals();
+        status = cli_run_lock_take(&lock, ck.path, op.resume, op.trace);
+    }
     if (status == 0 && op.resume != NULL && (status = resume_of(&op, &scene, &origin, &from)) == 0)
         ck.from = &from;
     if (status == 0)
         status = checkpoint_numbers(&op, ck.from, &ck);
     if (status == 0)
         status = cli_run(&scene, &origin, &out, mode, &ck);
+    cli_run_lock_release(&lock); /* last: after the checkpoint is removed */
     ft_checkpoint_clear(&from);
     ft_scene_clear(&scene);
     return status;

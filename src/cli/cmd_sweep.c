@@ -208,7 +208,8 @@ static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, si
     ft_checkpoint from;
     ft_checkpoint_init(&from);
     cli_checkpointing ck = {
-        ckpt, ft_sweep_checkpoint_every(sw), ft_sweep_checkpoint_seconds(sw), NULL, ckpt, true};
+        ckpt, ft_sweep_checkpoint_every(sw), ft_sweep_checkpoint_seconds(sw), NULL, ckpt, true,
+        NULL};
     if (run_checkpoint(name, ckpt, &scene, &from))
         ck.from = &from;
     int st = cli_run(&scene, &origin, &out, CLI_PROGRESS_NONE, &ck);

@@ -345,6 +345,18 @@ static int cli_output_resolve(const char *path, char *resolved, size_t size)
     return EXIT_INPUT;
 }
 
+int cli_output_target(const char *path, char *resolved, size_t size)
+{
+    return cli_output_resolve(path, resolved, size);
+}
+
+unsigned cli_new_file_mode(void)
+{
+    mode_t mask = umask(0);
+    umask(mask);
+    return 0666u & ~(unsigned)mask;
+}
+
 /* This host, as a temporary's name carries it: 8 hexadecimal digits of the
  * 32-bit FNV-1a hash of its name, short enough that the longest run name
  * of a sweep (FT_SWEEP_NAME_MAX) still makes a legal file name. */
@@ -453,9 +465,7 @@ static FILE *cli_output_temporary(cli_output *o, const char *path, const struct 
     if (fd < 0)
         return NULL;
     cli_remember_temporary(o->tmp);
-    mode_t mask = umask(0);
-    umask(mask);
-    (void)fchmod(fd, exists ? (st->st_mode & 07777) : (0666 & ~mask));
+    (void)fchmod(fd, exists ? (st->st_mode & 07777) : (mode_t)cli_new_file_mode());
     FILE *f = fdopen(fd, "wb");
     if (f == NULL) {
         int saved = errno;

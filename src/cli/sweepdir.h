@@ -30,13 +30,9 @@ int sweepdir_write_index(const ft_sweep *sw, const char *dir, ft_manifest_file *
 
 /* ------------------------------------------------------------ locks */
 
-/* A folder's lock (lock.c): flock on the file path, exclusive for a
- * process that writes, shared for one that reads. */
-typedef struct sweepdir_lock {
-    int fd; /* -1: not held */
-    bool exclusive;
-    char path[PATH_MAX];
-} sweepdir_lock;
+/* A folder's lock (lock.c, util.h's cli_lock): flock on the file path,
+ * exclusive for a process that writes, shared for one that reads. */
+typedef cli_lock sweepdir_lock;
 
 /* Takes the lock; a lock another process holds is waited for (wait), or
  * refused at once: "FOLDER: error: the folder is in use by another

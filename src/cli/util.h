@@ -112,6 +112,57 @@ int cli_stdout_finish(int status);
 /* dir/name through a cli_output; the option name in messages is `what`. */
 int cli_output_open_in(cli_output *o, const char *dir, const char *name, const char *what);
 
+/* The mode of a new file: 0666 less the umask (FORMATS.md section 6). */
+unsigned cli_new_file_mode(void);
+/* The file that output to path reaches, as cli_output_open follows a
+ * symbolic link (FORMATS.md section 6, "Links"): its target into resolved
+ * ("" when path is not a link, or a link to what is not a regular file).
+ * 0, or EXIT_INPUT after the message (a link into a missing folder). */
+int cli_output_target(const char *path, char *resolved, size_t size);
+
+/* ------------------------------------------------------------- locks */
+
+/* A lock (lock.c; FORMATS.md section 6, "Locks"): flock(2) on a lock file
+ * of its own, or on a file locked in place (a checkpointed run's trace). */
+typedef struct cli_lock {
+    int fd; /* -1: not held */
+    bool exclusive;
+    bool in_place; /* the file itself, not a lock file of its own */
+    bool created;  /* in place: created by this lock, and removed by its release
+                      unless kept (cli_lock_keep) */
+    char path[PATH_MAX];
+} cli_lock;
+
+/* Who a refusal names: "NAME: error: the WHAT is in use by another
+ * frictris process (pid N); HINT" (the pid where it is known). */
+typedef struct cli_lock_use {
+    const char *name, *what, *hint;
+} cli_lock_use;
+
+/* The lock file at path, exclusive (the holder's pid written in it) or
+ * shared; a lock another process holds is waited for (wait: "NAME:
+ * waiting for another frictris process (pid N) to end"), or refused at
+ * once with use's message, EXIT_RUNTIME.  A lock file that is a symbolic
+ * link, has another name, is not a regular file or holds anything but a
+ * pid is refused, EXIT_INPUT, and never written.  A shared lock in a
+ * folder that cannot be written is not needed: 0 with nothing held.
+ * 0, or an exit status after the message. */
+int cli_lock_take(cli_lock *l, const char *path, bool exclusive, bool wait,
+                  const cli_lock_use *use);
+/* An exclusive lock on the regular file at path itself (not followed if a
+ * link: give its target), opened read-write and never cut; created if
+ * absent when create is set (mode 0666 less the umask, and the owner's
+ * write bit), else absent is 0 with nothing held.  Refused at once when
+ * another process holds it (use's message, EXIT_RUNTIME).  l->fd is the
+ * file's descriptor while held.  0, or an exit status after the message. */
+int cli_lock_in_place(cli_lock *l, const char *path, bool create, const cli_lock_use *use);
+/* The file a cli_lock_in_place created is an output now: its release keeps it. */
+void cli_lock_keep(cli_lock *l);
+/* Releases l: a lock file's last holder removes it, a file created in place
+ * and not kept is removed (each only while it is still the file at its
+ * path); harmless if not held. */
+void cli_lock_release(cli_lock *l);
+
 /* Removes the program's unfinished temporaries when a signal ends it. */
 void cli_install_signal_cleanup(void);
 /* handler for sig (no flags: a blocking call it interrupts fails with
@@ -219,6 +270,27 @@ typedef enum cli_progress {
     CLI_PROGRESS_LOG
 } cli_progress;
 
+/* The locks of a checkpointed run (FORMATS.md section 6, "Locks"),
+ * taken before it reads or writes anything and held for its whole life:
+ * FILE.lock beside the checkpoint it writes (exclusive: the checkpoint is
+ * replaced by rename, its inode changes), RESUMED.lock beside the one it
+ * resumes when that is another file (shared), and its trace itself. */
+typedef struct cli_run_lock {
+    cli_lock ckpt, from, trace;
+} cli_run_lock;
+
+/* Takes them: ckpt the checkpoint written, resumed the checkpoint resumed
+ * (NULL: a new run, whose trace is created if absent, empty, to be locked;
+ * it is removed again by the release unless the run wrote its tap 0),
+ * trace the trace as given (NULL or "-": none locked; a link is followed,
+ * its target locked; a descriptor, a device or a pipe is refused).  Another
+ * process's run on any of them: "NAME: error: the checkpoint|trace is in
+ * use by another frictris process (pid N); wait for its run to end, or
+ * stop it first", EXIT_RUNTIME, nothing written.  0, or an exit status
+ * after the message (with nothing held). */
+int cli_run_lock_take(cli_run_lock *rl, const char *ckpt, const char *resumed, const char *trace);
+void cli_run_lock_release(cli_run_lock *rl);
+
 /* A run's checkpoints (spec/FORMATS.md section 11; checkpoint.c). */
 typedef struct cli_checkpointing {
     const char *path;          /* where they are written (NULL: none) */
@@ -227,6 +299,7 @@ typedef struct cli_checkpointing {
     const ft_checkpoint *from; /* the checkpoint resumed (NULL: from tap 0) */
     const char *from_path;     /* its file, for messages */
     bool quiet;                /* a stop is said by the caller (a sweep), not by the run */
+    cli_run_lock *lock;        /* the run's locks, taken by the caller (NULL: cli_run takes them) */
 } cli_checkpointing;
 
 /* Runs scene (with its initial map when init = map) and writes its
@@ -253,15 +326,24 @@ int cli_checkpoint_load(const char *path, const ft_diag *ref, ft_checkpoint *c);
  * 0 or an exit status. */
 int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scene *given);
 
-/* The trace of a checkpointed run, in place at path (a regular file): new
- * (created or emptied), or with from the trace that checkpoint continues,
- * its first from->trace_bytes bytes checked against its checksum and the
- * rest cut; *bytes and *sum are then the trace's so far.  o is then an
- * output with nothing to rename.  0, or an exit status after "PATH: error:
- * the trace has N bytes, fewer than the M its checkpoint continues" or
- * "not the trace this checkpoint continues" (EXIT_INPUT). */
-int cli_trace_in_place(cli_output *o, const char *path, const ft_checkpoint *from, uint64_t *bytes,
-                       uint64_t *sum);
+/* The trace of a checkpointed run, in place at path (a regular file),
+ * through the descriptor of its lock (cli_run_lock_take; lock->fd -1: the
+ * trace of a resume is absent, "PATH: error: cannot read: ..."): new, or
+ * with from the trace that checkpoint continues, its first
+ * from->trace_bytes bytes checked against its checksum; nothing is cut
+ * yet (cli_trace_begin).  *bytes and *sum are then the trace's so far.  o
+ * is then an output with nothing to rename.  0, or an exit status after
+ * "PATH: error: the trace has N bytes, fewer than the M its checkpoint
+ * continues" or "not the trace this checkpoint continues" (EXIT_INPUT). */
+int cli_trace_in_place(cli_output *o, const cli_lock *lock, const char *path,
+                       const ft_checkpoint *from, uint64_t *bytes, uint64_t *sum);
+/* The trace's own first write, once the run has started (the rain done,
+ * the checkpoint's state accepted): the bytes after the first `bytes` cut
+ * (0: a new run's whole old trace), the stream at its end; the trace is
+ * the run's from then on (cli_lock_keep).  Before it, a run that fails or
+ * is killed leaves an existing trace as it was.  0 or EXIT_RUNTIME after
+ * the message. */
+int cli_trace_begin(cli_output *o, cli_lock *lock, uint64_t bytes);
 
 /* The writers of io, as cli_text_of takes them. */
 typedef ft_error (*cli_text_writer)(const void *obj, FILE *f);
