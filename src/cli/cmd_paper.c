@@ -445,10 +445,10 @@ static double add_seconds(const char *dir, double seconds)
         fclose(sf);
     }
     seconds += before;
-    sf = fopen(sp, "w");
-    if (sf != NULL) {
-        fprintf(sf, "%.1f\n", seconds);
-        fclose(sf);
+    cli_output o; /* replaced when complete (FORMATS.md section 6, no destructive opens) */
+    if (cli_output_open(&o, sp, "the folder's seconds.txt") == 0) {
+        fprintf(o.f, "%.1f\n", seconds);
+        (void)cli_output_close(&o, true);
     }
     return seconds;
 }

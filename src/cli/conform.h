@@ -81,8 +81,8 @@ int conform_expected(const conform *cf, const char *dir, bool draws);
 /* The file at path read whole (at most cap bytes); 0, or an errno value
  * (EFBIG beyond cap). */
 int conform_read(const char *path, size_t cap, char **text, size_t *len);
-/* Writes len bytes to path (created or truncated); 0 or EXIT_RUNTIME
- * after a message. */
+/* Writes len bytes to path, through a temporary renamed over it when
+ * complete (cli_output); 0 or an exit status after a message. */
 int conform_write(const char *path, const char *text, size_t len);
 /* Copies the regular files of the folder from into the folder to
  * (created); 0 or an exit status after a message. */

@@ -170,15 +170,15 @@ int conform_read(const char *path, size_t cap, char **text, size_t *len)
 
 int conform_write(const char *path, const char *text, size_t len)
 {
-    FILE *f = fopen(path, "wb");
-    bool ok = f != NULL && fwrite(text, 1, len, f) == len;
-    if (f != NULL && fclose(f) != 0)
-        ok = false;
-    if (!ok) {
-        cli_say("%s: error: cannot write: %s", path, strerror(errno));
-        return EXIT_RUNTIME;
+    /* through a temporary: a kept case's file in --keep's folder replaces
+     * one only when complete (FORMATS.md section 6, no destructive opens) */
+    cli_output o;
+    int st = cli_output_open(&o, path, "--keep");
+    if (st == 0) {
+        (void)fwrite(text, 1, len, o.f); /* a failure shows in ferror, said by close */
+        st = cli_output_close(&o, true);
     }
-    return 0;
+    return st;
 }
 
 int conform_copy_folder(const char *from, const char *to)
