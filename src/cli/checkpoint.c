@@ -78,13 +78,15 @@ int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scen
     return st;
 }
 
-/* The checksum of the first n bytes of the file fd, and their last line
- * (without its LF, cut to its first size - 1 bytes) into last; -1 when the
- * file has fewer (errno 0) or cannot be read. */
-static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size)
+/* The checksum of the first n bytes of the file fd, their last line
+ * (without its LF, cut to its first size - 1 bytes) into last and its
+ * number into *number; -1 when the file has fewer (errno 0) or cannot be
+ * read. */
+static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size, uint64_t *number)
 {
     static char buf[1 << 16];
     *sum = FT_CHECKSUM_INIT;
+    *number = 1;
     uint64_t done = 0;
     size_t used = 0; /* bytes of the line under way kept in last */
     last[0] = '\0';
@@ -100,9 +102,10 @@ static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size
         }
         *sum = ft_checksum(*sum, buf, (size_t)got);
         for (ssize_t k = 0; k < got; k++) { /* the last complete line */
-            if (buf[k] == '\n' && done + (uint64_t)k + 1 < n)
+            if (buf[k] == '\n' && done + (uint64_t)k + 1 < n) {
                 used = 0;
-            else if (buf[k] != '\n' && used + 1 < size)
+                ++*number;
+            } else if (buf[k] != '\n' && used + 1 < size)
                 last[used++] = buf[k];
             last[used] = '\0';
         }
@@ -112,14 +115,15 @@ static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size
 }
 
 /* A resumed trace: the bytes the checkpoint continues, checked (their
- * checksum, and their last line is the checkpoint's tap), and the rest cut
- * (FORMATS.md section 11). */
+ * checksum, and their last line is the checkpoint's last observation),
+ * and the rest cut (FORMATS.md section 11). */
 static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
 {
     struct stat st;
-    uint64_t sum = 0;
-    char last[64];
-    if (fstat(fd, &st) != 0 || prefix_sum(fd, from->trace_bytes, &sum, last, sizeof last) != 0) {
+    uint64_t sum = 0, number = 0;
+    char last[FT_TRACE_LINE_MAX + 1]; /* longer than any line the writer makes */
+    if (fstat(fd, &st) != 0 ||
+        prefix_sum(fd, from->trace_bytes, &sum, last, sizeof last, &number) != 0) {
         if (errno != 0) {
             cli_say("%s: error: cannot read: %s", path, strerror(errno));
             return EXIT_INPUT;
@@ -136,12 +140,12 @@ static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
                 (unsigned long long)from->trace_sum);
         return EXIT_INPUT;
     }
-    char want[32];
-    int n = snprintf(want, sizeof want, "%llu", (unsigned long long)from->last.t);
-    if (strncmp(last, want, (size_t)n) != 0 || (last[n] != ',' && last[n] != '\0')) {
-        cli_say("%s: error: the checkpoint's %llu bytes of the trace end with the line '%.24s', "
-                "not tap %s's: the checkpoint does not describe its trace",
-                path, (unsigned long long)from->trace_bytes, last, want);
+    ft_diag d; /* the line field by field (an earlier tap's, or edited, is refused) */
+    if (ft_trace_line_check(from->record, &from->last, last, strlen(last), &d) != FT_OK) {
+        cli_say("%s:%llu:%zu: error: the checkpoint's %llu bytes of the trace end with %s: the "
+                "checkpoint does not describe its trace",
+                path, (unsigned long long)number, d.column, (unsigned long long)from->trace_bytes,
+                d.text);
         return EXIT_INPUT;
     }
     if (ftruncate(fd, (off_t)from->trace_bytes) != 0 ||

@@ -406,9 +406,8 @@ static int start_checkpointing(run_state *rs, const ft_scene *scene)
 static int report_start(ft_error err, const cli_checkpointing *ck)
 {
     if (ck != NULL && ck->from != NULL && err == FT_ERR_STATE)
-        cli_say("%s: error: the checkpoint cannot be continued: its map, stream and last "
-                "observation disagree (a grain that is not stable, or rho, N, R or phi that are "
-                "not its map's)",
+        cli_say("%s: error: the checkpoint cannot be continued: its last observation's R or "
+                "phi is not its map's (R12: from the loads for the scene's w_c and q)",
                 ck->from_path);
     else if (ck != NULL && ck->from != NULL)
         cli_say("%s: error: the checkpoint cannot be continued: %s", ck->from_path,
@@ -452,9 +451,12 @@ int cli_run(ft_scene *scene, const cli_scene_origin *origin, const cli_run_outpu
     ft_sim *sim = NULL;
     run_state rs = {NULL,      p,         outs, out, progress, ck, NULL, 0, FT_CHECKSUM_INIT,
                     cli_now(), UINT64_MAX};
+    bool resuming = ck != NULL && ck->from != NULL;
+    if (err == FT_OK && resuming) /* the state checked before its trace is cut */
+        err = start_sim(p, initial, &options, ck, progress, &sim);
     if (err == FT_OK && ck != NULL) /* before the rain, which would be lost */
         status = start_checkpointing(&rs, scene);
-    if (err == FT_OK && status == 0)
+    if (err == FT_OK && status == 0 && !resuming)
         err = start_sim(p, initial, &options, ck, progress, &sim);
     ft_config_free(initial);
     if (err != FT_OK)

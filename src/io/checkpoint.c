@@ -123,9 +123,10 @@ typedef struct reader {
     const char *file;
     ft_diag *diag;
     ft_text_line ln;
-    size_t n_column;    /* where the last observation's N stands */
-    size_t last_fields; /* its fields: 6 with mu_pile */
-    size_t map_line;    /* the map's first line */
+    size_t obs_column[FT_OBS_COUNT]; /* where last's fields stand, in ft_obs_name's order */
+    size_t last_fields;              /* its fields: 6 with mu_pile */
+    size_t count_column;             /* where the rng line's count stands */
+    size_t map_line;                 /* the map's first line */
 } reader;
 
 static ft_error fail(reader *r, ft_error code, size_t column, const char *what)
@@ -381,23 +382,27 @@ static ft_error read_numbers(reader *r, ft_checkpoint *c)
         err = uint_field(r, f[0], fl[0], FT_MAX_TAPS, "tap", &c->last.t);
     if (err == FT_OK)
         err = fields_of(r, "last", 5, 6, f, fl, &r->last_fields); /* mu_pile: 6 */
-    double *reals[4] = {&c->last.rho, &c->last.mu, &c->last.R, &c->last.phi};
-    static const char *const names[4] = {"rho", "mu", "R", "phi"};
-    for (int k = 0; k < 4 && err == FT_OK; k++)
-        err = real_field(r, f[k], fl[k], names[k], reals[k]);
-    if (err == FT_OK && (err = uint_field(r, f[4], fl[4], FT_MAX_SITES, "N", &v[0])) == FT_OK) {
-        c->last.N = (size_t)v[0];
-        r->n_column = (size_t)(f[4] - r->ln.start) + 1;
+    /* in ft_obs_name's order: rho, mu, R, phi, N, mu_pile */
+    double *reals[FT_OBS_COUNT] = {&c->last.rho, &c->last.mu, &c->last.R,
+                                   &c->last.phi, NULL,        &c->last.mu_pile};
+    for (size_t k = 0; k < r->last_fields && err == FT_OK; k++) {
+        r->obs_column[k] = (size_t)(f[k] - r->ln.start) + 1;
+        if (reals[k] != NULL)
+            err = real_field(r, f[k], fl[k], ft_obs_name(k), reals[k]);
+        else if ((err = uint_field(r, f[k], fl[k], FT_MAX_SITES, "N", &v[0])) == FT_OK)
+            c->last.N = (size_t)v[0];
     }
-    if (err == FT_OK && r->last_fields == 6)
-        err = real_field(r, f[5], fl[5], "mu_pile", &c->last.mu_pile);
     if (err == FT_OK)
         err = fields(r, "rng", 2, f, fl);
+    /* the index's range, and how it agrees with the rest: the model's rules
+     * (read_agreement) */
     if (err == FT_OK &&
-        (err = uint_field(r, f[0], fl[0], FT_RNG_WORDS, "the generator's index", &v[0])) == FT_OK)
+        (err = uint_field(r, f[0], fl[0], UINT32_MAX, "the generator's index", &v[0])) == FT_OK)
         c->rng.index = (uint32_t)v[0];
-    if (err == FT_OK)
+    if (err == FT_OK) {
+        r->count_column = (size_t)(f[1] - r->ln.start) + 1;
         err = uint_field(r, f[1], fl[1], UINT64_MAX, "the raw outputs drawn", &c->rng.count);
+    }
     for (size_t k = 0; k < FT_RNG_WORDS && err == FT_OK; k += WORDS_PER_LINE) {
         if (!ft_text_next_line(r->text, r->len, &r->pos, &r->number, &r->ln)) {
             r->ln.number = r->number + 1;
@@ -476,26 +481,36 @@ static ft_error read_texts(reader *r, ft_checkpoint *c)
     return err;
 }
 
-/* The fields that must agree with each other: the tap with the scene's
- * taps, the map's box with the scene's (unless the map defines it), N
- * with the map's grains. */
+/* Where the field the model's rules refuse stands (line, column). */
+static void place_of(const reader *r, ft_saved_part part, size_t *line, size_t *column)
+{
+    *line = 0;
+    *column = 0;
+    if (part == FT_SAVED_TAP) {
+        *line = 4;
+        *column = 5;
+    } else if (part >= FT_SAVED_RHO && part <= FT_SAVED_MU_PILE) {
+        *line = 5;
+        *column = r->obs_column[part - FT_SAVED_RHO];
+    } else if (part == FT_SAVED_INDEX || part == FT_SAVED_COUNT) {
+        *line = 6;
+        *column = part == FT_SAVED_INDEX ? 5 : r->count_column;
+    } else if (part == FT_SAVED_WORDS) {
+        *line = 7;
+        *column = 1;
+    } else if (part == FT_SAVED_BOX || part == FT_SAVED_CONFIG) {
+        *line = r->map_line + (part == FT_SAVED_BOX);
+        *column = 1;
+    }
+}
+
+/* The fields that must agree with each other: the last observation's
+ * fields with the scene's record, then every rule of FORMATS.md section
+ * 11's "Validity" that the state alone decides (ft_sim_check_saved, the
+ * one statement of them), reported at the field it names. */
 static ft_error read_agreement(reader *r, ft_checkpoint *c)
 {
     const ft_params *p = &c->scene.params;
-    int32_t L = ft_config_width(c->cfg), H = ft_config_height(c->cfg);
-    if (c->last.t > p->taps) {
-        ft_diag_set(r->diag, FT_ERR_RANGE, r->file, 4, 5,
-                    "tap %llu: after the scene's last tap (taps = %llu)",
-                    (unsigned long long)c->last.t, (unsigned long long)p->taps);
-        return FT_ERR_RANGE;
-    }
-    if (p->init != FT_INIT_MAP && (L != p->width || H != p->height)) {
-        ft_diag_set(r->diag, FT_ERR_RANGE, r->file, r->map_line + 1, 1,
-                    "the map's box (width %ld, height %ld) is not the scene's (width %ld, "
-                    "height %ld)",
-                    (long)L, (long)H, (long)p->width, (long)p->height);
-        return FT_ERR_RANGE;
-    }
     /* FORMATS.md section 11: mu_pile in last exactly when it is recorded */
     bool pile = (p->record & FT_REC_MU_PILE) != 0;
     if (pile != (r->last_fields == 6)) {
@@ -505,20 +520,22 @@ static ft_error read_agreement(reader *r, ft_checkpoint *c)
         return FT_ERR_SYNTAX;
     }
     c->record = p->record;
-    if (c->last.N != ft_config_grain_count(c->cfg)) {
-        ft_diag_set(r->diag, FT_ERR_SYNTAX, r->file, 5, r->n_column,
-                    "N = %zu: the last observation's N is not the map's number of grains (%zu)",
-                    c->last.N, ft_config_grain_count(c->cfg));
-        return FT_ERR_SYNTAX;
+    ft_saved_part part = FT_SAVED_NONE;
+    ft_diag why;
+    ft_error err = ft_sim_check_saved(p, c->cfg, &c->rng, &c->last, &part, &why);
+    if (err != FT_OK) {
+        size_t line = 0, column = 0;
+        place_of(r, part, &line, &column);
+        ft_diag_set(r->diag, err, r->file, line, column, "%s", why.text);
     }
-    return FT_OK;
+    return err;
 }
 
 ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file, ft_checkpoint *c,
                              ft_diag *diag)
 {
     ft_diag_clear(diag);
-    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, 0, 0, 0};
+    reader r = {text, len, 0, 0, file ? file : "", diag, {NULL, 0, 0}, {0}, 0, 0, 0};
     ft_error err = read_format(&r);
     if (err == FT_OK)
         err = read_sum(&r);

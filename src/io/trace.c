@@ -55,6 +55,56 @@ ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE *out)
     return fwrite(line, 1, n, out) == n ? FT_OK : FT_ERR_IO;
 }
 
+/* The end of the field that starts at s[from] (a comma or n). */
+static size_t field_end(const char *s, size_t n, size_t from)
+{
+    while (from < n && s[from] != ',')
+        from++;
+    return from;
+}
+
+ft_error ft_trace_line_check(unsigned record, const ft_obs *obs, const char *line, size_t len,
+                             ft_diag *diag)
+{
+    ft_diag_clear(diag);
+    if (obs == NULL || (line == NULL && len > 0))
+        return FT_ERR_ARG;
+    char want[FT_TRACE_LINE_MAX];
+    size_t wlen = ft_trace_format_line(record, obs, want) - 1; /* its LF left out */
+    if (len == wlen && memcmp(line, want, len) == 0)
+        return FT_OK;
+    /* the columns as the writer puts them: t, then record's in bit order */
+    const char *name[1 + FT_OBS_COUNT] = {"t"};
+    size_t columns = 1;
+    for (size_t k = 0; k < FT_OBS_COUNT; k++)
+        if (record & (1u << k))
+            name[columns++] = ft_obs_name(k);
+    size_t a = 0, b = 0, tlen = field_end(want, wlen, 0);
+    for (size_t i = 0; i < columns; i++) {
+        size_t ae = field_end(line, len, a), be = field_end(want, wlen, b);
+        if (a > len || ae - a != be - b || memcmp(line + a, want + b, ae - a) != 0) {
+            if (i == 0)
+                ft_diag_set(diag, FT_ERR_STATE, NULL, 0, 1, "the line '%.*s', not tap %.*s's",
+                            (int)(len > 24 ? 24 : len), line, (int)tlen, want);
+            else if (a > len)
+                ft_diag_set(diag, FT_ERR_STATE, NULL, 0, len + 1,
+                            "tap %.*s's line, which has no %s (%zu columns, not %zu)", (int)tlen,
+                            want, name[i], i, columns);
+            else
+                ft_diag_set(diag, FT_ERR_STATE, NULL, 0, a + 1,
+                            "tap %.*s's line, whose %s is %.*s, not the observation's %.*s",
+                            (int)tlen, want, name[i], (int)(ae - a > 40 ? 40 : ae - a), line + a,
+                            (int)(be - b), want + b);
+            return FT_ERR_STATE;
+        }
+        a = ae + 1;
+        b = be + 1;
+    }
+    ft_diag_set(diag, FT_ERR_STATE, NULL, 0, a, "tap %.*s's line, which has more than %zu columns",
+                (int)tlen, want, columns);
+    return FT_ERR_STATE;
+}
+
 void ft_trace_clear(ft_trace *tr)
 {
     if (tr == NULL)

@@ -11,6 +11,8 @@
  * and I(n) never divides by zero. */
 #include "rng_internal.h"
 
+#include <inttypes.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -92,9 +94,86 @@ void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out)
     out->count = rng->count;
 }
 
+/* Which of a state's bits decide its outputs to come (FORMATS.md section
+ * 11, rule 8).  From words s and index i the stream outputs temper(s[i]),
+ * ..., temper(s[623]), then twists (R6, in place): the new s[k] is made of
+ * the top bit of s[k], the low 31 bits of s[k + 1] and the whole of
+ * s[k + 397] (indices mod 624), and the low bits of s[623]'s successor are
+ * those of s[0] as just twisted, so of the old s[0] the twist reads only
+ * the top bit.  The outputs to come are therefore a function of the
+ * pending words s[i..623] and of the top bit of s[0] with s[1..623]
+ * (MT19937's 19937-bit state); for i >= 1 the pending words are among
+ * s[1..623], for i = 0 they are all of s.  Tempering is a bijection with
+ * temper(0) = 0 and the twist of zeros is zeros: if all those bits are 0
+ * every output is 0, for ever, a state no seeding reaches.  Otherwise the
+ * 19937 bits are not all 0, and MT19937's recurrence (its characteristic
+ * polynomial is primitive) runs through every such state in one cycle of
+ * period 2^19937 - 1, which every seed's stream follows: a state the
+ * generator can be in.  (For i >= 1 the low 31 bits of s[0] change no
+ * output: they are not judged.) */
+static bool future_is_zero(const uint32_t *s, uint32_t i)
+{
+    uint32_t any = s[0] & (i == 0 ? 0xffffffffu : 0x80000000u);
+    for (int k = 1; k < FT_MT_N; k++)
+        any |= s[k];
+    return any == 0;
+}
+
+ft_error ft_rng_state_check(const ft_rng_state *st, uint32_t seed, ft_saved_part *part,
+                            ft_diag *diag)
+{
+    ft_saved_part what = FT_SAVED_NONE;
+    ft_error err = FT_OK;
+    ft_diag_clear(diag);
+    if (st == NULL)
+        return FT_ERR_ARG;
+    /* R6: seeding leaves 624, and each output leaves index - 1 + 1 >= 1 */
+    uint32_t want = st->count % FT_MT_N == 0 ? FT_MT_N : (uint32_t)(st->count % FT_MT_N);
+    bool seeded = true; /* with no output drawn, the words are the seed's */
+    if (st->count == 0) {
+        ft_mt m;
+        ft_mt_seed(&m, seed);
+        seeded = memcmp(m.s, st->words, sizeof m.s) == 0;
+    }
+    if (st->index < 1 || st->index > FT_MT_N) {
+        what = FT_SAVED_INDEX;
+        err = FT_ERR_RANGE;
+        ft_diag_set(diag, err, NULL, 0, 0,
+                    "the generator's index %" PRIu32 ": not in [1, 624] (R6's seeding leaves 624, "
+                    "and each output the number of its block's words already output)",
+                    st->index);
+    } else if (st->index != want) {
+        what = FT_SAVED_COUNT;
+        err = FT_ERR_STATE;
+        ft_diag_set(diag, err, NULL, 0, 0,
+                    "%" PRIu64 " raw outputs drawn, but the generator's index is %" PRIu32
+                    ": after n outputs it is n mod 624 (624 when that is 0), %" PRIu32 " here",
+                    st->count, st->index, want);
+    } else if (future_is_zero(st->words, st->index)) {
+        what = FT_SAVED_WORDS;
+        err = FT_ERR_STATE;
+        ft_diag_set(diag, err, NULL, 0, 0,
+                    "the generator's words are 0 wherever they decide its outputs (the top bit "
+                    "of word 0 and words 1 to 623): a state MT19937 never reaches, from which "
+                    "every output is 0");
+    } else if (!seeded) {
+        what = FT_SAVED_WORDS;
+        err = FT_ERR_STATE;
+        ft_diag_set(diag, err, NULL, 0, 0,
+                    "no raw output drawn, but the generator's words are not those of R6's "
+                    "seeding of seed %" PRIu32,
+                    seed);
+    }
+    if (part != NULL)
+        *part = what;
+    return err;
+}
+
 ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st)
 {
-    if (st->index > FT_MT_N)
+    if (rng == NULL || st == NULL)
+        return FT_ERR_ARG;
+    if (st->index > FT_MT_N || future_is_zero(st->words, st->index))
         return FT_ERR_RANGE;
     memcpy(rng->mt.s, st->words, sizeof rng->mt.s);
     ft_mt_temper_all(&rng->mt);

@@ -900,17 +900,26 @@ static char *edited(const char *text, const char *from, const char *to, int resu
     return out;
 }
 
-/* c written again gives the len bytes of text. */
-static void writes_back(const ft_checkpoint *c, const char *text, size_t len)
+/* c as ft_checkpoint_write writes it (malloc'ed), its length in *len. */
+static char *written(const ft_checkpoint *c, size_t *len)
 {
     FILE *f = tmpfile();
     ck_assert_int_eq(ft_checkpoint_write(c, f), FT_OK);
-    ck_assert_uint_eq((size_t)ftell(f), len);
+    *len = (size_t)ftell(f);
     rewind(f);
-    char *again = malloc(len);
-    ck_assert_uint_eq(fread(again, 1, len, f), len);
-    ck_assert_int_eq(memcmp(again, text, len), 0);
+    char *text = malloc(*len + 1);
+    ck_assert_uint_eq(fread(text, 1, *len, f), *len);
     fclose(f);
+    return text;
+}
+
+/* c written again gives the len bytes of text. */
+static void writes_back(const ft_checkpoint *c, const char *text, size_t len)
+{
+    size_t n = 0;
+    char *again = written(c, &n);
+    ck_assert_uint_eq(n, len);
+    ck_assert_int_eq(memcmp(again, text, len), 0);
     free(again);
 }
 
@@ -963,8 +972,7 @@ START_TEST(formats11_checkpoint_refusals)
         {"\ntap 4\n", "\ntap  4\n", 1, FT_ERR_SYNTAX, 4, 5, "exactly one space"},
         {"\ntap 4\n", "\ntap 1000000000001\n", 1, FT_ERR_RANGE, 4, 5, "[0, 1000000000000]"},
         {"\nlast ", "\nlast nan", 1, FT_ERR_SYNTAX, 5, 6, "rho: expected a real"},
-        {"\nrng ", "\nrng 9", 1, FT_ERR_RANGE, 6, 5,
-         "index: expected a decimal integer in [0, 624]"},
+        {"\nrng ", "\nrng 9", 1, FT_ERR_RANGE, 6, 5, "index 9"},
         {"\nevery 2 60\n", "\nevery 2 4294967296\n", 1, FT_ERR_RANGE, 0, 9, "seconds"},
         {"\ntrace 123 fedcba9876543210\n", "\ntrace 123 FEDCBA9876543210\n", 1, FT_ERR_SYNTAX, 0,
          11, "lower-case hexadecimal"},
@@ -1015,10 +1023,14 @@ START_TEST(formats11_checkpoint_refusals)
                      "the last observation has 5 fields, the scene records mu_pile: it takes 6");
     ft_checkpoint_clear(&pc);
     free(a);
-    a = edited(b, "\nrng ", " 0.25\nrng ", 1, &n1);
+    /* (mu not recorded: 0; mu_pile a fraction of the 27 grains) */
+    char *m = edited(b, " 0.16666666666666666 ", " 0 ", 0, &n1);
+    a = edited(m, "\nrng ", " 0.037037037037037035\nrng ", 1, &n1);
+    free(m);
     ft_checkpoint_init(&pc);
-    ck_assert_int_eq(ft_checkpoint_parse(a, n1, "pc.ckpt", &pc, &pd), FT_OK);
-    ck_assert(pc.last.mu_pile == 0.25);
+    ck_assert_msg(ft_checkpoint_parse(a, n1, "pc.ckpt", &pc, &pd) == FT_OK, "%zu:%zu: %s", pd.line,
+                  pd.column, pd.text);
+    ck_assert(pc.last.mu_pile == 1.0 / 27.0);
     ck_assert_uint_eq(pc.record, FT_REC_RHO | FT_REC_MU_PILE);
     writes_back(&pc, a, n1);
     ft_checkpoint_clear(&pc);
@@ -1034,6 +1046,125 @@ START_TEST(formats11_checkpoint_refusals)
         ft_checkpoint_clear(&c);
     }
     free(text);
+}
+END_TEST
+
+/* c written and read back: the reader's code, and diag. */
+static ft_error reread(const ft_checkpoint *c, ft_diag *d)
+{
+    size_t n = 0;
+    char *text = written(c, &n);
+    ft_checkpoint back;
+    ft_checkpoint_init(&back);
+    ft_error err = ft_checkpoint_parse(text, n, "v.ckpt", &back, d);
+    ft_checkpoint_clear(&back);
+    free(text);
+    return err;
+}
+
+/* Section 11's "Validity": a checkpoint whose checksum is right but whose
+ * meaning is impossible is refused by the reader, at the field (line,
+ * column) the rule names. */
+START_TEST(formats11_checkpoint_validity)
+{
+    size_t len = 0;
+    char *text = checkpoint_text(&len);
+    ft_checkpoint good;
+    ft_checkpoint_init(&good);
+    ft_diag d;
+    ck_assert_int_eq(ft_checkpoint_parse(text, len, "c.ckpt", &good, &d), FT_OK);
+    ck_assert_int_eq(reread(&good, &d), FT_OK);
+    ck_assert_uint_gt(good.last.N, 0);
+    enum { ZERO, INDEX0, COUNT, FEW, MU7, PHI, SEED, CASES };
+    static const struct {
+        ft_error code;
+        size_t line;
+        const char *says;
+    } want[CASES] = {
+        {FT_ERR_STATE, 7, "a state MT19937 never reaches"},
+        {FT_ERR_RANGE, 6, "the generator's index 0: not in [1, 624]"},
+        {FT_ERR_STATE, 6, "after n outputs it is n mod 624"},
+        {FT_ERR_STATE, 6, "fewer than the"},
+        {FT_ERR_RANGE, 5, "mu: not in [0, 1]"},
+        {FT_ERR_STATE, 5, "phi: not a fraction of the N"},
+        {FT_ERR_STATE, 7, "seeding of seed 3"},
+    };
+    for (int k = 0; k < CASES; k++) {
+        ft_checkpoint c = good; /* its cfg and scene borrowed */
+        switch (k) {
+        case ZERO: memset(c.rng.words, 0, sizeof c.rng.words); break;
+        case INDEX0: c.rng.index = 0; break;
+        case COUNT: c.rng.count++; break;
+        case FEW: c.last.t = c.scene.params.taps; break; /* 545 drawn: 27 grains draw more */
+        case MU7: c.last.mu = 7.0; break;
+        case PHI: c.last.phi = nextafter(c.last.phi, c.last.phi > 0.0 ? 0.0 : 1.0); break;
+        case SEED:
+            c.rng.count = 0;
+            c.rng.index = FT_RNG_WORDS;
+            break;
+        }
+        ft_error err = reread(&c, &d);
+        ck_assert_msg(err == want[k].code, "case %d: %d: %s", k, err, d.text);
+        ck_assert_msg(d.line == want[k].line, "case %d: line %zu: %s", k, d.line, d.text);
+        ck_assert_msg(strstr(d.text, want[k].says) != NULL, "case %d: %s", k, d.text);
+        ck_assert_str_eq(d.file, "v.ckpt");
+    }
+    /* the columns: mu is last's second field, the count rng's second */
+    const char *ln = strstr(text, "\nlast ") + 1;
+    size_t mu_column = (size_t)(strchr(ln + 5, ' ') + 1 - ln) + 1;
+    ft_checkpoint c = good;
+    c.last.mu = 7.0;
+    ck_assert_int_eq(reread(&c, &d), FT_ERR_RANGE);
+    ck_assert_uint_eq(d.column, mu_column);
+    ln = strstr(text, "\nrng ") + 1;
+    size_t count_column = (size_t)(strchr(ln + 4, ' ') + 1 - ln) + 1;
+    c = good;
+    c.rng.count++;
+    ck_assert_int_eq(reread(&c, &d), FT_ERR_STATE);
+    ck_assert_uint_eq(d.column, count_column);
+    ft_checkpoint_clear(&good);
+    free(text);
+}
+END_TEST
+
+/* A trace's line against an observation (section 11's resume): the same
+ * bytes as the writer's, or the first field that differs, named at its
+ * column. */
+START_TEST(formats11_trace_line_check)
+{
+    ft_obs o = {1000, 0.75, 0.125, 0.5, 0.25, 80, 0.0625};
+    unsigned rec = FT_REC_ALL;
+    char line[FT_TRACE_LINE_MAX];
+    size_t n = ft_trace_format_line(rec, &o, line) - 1;
+    ft_diag d;
+    ck_assert_int_eq(ft_trace_line_check(rec, &o, line, n, &d), FT_OK);
+    ck_assert_int_eq(ft_trace_line_check(rec, &o, line, n + 1, &d), FT_ERR_STATE); /* its LF */
+    static const struct {
+        const char *line, *says;
+        size_t column;
+    } cases[] = {
+        {"999,0.75,0.125,0.5,0.25,80", "the line '999,0.75,0.125,0.5,0.25,', not tap 1000's", 1},
+        {"1000,0.75,0.125,0.5,0.25,81", "tap 1000's line, whose N is 81, not the observation's 80",
+         26},
+        {"1000,0.75,0.125,0.50,0.25,80",
+         "tap 1000's line, whose R is 0.50, not the observation's 0.5", 17},
+        {"1000,0.75,0.125,0.5,0.25", "tap 1000's line, which has no N (5 columns, not 6)", 25},
+        {"1000,0.75,0.125,0.5,0.25,80,0", "tap 1000's line, which has more than 6 columns", 28},
+        {"", "the line '', not tap 1000's", 1},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        ft_error err = ft_trace_line_check(rec, &o, cases[k].line, strlen(cases[k].line), &d);
+        ck_assert_msg(err == FT_ERR_STATE, "case %zu accepted", k);
+        ck_assert_str_eq(d.text, cases[k].says);
+        ck_assert_msg(d.column == cases[k].column, "case %zu: column %zu", k, d.column);
+    }
+    /* only the columns recorded: mu_pile last, after N */
+    rec = FT_REC_RHO | FT_REC_MU_PILE;
+    ck_assert_int_eq(ft_trace_line_check(rec, &o, "1000,0.75,0.0625", 16, &d), FT_OK);
+    ck_assert_int_eq(ft_trace_line_check(rec, &o, "1000,0.75,0.04", 14, &d), FT_ERR_STATE);
+    ck_assert_str_eq(d.text,
+                     "tap 1000's line, whose mu_pile is 0.04, not the observation's 0.0625");
+    ck_assert_int_eq(ft_trace_line_check(rec, NULL, "", 0, &d), FT_ERR_ARG);
 }
 END_TEST
 
@@ -1058,6 +1189,8 @@ int main(void)
     tcase_add_test(tc, formats8_run_names_are_file_names);
     tcase_add_test(tc, R8_sweep_lists_rain_stop);
     tcase_add_test(tc, R12_mu_pile_trace_round_trip);
+    tcase_add_test(tc, formats11_checkpoint_validity);
+    tcase_add_test(tc, formats11_trace_line_check);
     tcase_add_test(tc, formats1_scene_owns_its_map_path);
     tcase_add_test(tc, formats7_draw_log_empty_box_and_u3_spelling);
     tcase_add_test(tc, formats11_checkpoint_round_trip);

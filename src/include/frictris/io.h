@@ -142,6 +142,18 @@ FT_EXPORT ft_error ft_trace_write_line(unsigned record, const ft_obs *obs, FILE 
 FT_EXPORT size_t ft_trace_format_line(unsigned record, const ft_obs *obs, char *buf);
 /* The header line likewise (its LF included); returns its length. */
 FT_EXPORT size_t ft_trace_format_header(unsigned record, char *buf);
+/* Whether line (len bytes, its LF left out) is the line
+ * ft_trace_format_line writes for obs and record, byte for byte (the
+ * reals' "%.17g" reads back to the same binary64, so the same bytes are
+ * the same values, bit for bit): a resumed trace's last line and its
+ * checkpoint's last observation (FORMATS.md section 11).  FT_OK, or
+ * FT_ERR_STATE with diag (may be NULL) at the column of the first field
+ * that differs (no file, no line) and a text that names it: "the line
+ * '...', not tap T's" for t, else "tap T's line, whose rho is X, not Y"
+ * (X the line's, Y obs's), or that a column is missing or one is too
+ * many; FT_ERR_ARG for a NULL obs, or a NULL line with len > 0. */
+FT_EXPORT ft_error ft_trace_line_check(unsigned record, const ft_obs *obs, const char *line,
+                                       size_t len, ft_diag *diag);
 
 /* A trace read back: n observations; columns it does not record are NaN.
  * Caller-owned: filled by ft_trace_parse, released by ft_trace_clear. */
@@ -413,10 +425,12 @@ FT_EXPORT ft_error ft_checkpoint_write(const ft_checkpoint *c, FILE *out);
  * wrote it), the checksum line and every byte it covers (a file cut short
  * or changed is FT_ERR_SYNTAX: "truncated" or "corrupt"), then every
  * field, the scene (ft_scene_parse: file and lines are the checkpoint's)
- * and the map (ft_map_parse).  c must be initialised; on error it holds
- * nothing to keep (clear it anyway).  Errors with diag at file:line:column:
- * FT_ERR_SYNTAX, FT_ERR_UNSUPPORTED, FT_ERR_RANGE and the scene's and the
- * map's; FT_ERR_NOMEM. */
+ * and the map (ft_map_parse), then what the fields mean (section 11's
+ * "Validity": ft_sim_check_saved, reported at the line and column of the
+ * field it names).  c must be initialised; on error it holds nothing to
+ * keep (clear it anyway).  Errors with diag at file:line:column:
+ * FT_ERR_SYNTAX, FT_ERR_UNSUPPORTED, FT_ERR_RANGE, FT_ERR_STATE (fields
+ * that disagree) and the scene's and the map's; FT_ERR_NOMEM. */
 FT_EXPORT ft_error ft_checkpoint_parse(const char *text, size_t len, const char *file,
                                        ft_checkpoint *c, ft_diag *diag);
 

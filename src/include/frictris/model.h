@@ -182,14 +182,49 @@ FT_EXPORT void ft_rng_copy(ft_rng *dst, const ft_rng *src);
 #define FT_RNG_WORDS 624
 typedef struct ft_rng_state {
     uint32_t words[FT_RNG_WORDS];
-    uint32_t index; /* 0 .. FT_RNG_WORDS */
+    uint32_t index; /* 0 .. FT_RNG_WORDS (ft_rng_get_state: 1 .. FT_RNG_WORDS) */
     uint64_t count;
 } ft_rng_state;
 /* Copies rng's state into *out. */
 FT_EXPORT void ft_rng_get_state(const ft_rng *rng, ft_rng_state *out);
 /* Makes rng continue from *st (its observer and purpose kept): FT_OK, or
- * FT_ERR_RANGE for an index above FT_RNG_WORDS (rng unchanged). */
+ * FT_ERR_RANGE (rng unchanged) for an index above FT_RNG_WORDS or a state
+ * MT19937 is never in: every bit that decides the outputs to come 0 (the
+ * top bit of words[0] and words[1..623], and for index 0 the rest of
+ * words[0]: ft_rng_state_check), from which every output would be 0;
+ * FT_ERR_ARG for NULL. */
 FT_EXPORT ft_error ft_rng_set_state(ft_rng *rng, const ft_rng_state *st);
+
+/* The part of a saved run state that a rule of FORMATS.md section 11
+ * ("Validity") refuses: ft_rng_state_check, ft_sim_check_saved.  The
+ * observables of last come in ft_obs_name's order: FT_SAVED_RHO + k. */
+typedef enum ft_saved_part {
+    FT_SAVED_NONE = 0,
+    FT_SAVED_TAP, /* last->t */
+    FT_SAVED_RHO,
+    FT_SAVED_MU,
+    FT_SAVED_R,
+    FT_SAVED_PHI,
+    FT_SAVED_N,
+    FT_SAVED_MU_PILE,
+    FT_SAVED_INDEX, /* the stream's index */
+    FT_SAVED_COUNT, /* its raw outputs drawn */
+    FT_SAVED_WORDS, /* its 624 words */
+    FT_SAVED_BOX,   /* the configuration's box */
+    FT_SAVED_CONFIG /* the configuration's grains (R1-R3, R9) */
+} ft_saved_part;
+
+/* Whether *st is a state the stream of seed `seed` can be in after a tap,
+ * as ft_rng_get_state gives it (FORMATS.md section 11, rules 5-8): index
+ * in [1, FT_RNG_WORDS] (R6's seeding leaves 624 and every output at least
+ * 1); count and index agree (index = count mod 624, or 624 when that is
+ * 0); with count 0, the words of R6's seeding of seed; and not every bit
+ * that decides the outputs to come 0 (see rng.c).  FT_OK, or FT_ERR_RANGE
+ * (the index) or FT_ERR_STATE (the others) with *part (may be NULL) the
+ * field and diag's text (may be NULL; no place) a sentence naming it;
+ * FT_ERR_ARG for NULL. */
+FT_EXPORT ft_error ft_rng_state_check(const ft_rng_state *st, uint32_t seed, ft_saved_part *part,
+                                      ft_diag *diag);
 
 /* What a draw is for (spec/MODEL.md names each draw; draw logs print the
  * names). */
@@ -507,6 +542,30 @@ FT_EXPORT ft_error ft_sim_new(const ft_params *p, const ft_config *initial,
                               const ft_sim_options *options, ft_sim **out);
 FT_EXPORT void ft_sim_free(ft_sim *sim);
 
+/* Whether a saved state can be continued (FORMATS.md section 11,
+ * "Validity", rules 1-9): p the run's parameters (ft_params_check's
+ * errors first), cfg its configuration after tap last->t, rng the stream
+ * then, last the observation recorded for it, as ft_sim_resume takes
+ * them.  The rules: last->t <= p->taps; cfg in p's box (unless p->init is
+ * map), a configuration of R1-R3 with every grain stable (R9); last's
+ * observables in [0, 1] (+0 for zero), N cfg's grains and rho cfg's bit
+ * for bit, mu 0 at tap 0, with N = 0, with w_c <= 1 and when not
+ * recorded, else a fraction k / m with m at most N and the bottom
+ * region's sites; R and phi 0 when no loads are computed (N = 0, or
+ * neither recorded), phi a fraction of N; mu_pile 0 where mu must be
+ * (recorded or not), else a fraction of N, and when recorded at least
+ * mu's grains; rng one ft_rng_state_check accepts for p->seed, with at
+ * least 4 N last->t raw outputs drawn (and 2 N more for init = rain).
+ * What it does not judge: R and phi against cfg's loads, which
+ * ft_sim_resume computes.  FT_OK, or the first rule broken: FT_ERR_RANGE
+ * (a value out of its range: an observable, the index), FT_ERR_STATE
+ * (values that disagree), ft_config_check's error, with *part (may be
+ * NULL) the part at fault and diag's text (may be NULL; no place) one
+ * sentence that names it; FT_ERR_ARG for NULL. */
+FT_EXPORT ft_error ft_sim_check_saved(const ft_params *p, const ft_config *cfg,
+                                      const ft_rng_state *rng, const ft_obs *last,
+                                      ft_saved_part *part, ft_diag *diag);
+
 /* A run continued from a saved state (checkpoints, FORMATS.md section 11):
  * p the run's parameters as for ft_sim_new, cfg its configuration after
  * tap last->t (copied; a relaxed state the model allows, in p's box, or
@@ -515,12 +574,12 @@ FT_EXPORT void ft_sim_free(ft_sim *sim);
  * packing is made: the next ft_sim_tap is tap last->t + 1, and it draws
  * and computes exactly what it would have in the run that saved the state,
  * with either engine (R14: the engine is not part of the result).  The
- * observables of cfg are computed again and must be last's (rho, N, and R
- * and phi when recorded, bit for bit; mu is last's): a saved state that
- * does not describe itself is refused.  Errors: ft_sim_new's for p and
- * options; FT_ERR_STATE for a box that is not p's, a grain that is not
- * stable (R9), last->t above p->taps, or observables that differ;
- * FT_ERR_RANGE for rng's index; ft_config_check's errors for cfg. */
+ * state is checked first by ft_sim_check_saved, whose error it returns
+ * (call it for the reason); then R and phi, when loads are computed, are
+ * computed again and must be last's bit for bit (mu and mu_pile are
+ * last's): a saved state that does not describe itself is refused.
+ * Errors: ft_sim_check_saved's; ft_sim_new's for options; FT_ERR_STATE
+ * for R or phi that are not cfg's loads'; FT_ERR_ARG for NULL. */
 FT_EXPORT ft_error ft_sim_resume(const ft_params *p, const ft_config *cfg, const ft_rng_state *rng,
                                  const ft_obs *last, const ft_sim_options *options, ft_sim **out);
 
