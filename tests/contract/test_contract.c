@@ -69,6 +69,8 @@ NULL_OK(ft_sweep_place, line, col)
 NULL_OK(ft_manifest_write_head, map_text)
 NULL_OK(ft_checksum, data)
 NULL_OK(ft_number_strtod, end)
+NULL_OK(ft_rng_state_check, part)
+NULL_OK(ft_sim_check_saved, part)
 NULL_OK(ft_config_check_box, sites)
 NULL_OK(ft_config_check, why)
 NULL_OK(ft_config_check_exclusion, x, y)
@@ -197,6 +199,7 @@ static ft_error loader(void *ctx, size_t folder, const char *trace, ft_trace *tr
 #define FX_ft_config_p1 FX_S
 #define FX_ft_rng_p1 FX_S
 #define FX_ft_rng_state_p1 FX_S
+#define FX_ft_saved_part_p1 FX_S
 #define FX_ft_sim_p1 FX_S
 #define FX_ft_params_p1 FX_S
 #define FX_ft_sim_options_p1 FX_S
@@ -519,6 +522,14 @@ START_TEST(indices_out_of_range)
     ft_rng_get_state(r, &st);
     st.index = FT_RNG_WORDS + 1;
     CASE(ft_rng_set_state, (r, &st), FT_ERR_RANGE);
+    CASE(ft_rng_state_check, (&st, 1, NULL, NULL), FT_ERR_RANGE);
+    st.index = 0; /* never written: R6's seeding leaves 624 */
+    CASE(ft_rng_state_check, (&st, 1, NULL, NULL), FT_ERR_RANGE);
+    ft_rng_get_state(r, &st);
+    CASE(ft_rng_state_check, (&st, 1, NULL, NULL), FT_OK);
+    memset(st.words, 0, sizeof st.words); /* a state MT19937 never reaches */
+    st.count = FT_RNG_WORDS, st.index = FT_RNG_WORDS;
+    CASE(ft_rng_state_check, (&st, 1, NULL, NULL), FT_ERR_STATE);
     CASE_STR(ft_obs_name, (5), "mu_pile");
     CASE_PTR(ft_obs_name, (6), NULL);
     CASE_PTR(ft_obs_name, (SIZE_MAX), NULL);
