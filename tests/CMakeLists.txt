@@ -145,6 +145,10 @@ frictris_script_test(cli/render cli 300 ${T}/cli/render_program.sh ${T}/data)
 frictris_script_test(cli/sweep cli 600 ${T}/cli/sweep.sh)
 frictris_script_test(cli/sweep-integrity cli 300 ${T}/cli/sweep_integrity.sh)
 frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
+# Processes and signals (issue 22): children end with the program, the
+# signal policy, errno classes, one message per failure, conform's fork
+# failure (as nobody, through setpriv and prlimit, when run as root).
+frictris_script_test(cli/processes cli 300 ${T}/cli/processes.sh)
 frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
 frictris_script_test(cli/plan cli 60 ${T}/cli/plan.sh)
 frictris_script_test(cli/exact-memory cli 300 ${T}/cli/exact_memory.sh)

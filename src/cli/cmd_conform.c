@@ -257,7 +257,7 @@ static int finish_case(conform *cf, const char *dir, conform_case *c, const char
 {
     for (char *p = c->name; *p; p++)
         *p = *p >= 0x20 && *p < 0x7f ? *p : '?';
-    if (cli_spawn_stopped())
+    if (cli_stopped())
         return 0; /* the case did not end: its command was killed */
     printf("%s %s%s%s\n", c->cls == CONFORM_PASS ? "PASS" : "FAIL", c->name, about ? ": " : "",
            about ? about : "");
@@ -299,10 +299,10 @@ static int run_case(const conform *cf, const char *dir, const char *prefix, bool
     const char *expected[3] = {e[0], e[1], e[2]};
     static const char *const actual[3] = {"impl.draws", "impl.csv", "impl.map"};
     int skip = draws ? 0 : 1; /* draws first: they name the first draw that departs */
-    conform_evaluate(cf, command, dir, actual + skip, expected + skip, &"dtm"[skip],
-                     (size_t)(3 - skip), c);
+    int st = conform_evaluate(cf, command, dir, actual + skip, expected + skip, &"dtm"[skip],
+                              (size_t)(3 - skip), c);
     free(command);
-    return 0;
+    return st;
 }
 
 /* ------------------------------------------------------ vector stage */
@@ -444,7 +444,9 @@ static int loads_case(conform *cf, const char *name, const char *map, const char
     snprintf(expected, sizeof expected, "%s/loads/%s.loads", cf->vectors, name);
     const char *actual = "impl.loads", *exp = expected;
     if (st == 0) {
-        conform_evaluate(cf, command, dir, &actual, &exp, "l", 1, &c);
+        st = conform_evaluate(cf, command, dir, &actual, &exp, "l", 1, &c);
+    }
+    if (st == 0) {
         char about[400];
         snprintf(about, sizeof about, "map %s, w_c = %s, q = %s", map, wc, qq);
         st = finish_case(cf, dir, &c, about);
@@ -465,8 +467,7 @@ static int loads_stage(conform *cf)
         return e;
     const char *p = strstr(text, "\"cases\""), *end = text + len;
     int st = p == NULL ? EXIT_INPUT : 0, cases = 0;
-    while (st == 0 && p != NULL && !cli_spawn_stopped() &&
-           (p = strstr(p, "\"name\": \"")) != NULL) {
+    while (st == 0 && p != NULL && !cli_stopped() && (p = strstr(p, "\"name\": \"")) != NULL) {
         const char *next = strstr(p + 1, "\"name\": \"");
         const char *to = next != NULL ? next : end;
         char name[128], map[128], w_c[64], q[64];
@@ -499,7 +500,7 @@ static int vector_stage(conform *cf)
         cli_say("%s: error: no trajectory (NAME.scene) in the vectors' folder", folder);
         st = EXIT_INPUT;
     }
-    for (size_t i = 0; st == 0 && i < n && !cli_spawn_stopped(); i++)
+    for (size_t i = 0; st == 0 && i < n && !cli_stopped(); i++)
         st = trajectory_case(cf, names[i]);
     free_names(names, n);
     if (st == 0 && cf->loads != NULL)
@@ -562,7 +563,7 @@ static int shrink(conform *cf, const char *name, ft_conform_scene *best, conform
     int st = 0;
     *runs = 0;
     size_t cap = bc->cls == CONFORM_TIMEOUT ? CONFORM_SHRINK_HANGS : CONFORM_SHRINK_RUNS;
-    for (size_t k = 0; st == 0 && *runs < cap && !cli_spawn_stopped(); k++) {
+    for (size_t k = 0; st == 0 && *runs < cap && !cli_stopped(); k++) {
         ft_conform_scene cand;
         int r = ft_conform_shrink(best, bc->tap, k, &cand);
         if (r == 0)
@@ -626,7 +627,7 @@ static int random_stage(conform *cf)
 {
     int st = 0;
     bool stopped = false;
-    for (uint64_t i = 0; st == 0 && i < cf->random && !cli_spawn_stopped(); i++) {
+    for (uint64_t i = 0; st == 0 && i < cf->random && !cli_stopped(); i++) {
         conform_case c;
         memset(&c, 0, sizeof c);
         snprintf(c.suite, sizeof c.suite, "random");
@@ -762,7 +763,7 @@ int cmd_conform(int argc, char **argv)
     memset(&cf, 0, sizeof cf);
     int st = parse_args(argc, argv, &cf);
     if (st == 0)
-        cli_spawn_stop_install(); /* Ctrl-C: the command's group killed, the scratch removed */
+        cli_stop_catch(); /* Ctrl-C: the command's group killed, the scratch removed */
     if (st == 0)
         st = setup(&cf);
     if (st == 0 && !cf.no_vectors)
@@ -770,11 +771,11 @@ int cmd_conform(int argc, char **argv)
     if (st == 0)
         st = random_stage(&cf);
     bool ok = false;
-    if (st == 0 && !cli_spawn_stopped()) {
+    if (st == 0 && !cli_stopped()) {
         area_table(&cf);
         ok = summary(&cf);
     }
-    if (st == 0 && cf.junit != NULL && !cli_spawn_stopped())
+    if (st == 0 && cf.junit != NULL && !cli_stopped())
         st = conform_junit_write(&cf, cf.junit);
     if (cf.work[0] != '\0') {
         cli_remove_tree(cf.work);
@@ -783,12 +784,12 @@ int cmd_conform(int argc, char **argv)
                     "files that cannot be deleted)",
                     cf.work);
     }
-    if (cli_spawn_stopped()) {
+    if (cli_stopped()) {
         fflush(stdout);
         cli_say("error: interrupted by signal %d: the command was killed and the scratch folder "
                 "removed",
-                cli_spawn_stopped());
-        cli_spawn_stop_raise();
+                cli_stopped());
+        cli_stop_raise();
     }
     for (size_t i = 0; i < cf.n_cases; i++)
         free(cf.cases[i].report);

@@ -10,6 +10,7 @@
  * The program reads the files (with its caps and messages) and writes the
  * tables; the library computes. */
 #include "cmd.h"
+#include "spawn.h"
 #include "sweepdir.h"
 #include "util.h"
 
@@ -441,18 +442,20 @@ static int check_out(const char *out)
 static int make_out_dirs(const char *out, const fit_args *fa, char *tmp, size_t size)
 {
     int st = sweepdir_temp_folder(out, fa->sweeps, fa->n_sweeps, tmp, size);
-    char sub[PATH_MAX + 64];
-    snprintf(sub, sizeof sub, "%s/windows", tmp);
-    if (st == 0 && mkdir(sub, 0777) != 0)
-        st = EXIT_RUNTIME;
-    snprintf(sub, sizeof sub, "%s/mobility", tmp);
-    if (st == 0 && mkdir(sub, 0777) != 0)
-        st = EXIT_RUNTIME;
-    if (st == EXIT_RUNTIME) {
-        cli_say("%s: error: cannot create the folder: %s", sub, strerror(errno));
-        sweepdir_remove_folder(tmp);
+    if (st != 0)
+        return st; /* reported */
+    static const char *const subs[] = {"windows", "mobility"};
+    for (size_t k = 0; k < 2; k++) {
+        char sub[PATH_MAX + 64];
+        snprintf(sub, sizeof sub, "%s/%s", tmp, subs[k]);
+        if (mkdir(sub, 0777) != 0) {
+            int saved = errno;
+            cli_say("%s: error: cannot create the folder: %s", sub, strerror(saved));
+            sweepdir_remove_folder(tmp);
+            return cli_errno_status(saved);
+        }
     }
-    return st;
+    return 0;
 }
 
 /* --seeds FIRST:COUNT: every point has the replicates asked for. */
@@ -572,8 +575,7 @@ static int study_collect(int fd, pid_t pid, size_t part, size_t parts, size_t nc
             break;
     close(fd);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
-        ;
+    (void)cli_wait(pid, &status, 0);
     int st = WIFEXITED(status) ? WEXITSTATUS(status) : EXIT_RUNTIME;
     if (WIFSIGNALED(status))
         cli_say("error: a process of the mobility study was killed by signal %d (%s)",
@@ -597,10 +599,9 @@ static int study_parallel(const ft_sweep_analysis *a, const fit_args *fa, loader
     pid_t pids[64];
     size_t started = 0;
     int st = scratch == NULL ? EXIT_RUNTIME : 0;
-    fflush(NULL);
     for (; st == 0 && started < parts; started++) {
         int pipefd[2] = {-1, -1};
-        if (pipe(pipefd) != 0 || (pids[started] = fork()) < 0) {
+        if (pipe(pipefd) != 0 || (pids[started] = cli_fork(false)) < 0) {
             cli_say("error: cannot start a process: %s", strerror(errno));
             if (pipefd[0] >= 0)
                 close(pipefd[0]), close(pipefd[1]);

@@ -516,6 +516,9 @@ int cmd_paper(int argc, char **argv)
                           : "paper-quick");
     double start = cli_now();
     char fig[PATH_MAX + 16], log[PATH_MAX + 16], dir2[PATH_MAX], log2[PATH_MAX + 16];
+    char gnuplot[PATH_MAX];
+    if ((st = paper_find_gnuplot(gnuplot, sizeof gnuplot)) != 0)
+        return st; /* before hours of runs, not after */
     snprintf(fig, sizeof fig, "%s/figures", dir);
     snprintf(log, sizeof log, "%s/log.txt", dir);
     snprintf(dir2, sizeof dir2, "%.*s/%s", PATH_MAX - 16, dir, PAPER_SECOND);
@@ -551,7 +554,7 @@ int cmd_paper(int argc, char **argv)
     if (st == 0)
         st = paper_figure10(dir, fig, p);
     if (st == 0)
-        st = paper_gnuplot(fig);
+        st = paper_gnuplot(fig, gnuplot);
     if (st == 0)
         st = paper_report(dir, p, fills, add_seconds(dir, cli_now() - start), note);
     if (st == 0)

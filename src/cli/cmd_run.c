@@ -173,10 +173,8 @@ static bool trace_line(run_state *rs)
 static int save_checkpoint(run_state *rs)
 {
     FILE *trace = rs->outs[OUT_TRACE].f;
-    if (fflush(trace) != 0 || fsync(fileno(trace)) != 0) {
-        cli_say("%s: error: write failed: %s", rs->outs[OUT_TRACE].path, strerror(errno));
-        return EXIT_RUNTIME;
-    }
+    if (fflush(trace) != 0 || fsync(fileno(trace)) != 0)
+        return cli_output_failed(&rs->outs[OUT_TRACE], errno); /* once: not at its close */
     ft_checkpoint c;
     ft_checkpoint_init(&c);
     ft_checkpoint_of_sim(&c, rs->sim);

@@ -6,6 +6,7 @@
  * sweep leaves only finished runs and temporaries, which the next attempt
  * removes before redoing those runs.  Shards take every N-th run. */
 #include "cmd.h"
+#include "spawn.h"
 #include "sweepdir.h"
 
 #include <dirent.h>
@@ -16,9 +17,6 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
-#ifdef __linux__
-#include <sys/prctl.h>
-#endif
 #include <unistd.h>
 
 typedef struct sweep_args {
@@ -225,13 +223,13 @@ static int run_one(const ft_sweep *sw, const run_base *base, const char *dir, si
     return st;
 }
 
-static volatile sig_atomic_t stop_signal = 0, save_signal = 0;
-static void on_stop(int sig)
+/* SIGUSR1 (SLURM's warning): passed on to the runs, a checkpoint each;
+ * the stop signals are caught by cli_stop_catch (spawn.h). */
+static volatile sig_atomic_t save_signal = 0;
+static void on_save(int sig)
 {
-    if (sig == SIGUSR1)
-        save_signal = 1; /* passed on to the runs: a checkpoint each */
-    else
-        stop_signal = sig;
+    (void)sig;
+    save_signal = 1;
 }
 
 /* The runs done, and this shard's. */
@@ -338,26 +336,15 @@ typedef struct pool {
     size_t running, failed;
 } pool;
 
-/* Starts run i in a child. */
+/* Starts run i in a child (cli_fork: a run whose sweep was killed ends
+ * too, removing its temporaries, and so frees the folder's lock, which it
+ * shares). */
 static void start_child(pool *pl, const ft_sweep *sw, const run_base *base, const char *dir,
-                        size_t i, const struct sigaction *old_int, const struct sigaction *old_term)
+                        size_t i)
 {
     remove_stale(sw, dir, i);
-    fflush(NULL);
-    pid_t parent = getpid(), pid = fork();
+    pid_t pid = cli_fork(false);
     if (pid == 0) {
-        sigaction(SIGINT, old_int, NULL);
-        sigaction(SIGTERM, old_term, NULL);
-        cli_install_signal_cleanup();
-#ifdef __linux__
-        /* a run whose sweep was killed ends too (removing its temporaries),
-         * and so frees the folder's lock, which it shares */
-        (void)prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() != parent)
-            raise(SIGTERM);
-#else
-        (void)parent;
-#endif
         /* exit, not _exit: stdio was flushed before the fork, and gcov
          * (make coverage) writes its counts at exit */
         exit(run_one(sw, base, dir, i));
@@ -403,13 +390,13 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
                 t->done++;
                 t->shard_done++;
             }
-        } else if (!stop_signal && WIFEXITED(ws) && WEXITSTATUS(ws) == EXIT_STOPPED) {
+        } else if (!cli_stopped() && WIFEXITED(ws) && WEXITSTATUS(ws) == EXIT_STOPPED) {
             ft_sweep_name(sw, i, name, sizeof name);
             cli_say("sweep: run %s was stopped by a signal after its checkpoint: run the sweep "
                     "again to continue it",
                     name);
             pl->failed++;
-        } else if (!stop_signal) {
+        } else if (!cli_stopped()) {
             ft_sweep_name(sw, i, name, sizeof name);
             cli_say("sweep: run %s failed (%s %d)", name, WIFEXITED(ws) ? "exit status" : "signal",
                     WIFEXITED(ws) ? WEXITSTATUS(ws) : WTERMSIG(ws));
@@ -419,26 +406,23 @@ static void child_done(pool *pl, const ft_sweep *sw, pid_t pid, int ws, tally *t
     }
 }
 
-/* Runs the shard's unfinished runs, jobs at a time.  A stop signal ends the
- * children (whose own handlers remove their temporaries) and then the
- * sweep.  Returns the runs that failed. */
+/* Runs the shard's unfinished runs, jobs at a time.  A stop signal (caught
+ * by the caller) is passed on to the children as SIGTERM: each writes its
+ * checkpoint and ends, and then the sweep.  Returns the runs that failed. */
 static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir, long jobs,
                        tally *t)
 {
-    struct sigaction old_int, old_term; /* SIGUSR1 is cmd_sweep's */
-    cli_install_handler(SIGINT, on_stop, &old_int);
-    cli_install_handler(SIGTERM, on_stop, &old_term);
     pool pl = {calloc((size_t)jobs, sizeof(pid_t)), calloc((size_t)jobs, sizeof(size_t)), jobs, 0,
                0};
     size_t next = 0;
+    bool passed_on = false; /* the stop, to the children */
     t->start = cli_now();
     while ((next < t->n_todo || pl.running > 0) && pl.child != NULL && pl.child_run != NULL) {
-        while (!stop_signal && next < t->n_todo && pl.running < (size_t)jobs)
-            start_child(&pl, sw, base, dir, t->todo[next++], &old_int, &old_term);
-        if (stop_signal || save_signal)
-            for (long s = 0; s < jobs; s++)
-                if (pl.child[s] > 0)
-                    kill(pl.child[s], stop_signal ? SIGTERM : SIGUSR1);
+        while (!cli_stopped() && next < t->n_todo && pl.running < (size_t)jobs)
+            start_child(&pl, sw, base, dir, t->todo[next++]);
+        if ((cli_stopped() && !passed_on) || save_signal)
+            cli_children_signal(cli_stopped() ? SIGTERM : SIGUSR1);
+        passed_on = cli_stopped() != 0;
         save_signal = 0;
         if (pl.running == 0)
             break;
@@ -446,7 +430,7 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
          * above and a blocking wait would wait for a run to end before it
          * is passed on (SLURM's warning, 60 s before the limit) */
         int ws = 0;
-        pid_t pid = waitpid(-1, &ws, WNOHANG);
+        pid_t pid = cli_wait(-1, &ws, WNOHANG);
         if (pid == 0) {
             struct timespec pause = {0, 20000000}; /* 20 ms */
             nanosleep(&pause, NULL);
@@ -460,8 +444,6 @@ static size_t run_pool(const ft_sweep *sw, const run_base *base, const char *dir
     }
     free(pl.child);
     free(pl.child_run);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
     progress(t, true);
     return pl.failed;
 }
@@ -575,7 +557,7 @@ int cmd_sweep(int argc, char **argv)
 {
     /* SIGUSR1 (SLURM's warning) never ends a sweep: outside the pool of
      * runs there is nothing to checkpoint */
-    cli_install_handler(SIGUSR1, on_stop, NULL);
+    cli_install_handler(SIGUSR1, on_save, NULL);
     sweep_args sa;
     int st = parse_args(argc, argv, &sa);
     if (st != 0)
@@ -600,17 +582,22 @@ int cmd_sweep(int argc, char **argv)
         st = print_status(sw, &sa, &t);
     } else if (st == 0) {
         run_base base = {&ss.base, &ss.origin, sa.file};
+        /* a stop signal, until the manifest and the last message are
+         * written (a closed stderr's SIGPIPE too): the runs stopped, their
+         * checkpoints written, the manifest in run order, then exit 1 */
+        cli_stop_catch();
         size_t failed = run_pool(sw, &base, dir, sa.jobs, &t);
         int written = write_manifest(&ss, &t); /* in run order, whatever the runs' */
         if (t.manifest_status != 0 || written != 0) {
             st = t.manifest_status != 0 ? t.manifest_status : written;
-        } else if (stop_signal) {
+        } else if (cli_stopped()) {
             cli_say("sweep: stopped by signal %d; run the same command again to finish",
-                    (int)stop_signal);
+                    cli_stopped());
             st = EXIT_RUNTIME;
         } else if (failed > 0 || t.shard_done < t.shard_total) {
             st = EXIT_RUNTIME;
         }
+        (void)cli_stop_release();
     }
     free(t.todo);
     free(t.entry);

@@ -69,10 +69,13 @@ char *conform_template_fill(const char *tpl, const char *const *names, const cha
 /* Runs the command (already filled) in dir and compares its outputs
  * (names[0..n): actual file names in dir, expected[0..n): paths of the
  * expected files, kinds: 't' trace, 'm' map, 'l' loads, 'd' draws).
- * Fills c's class, area, tap, seconds and report. */
-void conform_evaluate(const conform *cf, const char *command, const char *dir,
-                      const char *const *actual, const char *const *expected, const char *kinds,
-                      size_t n, conform_case *c);
+ * Fills c's class, area, tap, seconds and report.  Returns 0, or
+ * EXIT_RUNTIME after "error: cannot start a command: WHY" when the
+ * program could not start it (fork failed: its own failure, not the
+ * implementation's). */
+int conform_evaluate(const conform *cf, const char *command, const char *dir,
+                     const char *const *actual, const char *const *expected, const char *kinds,
+                     size_t n, conform_case *c);
 
 /* Runs frictris itself on dir/scene into dir/frictris.{csv,map[,draws]}.
  * 0, or EXIT_RUNTIME after a message. */

@@ -312,9 +312,17 @@ static void compare_one(const char *dir, const char *actual, const char *expecte
     free(atext);
 }
 
-void conform_evaluate(const conform *cf, const char *command, const char *dir,
-                      const char *const *actual, const char *const *expected, const char *kinds,
-                      size_t n, conform_case *c)
+/* The program could not start a command (no process: fork failed): its
+ * own runtime failure, never the implementation's. */
+static int not_started(const cli_spawned *r)
+{
+    cli_say("error: cannot start a command: %s", strerror(r->code));
+    return EXIT_RUNTIME;
+}
+
+int conform_evaluate(const conform *cf, const char *command, const char *dir,
+                     const char *const *actual, const char *const *expected, const char *kinds,
+                     size_t n, conform_case *c)
 {
     c->cls = CONFORM_PASS;
     c->area = FT_AREA_FORMATS;
@@ -342,14 +350,12 @@ void conform_evaluate(const conform *cf, const char *command, const char *dir,
         cli_spawn(command, dir, out, err, cf->timeout, &r);
     c->seconds = r.seconds;
     size_t len = 0;
-    FILE *f = open_memstream(&c->report, &len);
-    if (f == NULL || ee != 0) {
-        if (f != NULL)
-            fclose(f);
+    FILE *f = ee == 0 && r.started ? open_memstream(&c->report, &len) : NULL;
+    if (f == NULL) {
         c->cls = CONFORM_MISSING;
         for (size_t k = 0; k < 4; k++)
             free(etext[k]);
-        return;
+        return ee == 0 && !r.started ? not_started(&r) : 0;
     }
     if (!r.started || r.timed_out || !r.exited || r.code != 0) {
         char why[160];
@@ -366,6 +372,7 @@ void conform_evaluate(const conform *cf, const char *command, const char *dir,
     if (c->cls != CONFORM_PASS)
         fprintf(f, "  the command: %s\n", command);
     fclose(f);
+    return 0;
 }
 
 int conform_expected(const conform *cf, const char *dir, bool draws)
@@ -384,6 +391,8 @@ int conform_expected(const conform *cf, const char *dir, bool draws)
     cli_spawn(command, dir, out, err, 3600, &r);
     if (r.started && r.exited && r.code == 0)
         return 0;
+    if (!r.started)
+        return not_started(&r);
     char why[160], *text = NULL;
     size_t len = 0;
     cli_spawned_text(&r, 3600, why, sizeof why);

@@ -3,6 +3,7 @@
  * into place only when complete, so that a failed run never leaves a
  * truncated file where a good one stood; a signal that ends the program
  * removes the temporaries it left. */
+#define _GNU_SOURCE /* syscall (getdents64): a folder removed in a signal handler */
 #include "util.h"
 
 #include <dirent.h>
@@ -12,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 /* ------------------------------------------------------------ paths */
@@ -61,6 +63,7 @@ static FILE *cli_open_input(const char *path, const ft_diag *ref, int *status)
         return NULL;
     *status = EXIT_INPUT;
     if (stat(path, &st) != 0) {
+        *status = cli_errno_status(errno);
         cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
         return NULL;
     }
@@ -71,6 +74,7 @@ static FILE *cli_open_input(const char *path, const ft_diag *ref, int *status)
     FILE *f = fopen(path, "rb");
     struct stat out;
     if (f == NULL) {
+        *status = cli_errno_status(errno);
         cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
     } else if (S_ISREG(st.st_mode) && fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode) &&
                out.st_dev == st.st_dev && out.st_ino == st.st_ino) {
@@ -120,8 +124,8 @@ int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, 
         size += got;
         if (got == 0) {
             if (ferror(f)) {
+                status = cli_errno_status(errno);
                 cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-                status = EXIT_INPUT;
             }
             break;
         }
@@ -156,8 +160,8 @@ int cli_stream_file(const char *path, const ft_diag *ref, cli_feed feed, void *c
         size_t got = fread(chunk, 1, sizeof chunk, f);
         if (got == 0) {
             if (ferror(f)) {
+                status = cli_errno_status(errno);
                 cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-                status = EXIT_INPUT;
             }
             break;
         }
@@ -225,43 +229,80 @@ static void cli_forget_temporary(const char *tmp)
         }
 }
 
-static void remove_temporaries_and_die(int sig)
+/* Temporary folders (sweepdir_temp_folder's), removed with what they hold
+ * when a signal ends the program: by the system calls alone (getdents64,
+ * unlinkat), which a signal handler may make, unlike opendir's malloc. */
+#define MAX_PENDING_FOLDERS 4
+static char pending_folders[MAX_PENDING_FOLDERS][PATH_MAX + 32];
+static volatile sig_atomic_t n_pending_folders = 0;
+
+void cli_remember_temporary_folder(const char *path)
 {
-    for (int i = 0; i < n_pending; i++)
-        (void)unlink(pending[i]); /* async-signal-safe */
-    signal(sig, SIG_DFL);
-    raise(sig);
+    if (n_pending_folders < MAX_PENDING_FOLDERS) {
+        snprintf(pending_folders[n_pending_folders], sizeof pending_folders[0], "%s", path);
+        n_pending_folders++;
+    }
+}
+
+void cli_forget_temporary_folder(const char *path)
+{
+    for (int i = 0; i < n_pending_folders; i++)
+        if (strcmp(pending_folders[i], path) == 0) {
+            if (i != n_pending_folders - 1)
+                memcpy(pending_folders[i], pending_folders[n_pending_folders - 1],
+                       sizeof pending_folders[0]);
+            n_pending_folders--;
+            return;
+        }
+}
+
+void cli_forget_all_temporaries(void)
+{
+    n_pending = 0;
+    n_pending_folders = 0;
+}
+
+/* Removes the entry name of the folder parent and, for a real folder (a
+ * link is unlinked, never followed), what it holds, depth levels down;
+ * CLI_TEMP_MARKER last, so that a folder removed half way is still known
+ * as a temporary.  Async-signal-safe. */
+static void remove_tree_safely(int parent, const char *name, int depth)
+{
+    int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOTDIR || errno == ELOOP)
+            (void)unlinkat(parent, name, 0);
+        return;
+    }
+    char buf[2048];
+    /* twice: entries removed while the folder is read may hide others */
+    for (int pass = 0; pass < 2 && depth > 0; pass++) {
+        (void)lseek(fd, 0, SEEK_SET);
+        for (long n; (n = syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0;)
+            for (long off = 0; off < n;) {
+                /* struct linux_dirent64: d_ino (8), d_off (8), d_reclen
+                 * (2), d_type (1), d_name */
+                unsigned short reclen;
+                memcpy(&reclen, buf + off + 16, sizeof reclen);
+                const char *entry = buf + off + 19;
+                if (strcmp(entry, ".") != 0 && strcmp(entry, "..") != 0 &&
+                    strcmp(entry, CLI_TEMP_MARKER) != 0)
+                    remove_tree_safely(fd, entry, depth - 1);
+                off += reclen;
+            }
+    }
+    (void)unlinkat(fd, CLI_TEMP_MARKER, 0);
+    close(fd);
+    (void)unlinkat(parent, name, AT_REMOVEDIR);
 }
 
 void cli_remove_temporaries(void)
 {
     for (; n_pending > 0; n_pending--)
         (void)unlink(pending[n_pending - 1]);
+    for (; n_pending_folders > 0; n_pending_folders--)
+        remove_tree_safely(AT_FDCWD, pending_folders[n_pending_folders - 1], 4);
 }
-
-void cli_install_handler(int sig, void (*handler)(int), struct sigaction *old)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = handler;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(sig, &sa, old);
-}
-
-void cli_install_stop_handler(void (*handler)(int))
-{
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
-    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-        struct sigaction sa;
-        /* A SIGPIPE the caller ignores stays ignored: a closed pipe is then
-         * a failed write (EPIPE), reported with exit status 1. */
-        if (sigs[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_IGN)
-            continue;
-        cli_install_handler(sigs[i], handler, NULL);
-    }
-}
-
-void cli_install_signal_cleanup(void) { cli_install_stop_handler(remove_temporaries_and_die); }
 
 /* The descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N,
  * /proc/self/fd/N), or -1: output to it goes to the descriptor as it is
@@ -492,7 +533,7 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
             if (copy >= 0)
                 close(copy);
             cli_say("%s: error: cannot write: %s", path, strerror(saved));
-            return cli_exit_status(ft_error_of_errno(saved));
+            return cli_errno_status(saved);
         }
         return 0;
     }
@@ -524,7 +565,7 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
         else
             cli_say("%s: error: cannot create: %s", o->path, strerror(saved));
         o->tmp[0] = '\0';
-        return cli_exit_status(ft_error_of_errno(saved)); /* a full disk: 1; a bad path: 2 */
+        return cli_errno_status(saved); /* a full disk: 1; a bad path: 2 */
     }
     return 0;
 }
@@ -665,7 +706,6 @@ int cli_stdout_finish(int status)
  * EXIT_RUNTIME after reporting a write error.  Nothing is renamed yet. */
 int cli_output_finish(cli_output *o)
 {
-    const char *name = o->path ? o->path : "standard output";
     /* A write that failed already (the writers stop at their first failed
      * fprintf) left its errno: keep it, it names the cause (ENOSPC). */
     int saved = ferror(o->f) ? errno : 0;
@@ -679,11 +719,18 @@ int cli_output_finish(cli_output *o)
         saved = saved ? saved : errno; /* the first error is the cause */
     }
     o->f = NULL;
-    if (bad && !o->quiet && !(o->path == NULL && stdout_reported))
-        cli_say("%s: error: write failed: %s", name, strerror(saved ? saved : EIO));
-    if (bad && o->path == NULL)
+    return bad ? cli_output_failed(o, saved) : 0;
+}
+
+int cli_output_failed(cli_output *o, int err)
+{
+    if (!o->quiet && !o->reported && !(o->path == NULL && stdout_reported))
+        cli_say("%s: error: write failed: %s", o->path ? o->path : "standard output",
+                strerror(err ? err : EIO));
+    o->reported = true; /* one message per failure */
+    if (o->path == NULL)
         stdout_reported = true;
-    return bad ? EXIT_RUNTIME : 0;
+    return EXIT_RUNTIME;
 }
 
 /* Second step after cli_output_finish: keep = true renames a temporary into
@@ -759,7 +806,7 @@ int cli_mkdirs(const char *path)
         if (mkdir(target, 0777) != 0 && errno != EEXIST) {
             int saved = errno;
             cli_say("%s: error: cannot create the folder: %s", buf, strerror(saved));
-            return cli_exit_status(ft_error_of_errno(saved));
+            return cli_errno_status(saved);
         }
         *p = c;
         if (c == '\0')

@@ -79,6 +79,8 @@ int cli_exit_status(ft_error err)
     }
 }
 
+int cli_errno_status(int e) { return cli_exit_status(ft_error_of_errno(e)); }
+
 int cli_report(const ft_diag *diag)
 {
     char buf[1200];

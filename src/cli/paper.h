@@ -73,7 +73,11 @@ void paper_read_summary(const char *dir, const char *const *keys, double *vals, 
 int paper_figure1(const char *fig);
 int paper_figure2(const char *dir, const char *fig, const paper_preset *p);
 int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *note, size_t size);
-int paper_gnuplot(const char *fig);
+/* The plots drawn by the gnuplot at gnuplot (paper_find_gnuplot's). */
+int paper_gnuplot(const char *fig, const char *gnuplot);
+/* gnuplot found on PATH (cli_find_program) into file, before any work; 0,
+ * or EXIT_RUNTIME after "error: gnuplot not found on PATH ...". */
+int paper_find_gnuplot(char *file, size_t size);
 
 /* Figures 7 (the walls: data, F4, F7 and Janssen with chi_0 = 1) and 10
  * (F6: beta against w_c / w_c* for every choice, one plot per study box),

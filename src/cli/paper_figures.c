@@ -615,23 +615,26 @@ int paper_plots(const char *dir, const char *fig, const paper_preset *p, char *n
     return st;
 }
 
-int paper_gnuplot(const char *fig)
+int paper_find_gnuplot(char *file, size_t size)
+{
+    if (cli_find_program("gnuplot", file, size))
+        return 0;
+    cli_say("error: gnuplot not found on PATH: paper draws its figures with it (install Debian's "
+            "gnuplot-nox)");
+    return EXIT_RUNTIME;
+}
+
+int paper_gnuplot(const char *fig, const char *gnuplot)
 {
     static const char *const scripts[] = {
         "fig2-panels.gp",   "fig3-rho-t.gp",    "fig4-rho-inf.gp",
         "fig5-wcstar.gp",   "fig6-collapse.gp", "fig7-janssen.gp",
         "fig8-mobility.gp", "fig9-beta.gp",     "fig10-beta-study.gp"};
-    if (!cli_on_path("gnuplot")) {
-        cli_say("error: gnuplot not found (install Debian's gnuplot-nox); the plots' data and "
-                "scripts are in %s",
-                fig);
-        return EXIT_RUNTIME;
-    }
     char log[PATH_MAX + 32];
     snprintf(log, sizeof log, "%s/gnuplot.log", fig);
     (void)unlink(log); /* this run's messages only */
     for (size_t k = 0; k < sizeof scripts / sizeof scripts[0]; k++)
-        if (cli_gnuplot(fig, scripts[k], "gnuplot.log") != 0) {
+        if (cli_gnuplot(gnuplot, fig, scripts[k], "gnuplot.log") != 0) {
             cli_say("%s/%s: error: gnuplot failed (see %s/gnuplot.log)", fig, scripts[k], fig);
             return EXIT_RUNTIME;
         }

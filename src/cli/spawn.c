@@ -1,6 +1,14 @@
-/* spawn.c - a command run through /bin/sh with a time limit (spawn.h).
+/* spawn.c - the program's processes and signals (spawn.h): the one signal
+ * policy of every command, the one registry of the children it forks, and
+ * a command run through /bin/sh with a time limit.
  *
- * The command gets a process group of its own so that the time limit ends
+ * A stop signal (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXCPU) ends the
+ * program through end_by_signal, or sets the flag of cli_stop_catch for a
+ * command that stops at its own pace (a checkpointed run, a sweep,
+ * conform).  Every child is forked by cli_fork, recorded until it is
+ * reaped, dies with the program (PR_SET_PDEATHSIG), and is ended, then
+ * reaped, by end_by_signal before the program ends.  The command of
+ * cli_spawn gets a process group of its own so that the time limit ends
  * everything it started (a shell, an interpreter, its children), not only
  * the shell; the parent polls waitpid rather than using SIGCHLD or alarm,
  * which would disturb the program's own signal handling. */
@@ -11,32 +19,242 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+
+/* ------------------------------------------------------------ signals */
+
+static const int STOP_SIGNALS[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXCPU};
+#define N_STOP (sizeof STOP_SIGNALS / sizeof STOP_SIGNALS[0])
+
+/* How long the children have to end after the SIGTERM of a stop before
+ * they are killed (a sweep's run writes its checkpoint meanwhile). */
+#define CHILD_GRACE_SECONDS 5.0
+
+static void stop_set(sigset_t *set)
+{
+    sigemptyset(set);
+    for (size_t i = 0; i < N_STOP; i++)
+        sigaddset(set, STOP_SIGNALS[i]);
+}
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+    }
+}
+
+/* ----------------------------------------------------------- children */
+
+/* The children not yet reaped: pid, or -pid for one that leads a process
+ * group of its own (signalled whole); 0 a free slot.  Sized for the
+ * largest -j (1024) and a few more. */
+#define MAX_CHILDREN 1100
+static volatile pid_t children[MAX_CHILDREN];
+static volatile sig_atomic_t n_slots = 0; /* the slots used so far */
+
+static void child_add(pid_t entry)
+{
+    for (sig_atomic_t k = 0; k < n_slots; k++)
+        if (children[k] == 0) {
+            children[k] = entry;
+            return;
+        }
+    if (n_slots < MAX_CHILDREN) {
+        children[n_slots] = entry;
+        n_slots++;
+    } /* else: beyond every -j; PR_SET_PDEATHSIG still ends it */
+}
+
+static void child_remove(pid_t pid)
+{
+    for (sig_atomic_t k = 0; k < n_slots; k++)
+        if (children[k] == pid || children[k] == -pid)
+            children[k] = 0;
+}
+
+pid_t cli_fork(bool group)
+{
+    sigset_t block, old;
+    stop_set(&block);
+    fflush(NULL); /* nothing buffered is written twice */
+    sigprocmask(SIG_BLOCK, &block, &old);
+    pid_t parent = getpid(), pid = fork();
+    int saved = errno;
+    if (pid == 0) {
+        /* the parent's children and temporaries are not this process's */
+        for (sig_atomic_t k = 0; k < n_slots; k++)
+            children[k] = 0;
+        n_slots = 0;
+        cli_forget_all_temporaries();
+        if (group)
+            (void)setpgid(0, 0);
+        cli_install_signal_cleanup();
+#ifdef __linux__
+        /* the program's death, even by SIGKILL, ends its children */
+        (void)prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent)
+            (void)raise(SIGTERM); /* it died before the prctl: delivered below */
+#else
+        (void)parent;
+#endif
+    } else if (pid > 0) {
+        if (group)
+            (void)setpgid(pid, pid); /* also here: no race with a kill */
+        child_add(group ? -pid : pid);
+    }
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    errno = saved;
+    return pid;
+}
+
+pid_t cli_wait(pid_t pid, int *ws, int options)
+{
+    pid_t got;
+    while ((got = waitpid(pid, ws, options)) < 0 && errno == EINTR) {
+    }
+    if (got > 0)
+        child_remove(got);
+    return got;
+}
+
+void cli_children_signal(int sig)
+{
+    int saved = errno;
+    for (sig_atomic_t k = 0; k < n_slots; k++)
+        if (children[k] != 0)
+            (void)kill(children[k], sig);
+    errno = saved;
+}
+
+/* Whether child slot k is gone: reaped now (a group's leftovers killed). */
+static bool child_reaped(sig_atomic_t k)
+{
+    pid_t entry = children[k], pid = entry < 0 ? -entry : entry;
+    if (entry == 0)
+        return true;
+    pid_t got = waitpid(pid, NULL, WNOHANG);
+    if (got == 0 || (got < 0 && errno == EINTR))
+        return false;
+    if (entry < 0)
+        (void)kill(entry, SIGKILL); /* what the group's leader left behind */
+    children[k] = 0;
+    return true;
+}
+
+void cli_children_end(void)
+{
+    int saved = errno;
+    cli_children_signal(SIGTERM);
+    double start = cli_now();
+    bool killed = false;
+    for (;;) {
+        bool left = false;
+        for (sig_atomic_t k = 0; k < n_slots; k++)
+            left |= !child_reaped(k);
+        double waited = cli_now() - start;
+        if (!left || waited > CHILD_GRACE_SECONDS + 2.0)
+            break; /* a child that not even SIGKILL ends (a dead disk) */
+        if (!killed && waited > CHILD_GRACE_SECONDS) {
+            cli_children_signal(SIGKILL);
+            killed = true;
+        }
+        sleep_ms(5);
+    }
+    errno = saved;
+}
+
+/* -------------------------------------------------------- the policy */
+
+/* A stop signal that ends the program: its children ended and reaped, its
+ * temporaries removed, then the signal's default action (SIGXCPU's is
+ * SIGTERM's: no core file).  Async-signal-safe. */
+static void end_by_signal(int sig)
+{
+    cli_children_end();
+    cli_remove_temporaries();
+    int as = sig == SIGXCPU ? SIGTERM : sig;
+    signal(as, SIG_DFL);
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, as);
+    sigprocmask(SIG_UNBLOCK, &set, NULL);
+    (void)raise(as);
+    _exit(128 + as);
+}
+
+void cli_install_handler(int sig, void (*handler)(int), struct sigaction *old)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(sig, &sa, old);
+}
+
+void cli_install_stop_handler(void (*handler)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    stop_set(&sa.sa_mask); /* one stop at a time */
+    for (size_t i = 0; i < N_STOP; i++) {
+        struct sigaction now;
+        /* A SIGPIPE the caller ignores stays ignored: a closed pipe is then
+         * a failed write (EPIPE), reported with exit status 1. */
+        if (STOP_SIGNALS[i] == SIGPIPE && sigaction(SIGPIPE, NULL, &now) == 0 &&
+            now.sa_handler == SIG_IGN)
+            continue;
+        (void)sigaction(STOP_SIGNALS[i], &sa, NULL);
+    }
+    /* A file over the size limit (ulimit -f): the write fails with EFBIG
+     * and is reported, instead of the signal ending the program. */
+    signal(SIGXFSZ, SIG_IGN);
+}
+
+void cli_install_signal_cleanup(void) { cli_install_stop_handler(end_by_signal); }
+
+void cli_signals_for_exec(void)
+{
+    for (size_t i = 0; i < N_STOP; i++)
+        signal(STOP_SIGNALS[i], SIG_DFL);
+    signal(SIGXFSZ, SIG_DFL);
+    sigset_t all;
+    stop_set(&all);
+    sigprocmask(SIG_UNBLOCK, &all, NULL);
+}
 
 static volatile sig_atomic_t stop_signal;
 
 static void on_stop(int sig) { stop_signal = sig; }
 
-void cli_spawn_stop_install(void) { cli_install_stop_handler(on_stop); }
+void cli_stop_catch(void) { cli_install_stop_handler(on_stop); }
 
-int cli_spawn_stopped(void) { return (int)stop_signal; }
+int cli_stopped(void) { return (int)stop_signal; }
 
-void cli_spawn_stop_raise(void)
+int cli_stop_release(void)
 {
-    int sig = (int)stop_signal;
-    if (sig == 0)
-        return;
     cli_install_signal_cleanup();
-    (void)raise(sig); /* the cleanup handler ends the program by sig */
+    return (int)stop_signal;
 }
 
-/* The child: its own group, into dir, its streams redirected, then sh. */
+void cli_stop_raise(void)
+{
+    int sig = cli_stop_release();
+    if (sig != 0)
+        (void)raise(sig); /* the cleanup handler ends the program by sig */
+}
+
+/* The child (its own group), into dir, its streams redirected, then sh. */
 static void child(const char *command, const char *dir, const char *out, const char *err)
 {
-    (void)setpgid(0, 0);
     int in = open("/dev/null", O_RDONLY);
     int o = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     int e = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0666);
@@ -50,19 +268,9 @@ static void child(const char *command, const char *dir, const char *out, const c
     for (int k = 0; k < 3; k++)
         if (fds[k] > STDERR_FILENO)
             close(fds[k]);
-    signal(SIGPIPE, SIG_DFL);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    signal(SIGHUP, SIG_DFL);
+    cli_signals_for_exec();
     execl("/bin/sh", "sh", "-c", command, (char *)NULL);
     _exit(127);
-}
-
-static void sleep_ms(long ms)
-{
-    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-    }
 }
 
 void cli_spawn(const char *command, const char *dir, const char *out, const char *err,
@@ -70,20 +278,18 @@ void cli_spawn(const char *command, const char *dir, const char *out, const char
 {
     memset(r, 0, sizeof *r);
     double start = cli_now();
-    fflush(NULL);
-    pid_t pid = fork();
+    pid_t pid = cli_fork(true);
     if (pid < 0) {
         r->code = errno;
         return;
     }
     if (pid == 0)
         child(command, dir, out, err);
-    (void)setpgid(pid, pid); /* also here: no race with the kill below */
     r->started = 1;
     int ws = 0;
     long wait = 1;
     for (;;) {
-        pid_t got = waitpid(pid, &ws, WNOHANG);
+        pid_t got = cli_wait(pid, &ws, WNOHANG);
         if (got == pid)
             break;
         if (got < 0 && errno != EINTR) {
@@ -93,8 +299,7 @@ void cli_spawn(const char *command, const char *dir, const char *out, const char
         }
         if (stop_signal != 0 || cli_now() - start >= timeout) {
             (void)kill(-pid, SIGKILL);
-            while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
-            }
+            (void)cli_wait(pid, &ws, 0);
             r->timed_out = stop_signal == 0;
             r->stopped = stop_signal != 0;
             break;

@@ -758,7 +758,7 @@ int sweepdir_append_run(const char *dir, const ft_manifest_run *entry)
 
 /* --------------------------------------------- folders built aside */
 
-#define TEMP_MARKER ".frictris-temporary"
+#define TEMP_MARKER CLI_TEMP_MARKER
 
 /* Removes the entry name of the folder parent and, if it is a folder (a
  * real one: links are unlinked, never followed), what it holds, depth
@@ -788,7 +788,11 @@ static void remove_at(int parent, const char *name, int depth)
     (void)unlinkat(parent, name, AT_REMOVEDIR);
 }
 
-void sweepdir_remove_folder(const char *path) { remove_at(AT_FDCWD, path, 4); }
+void sweepdir_remove_folder(const char *path)
+{
+    remove_at(AT_FDCWD, path, 4);
+    cli_forget_temporary_folder(path);
+}
 
 int sweepdir_is_empty(const char *path)
 {
@@ -904,18 +908,21 @@ int sweepdir_temp_folder(const char *out, const char *const *inputs, size_t n_in
     remove_dead_temporaries(out, inputs, n_inputs);
     if (make_temp_dir(out, tmp, size) != 0) {
         int saved = errno;
+        tmp[0] = '\0';
         struct stat st;
         if (saved == ENOENT && stat(dir, &st) != 0)
             cli_say("%s: error: cannot create: the directory %s does not exist", out, dir);
         else
             cli_say("%s: error: cannot create a folder beside it: %s", out, strerror(saved));
-        return EXIT_INPUT;
+        return cli_errno_status(saved);
     }
+    cli_remember_temporary_folder(tmp); /* removed by a signal that ends the program */
     if (put_marker(tmp) != 0) {
         int saved = errno;
         (void)rmdir(tmp);
+        cli_forget_temporary_folder(tmp);
         cli_say("%s: error: cannot create a folder beside it: %s", out, strerror(saved));
-        return ft_error_of_errno(saved) == FT_ERR_IO ? EXIT_RUNTIME : EXIT_INPUT;
+        return cli_errno_status(saved);
     }
     mode_t mask = umask(0);
     umask(mask);
@@ -931,7 +938,7 @@ static void remove_old(const char *old)
     sweepdir_remove_folder(old);
 }
 
-int sweepdir_install_folder(const char *tmp, const char *out)
+static int install_folder(const char *tmp, const char *out)
 {
     char marker[PATH_MAX];
     if (snprintf(marker, sizeof marker, "%s/%s", tmp, TEMP_MARKER) < (int)sizeof marker)
@@ -969,6 +976,13 @@ int sweepdir_install_folder(const char *tmp, const char *out)
     }
     remove_old(old);
     return 0;
+}
+
+int sweepdir_install_folder(const char *tmp, const char *out)
+{
+    int st = install_folder(tmp, out);
+    cli_forget_temporary_folder(tmp); /* renamed, or removed */
+    return st;
 }
 
 /* The folder path p in place: its repeated slashes made one, its

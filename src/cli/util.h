@@ -29,6 +29,12 @@ int cli_usage_error(const char *fmt, ...) FT_PRINTF(1, 2);
  * (FT_ERR_NOMEM, FT_ERR_IO), 2 for everything the input or the usage
  * caused (spec/FORMATS.md section 6). */
 int cli_exit_status(ft_error err);
+/* The exit status of a failed system call with errno e, the one class of
+ * every command (ft_error_of_errno, FORMATS.md section 6): 1 when the
+ * machine is the cause (ENOSPC, EIO, EDQUOT, EFBIG, EMFILE, ENFILE,
+ * ENOBUFS, ENOMEM), 2 when the path or the file is (ENOENT, EACCES,
+ * EROFS, ...). */
+int cli_errno_status(int e);
 /* Prints a diagnostic; returns its exit status. */
 int cli_report(const ft_diag *diag);
 
@@ -76,9 +82,10 @@ typedef struct cli_output {
     char target[PATH_MAX]; /* a symbolic link's target, which is replaced */
     char tmp[PATH_MAX + 32];
     FILE *f;
-    bool quiet; /* finish reports no write error (another output of the
+    bool quiet;    /* finish reports no write error (another output of the
                    command has reported one: one message per failure) */
-    bool sync;  /* finish fsyncs the file, commit its folder after the rename */
+    bool sync;     /* finish fsyncs the file, commit its folder after the rename */
+    bool reported; /* its failure was reported (cli_output_failed): not again */
 } cli_output;
 
 /* Opens o for path (NULL or "-": stdout; option names the option that gave
@@ -92,6 +99,11 @@ int cli_output_open(cli_output *o, const char *path, const char *option);
  * other path. */
 int cli_descriptor_of(const char *path);
 int cli_output_finish(cli_output *o);
+/* Reports that a write to o failed with errno err (0: EIO), "PATH: error:
+ * write failed: WHY" (standard output's once for the program), unless o
+ * is quiet or reported already; o is reported afterwards, so that its
+ * finish reports nothing more: one message per failure.  Returns EXIT_RUNTIME. */
+int cli_output_failed(cli_output *o, int err);
 int cli_output_commit(cli_output *o, bool keep);
 int cli_output_close(cli_output *o, bool keep);
 /* The files of one command: paths[i] (NULL or "-": standard output) for
@@ -112,17 +124,33 @@ int cli_stdout_finish(int status);
 /* dir/name through a cli_output; the option name in messages is `what`. */
 int cli_output_open_in(cli_output *o, const char *dir, const char *name, const char *what);
 
-/* Removes the program's unfinished temporaries when a signal ends it. */
+/* The signal policy of every command (spawn.c, spec/FORMATS.md section 6):
+ * the stop signals, SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXCPU, end the
+ * program after its children are ended and reaped (spawn.h) and its
+ * temporaries removed (SIGXCPU as SIGTERM); SIGXFSZ is ignored, so that a
+ * write over the file size limit fails (EFBIG) and is reported.  Installed
+ * at the start of every command. */
 void cli_install_signal_cleanup(void);
 /* handler for sig (no flags: a blocking call it interrupts fails with
  * EINTR), the handler before into old (may be NULL). */
 struct sigaction;
 void cli_install_handler(int sig, void (*handler)(int), struct sigaction *old);
-/* handler for the stop signals, SIGINT, SIGTERM, SIGHUP and SIGPIPE (an
- * ignored SIGPIPE stays ignored). */
+/* handler (no flags, the other stop signals blocked while it runs) for the
+ * stop signals, for a command that stops at its own pace (a checkpointed
+ * run); an ignored SIGPIPE stays ignored; SIGXFSZ ignored. */
 void cli_install_stop_handler(void (*handler)(int));
-/* Removes them now (for a handler that ends the program, e.g. exact's). */
+/* Removes the unfinished temporaries, files and folders, now
+ * (async-signal-safe: for a handler that ends the program, e.g. exact's). */
 void cli_remove_temporaries(void);
+/* A temporary folder made by the program (with CLI_TEMP_MARKER inside),
+ * removed whole when a signal ends it, until forgotten (renamed into
+ * place or removed).  At most 4 at a time. */
+void cli_remember_temporary_folder(const char *path);
+void cli_forget_temporary_folder(const char *path);
+/* In a forked child: the parent's temporaries are not its own. */
+void cli_forget_all_temporaries(void);
+/* The file inside a temporary folder that says it is one. */
+#define CLI_TEMP_MARKER ".frictris-temporary"
 
 /* This host as temporaries' names carry it (NAME.tmp.PID@HOST.XXXXXX):
  * 8 hexadecimal digits of the 32-bit FNV-1a hash of gethostname(). */

@@ -91,7 +91,10 @@ ft_error ft_error_of_errno(int e)
     case ENOSPC:
     case EIO:
     case EDQUOT:
-    case EFBIG: return FT_ERR_IO;
+    case EFBIG:
+    case EMFILE:
+    case ENFILE:
+    case ENOBUFS: return FT_ERR_IO;
     case ENOMEM: return FT_ERR_NOMEM;
     default: return FT_ERR_PATH;
     }

@@ -258,9 +258,10 @@ END_TEST
 
 START_TEST(errors_of_errno_split_device_from_path)
 {
-    /* FORMATS.md section 6: a failing device is a runtime failure (1), a
+    /* FORMATS.md section 6: a failing device or an exhausted resource is a
+     * runtime failure (1), a
      * path the user gave that cannot be opened or created is input (2). */
-    static const int device[] = {ENOSPC, EIO, EDQUOT, EFBIG};
+    static const int device[] = {ENOSPC, EIO, EDQUOT, EFBIG, EMFILE, ENFILE, ENOBUFS};
     static const int path[] = {ENOENT, ENOTDIR, EACCES, EISDIR, ENAMETOOLONG, ELOOP, EEXIST, EROFS};
     for (size_t i = 0; i < sizeof device / sizeof device[0]; i++)
         ck_assert_int_eq(cli_exit_status(ft_error_of_errno(device[i])), 1);

@@ -81,9 +81,11 @@ typedef enum ft_error {
                            that fails while being written or read) */
 } ft_error;
 
-/* The error for a failed open(), mkdir() or rename() with errno e:
- * FT_ERR_IO for a failing device (ENOSPC, EIO, EDQUOT, EFBIG), FT_ERR_NOMEM
- * for ENOMEM, FT_ERR_PATH otherwise.  One policy for every layer. */
+/* The error for a failed open(), read(), write(), mkdir() or rename() with
+ * errno e: the machine's failures, FT_ERR_IO for a failing device (ENOSPC,
+ * EIO, EDQUOT, EFBIG) or an exhausted resource (EMFILE, ENFILE, ENOBUFS)
+ * and FT_ERR_NOMEM for ENOMEM; FT_ERR_PATH otherwise (the path or the file
+ * is the cause: ENOENT, EACCES, EROFS, ...).  One policy for every layer. */
 FT_EXPORT ft_error ft_error_of_errno(int e);
 
 /* A static English sentence for an error code; never NULL ("unknown
