@@ -37,7 +37,7 @@ static const command commands[] = {
      "        --progress: progress lines on stderr for logs (every 10 s).\n"
      "        --checkpoint: the trace written in place and the run's state\n"
      "        saved in FILE after tap 0, every TAPS taps or S seconds, on\n"
-     "        SIGUSR1, and on SIGTERM/SIGINT/SIGHUP (then exit 3); --resume\n"
+     "        SIGUSR1, and on SIGTERM/INT/HUP/XCPU (then exit 3); --resume\n"
      "        FILE continues it, byte for byte (spec/FORMATS.md section 11).\n"},
     {"scene", cmd_scene, "scene [SCENE] [--set KEY=VALUE]...\n",
      "        Print the scene as it will run, every key spelled out.\n"},
