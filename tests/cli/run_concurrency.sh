@@ -42,9 +42,22 @@ fail() {
     exit 1
 }
 HINT="wait for its run to end, or stop it first"
-S="--set width=16 --set height=16 --set taps=3000 --set engine=ref"
+# The runs must overlap whatever the machine's speed (a run that ends
+# before the second process starts tests nothing): the taps are scaled so
+# that an uninterrupted run lasts about 0.6 s here, 20 to 60 times the
+# delays below (3000 taps at least, 200000 at most).
+BOX="--set width=16 --set height=16 --set engine=ref"
+t0=$EPOCHREALTIME
+# shellcheck disable=SC2086 # the options are words
+"$F" run $BOX --set taps=3000 >/dev/null || fail "the calibration run"
+us=$(((${EPOCHREALTIME/./} - ${t0/./}) + 1))
+TAPS=$((3000 * 600000 / us))
+[ $TAPS -ge 3000 ] || TAPS=3000
+[ $TAPS -le 200000 ] || TAPS=200000
+echo "taps: $TAPS (3000 taps took $((us / 1000)) ms)"
+S="$BOX --set taps=$TAPS"
 OUTS="--trace t.csv --final-map t.map --final-loads t.loads"
-CK="--checkpoint c.ckpt --checkpoint-every 100"
+CK="--checkpoint c.ckpt --checkpoint-every $((TAPS / 30))"
 # shellcheck disable=SC2086 # the options are words
 "$F" run $S --trace u.csv --final-map u.map --final-loads u.loads || fail "the uninterrupted run"
 pause() { # pause MAX: 0 to MAX ms
