@@ -144,6 +144,9 @@ frictris_script_test(cli/bad-inputs cli 300 ${T}/cli/bad_inputs.sh ${T}/bad-inpu
 frictris_script_test(cli/render cli 300 ${T}/cli/render_program.sh ${T}/data)
 frictris_script_test(cli/sweep cli 600 ${T}/cli/sweep.sh)
 frictris_script_test(cli/sweep-integrity cli 300 ${T}/cli/sweep_integrity.sh)
+# A FIFO, a device or a folder where a vectors folder holds a file: verify
+# and conform refuse it at once (issue 22: they hung).
+frictris_script_test(cli/nonregular cli 120 ${T}/cli/nonregular.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
 frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
 frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
 frictris_script_test(cli/plan cli 60 ${T}/cli/plan.sh)

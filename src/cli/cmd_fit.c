@@ -15,6 +15,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -381,10 +382,14 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
                                     "fit it when its sweep has ended");
         }
         snprintf(path, sizeof path, "%s/index.csv", dir);
-        if (st == 0 && lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
-            cli_say("%s: error: not a regular file", path); /* a FIFO would hang the reader */
+        char why[300];
+        int fd = st == 0 ? cli_open_regular(path, O_NOFOLLOW, NULL, why, sizeof why) : -1;
+        if (st == 0 && fd < 0 && errno != ENOENT) { /* ENOENT: as cli_parse_file says it */
+            cli_say("%s: error: %s", path, why);
             st = EXIT_INPUT;
         }
+        if (fd >= 0)
+            close(fd);
         if (st == 0)
             st = cli_parse_file(path, INDEX_MAX_BYTES, NULL, parse_index, &idx[d]);
         struct stat other;

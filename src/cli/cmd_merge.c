@@ -8,11 +8,13 @@
 #include "sweepdir.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* A shard folder: locked shared, its manifest. */
 typedef struct shard {
@@ -26,9 +28,13 @@ typedef struct shard {
 static int copy_file(const char *from, const char *to, const ft_manifest_file *want,
                      const char *name)
 {
-    FILE *in = fopen(from, "rb");
+    char why[300];
+    int fd = cli_open_regular(from, O_NOFOLLOW, NULL, why, sizeof why);
+    FILE *in = fd >= 0 ? fdopen(fd, "rb") : NULL;
     if (in == NULL) {
-        cli_say("%s: error: cannot read: %s", from, strerror(errno));
+        if (fd >= 0)
+            close(fd);
+        cli_say("%s: error: %s", from, fd >= 0 ? strerror(errno) : why);
         return EXIT_INPUT;
     }
     FILE *out = fopen(to, "wb");

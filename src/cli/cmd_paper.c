@@ -437,7 +437,10 @@ static double add_seconds(const char *dir, double seconds)
 {
     char sp[PATH_MAX + 16];
     snprintf(sp, sizeof sp, "%s/seconds.txt", dir);
-    FILE *sf = fopen(sp, "r");
+    int fd = cli_open_regular(sp, 0, NULL, NULL, 0); /* a FIFO is not waited for */
+    FILE *sf = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (sf == NULL && fd >= 0)
+        close(fd);
     double before = 0;
     if (sf != NULL) {
         if (fscanf(sf, "%lf", &before) != 1 || !(before >= 0))

@@ -131,21 +131,12 @@ int conform_read(const char *path, size_t cap, char **text, size_t *len)
 {
     *text = NULL;
     *len = 0;
-    /* O_NONBLOCK: a FIFO in place of an output must not hang conform (it
-     * is refused below, as everything but a regular file is) */
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    /* a FIFO in place of an output must not hang conform: refused, as
+     * everything but a regular file is */
     struct stat st;
+    int fd = cli_open_regular(path, 0, &st, NULL, 0);
     if (fd < 0)
         return errno;
-    if (fstat(fd, &st) != 0) {
-        int e = errno;
-        close(fd);
-        return e;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        close(fd);
-        return S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
-    }
     if ((uint64_t)st.st_size > cap) {
         close(fd);
         return EFBIG;
@@ -217,11 +208,11 @@ static void stderr_tail(const char *dir, FILE *out)
 {
     char path[2 * PATH_MAX], text[801];
     snprintf(path, sizeof path, "%s/impl.stderr", dir);
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
     struct stat st;
+    int fd = cli_open_regular(path, 0, &st, NULL, 0);
     ssize_t len = 0;
     off_t from = 0;
-    if (fd >= 0 && fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    if (fd >= 0) {
         from = st.st_size > 800 ? st.st_size - 800 : 0;
         if (lseek(fd, from, SEEK_SET) == from)
             len = read(fd, text, 800);

@@ -52,26 +52,103 @@ static void cli_read_failed(const ft_diag *ref, const char *path, const char *fm
     cli_say("%s", buf);
 }
 
-/* Opens the input file at path (the path checked, a folder refused);
- * NULL with *status the exit status after the message. */
+/* What a file that is not a regular one is, as the messages say it. */
+static const char *cli_not_regular(mode_t mode)
+{
+    return S_ISDIR(mode)    ? "is a directory, not a file"
+           : S_ISFIFO(mode) ? "is a FIFO, not a regular file"
+           : S_ISCHR(mode)  ? "is a character device, not a regular file"
+           : S_ISBLK(mode)  ? "is a block device, not a regular file"
+           : S_ISSOCK(mode) ? "is a socket, not a regular file"
+           : S_ISLNK(mode)  ? "is a symbolic link, not a regular file"
+                            : "is not a regular file";
+}
+
+/* cli_open_regular's failure e: why, errno, -1. */
+static int cli_open_failed(int e, const char *text, char *why, size_t size)
+{
+    if (why != NULL)
+        snprintf(why, size, "%s%s",
+                 text != NULL ? text : "cannot read: ", text != NULL ? "" : strerror(e));
+    errno = e;
+    return -1;
+}
+
+int cli_open_regular(const char *path, int flags, struct stat *st, char *why, size_t size)
+{
+    struct stat own;
+    if (st == NULL)
+        st = &own;
+    bool follow = (flags & O_NOFOLLOW) == 0;
+    if ((follow ? stat(path, st) : lstat(path, st)) != 0)
+        return cli_open_failed(errno, NULL, why, size);
+    int fd = -1;
+    if (S_ISREG(st->st_mode)) {
+        /* O_NONBLOCK: a FIFO that replaced the file since the stat opens
+         * at once, and is refused below */
+        fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC | flags);
+        if (fd < 0 || fstat(fd, st) != 0) {
+            int e = errno;
+            if (fd >= 0)
+                close(fd);
+            return cli_open_failed(e, NULL, why, size);
+        }
+    }
+    if (!S_ISREG(st->st_mode)) {
+        if (fd >= 0)
+            close(fd);
+        return cli_open_failed(S_ISDIR(st->st_mode) ? EISDIR : EINVAL, cli_not_regular(st->st_mode),
+                               why, size);
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0) {
+        int e = errno;
+        close(fd);
+        return cli_open_failed(e, NULL, why, size);
+    }
+    return fd;
+}
+
+/* Opens the descriptor that path names, for reading, if it does (/dev/stdin,
+ * /dev/fd/N, /proc/self/fd/N: standard input, or a pipe, asked for by
+ * name): read as it stands, whatever it is but a folder.  -2 when path
+ * names none; else cli_open_regular's results. */
+static int cli_open_descriptor(const char *path, struct stat *st, char *why, size_t size)
+{
+    if (strcmp(path, "/dev/stdin") != 0 && strncmp(path, "/dev/fd/", 8) != 0 &&
+        strncmp(path, "/proc/self/fd/", 14) != 0)
+        return -2;
+    int fd = open(path, O_RDONLY | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
+        return cli_open_failed(errno, NULL, why, size);
+    int e = fstat(fd, st) != 0 ? errno : S_ISDIR(st->st_mode) ? EISDIR : 0;
+    if (e != 0) {
+        close(fd);
+        return cli_open_failed(e, e == EISDIR ? cli_not_regular(S_IFDIR) : NULL, why, size);
+    }
+    return fd;
+}
+
+/* Opens the input file at path (the path checked; cli_open_regular, or a
+ * descriptor named as it stands); NULL with *status the exit status after
+ * the message. */
 static FILE *cli_open_input(const char *path, const ft_diag *ref, int *status)
 {
     struct stat st;
     if ((*status = cli_path_check(path, "an input file")) != 0)
         return NULL;
     *status = EXIT_INPUT;
-    if (stat(path, &st) != 0) {
-        cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
-        return NULL;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        cli_read_failed(ref, path, "is a directory, not a file");
-        return NULL;
-    }
-    FILE *f = fopen(path, "rb");
+    char why[300];
+    int fd = cli_open_descriptor(path, &st, why, sizeof why);
+    if (fd == -2)
+        fd = cli_open_regular(path, 0, &st, why, sizeof why);
+    FILE *f = fd >= 0 ? fdopen(fd, "rb") : NULL;
     struct stat out;
-    if (f == NULL) {
+    if (fd < 0) {
+        cli_read_failed(ref, path, "%s", why);
+    } else if (f == NULL) {
         cli_read_failed(ref, path, "cannot read: %s", strerror(errno));
+        close(fd);
     } else if (S_ISREG(st.st_mode) && fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode) &&
                out.st_dev == st.st_dev && out.st_ino == st.st_ino) {
         /* `frictris check m.map 1<>m.map`: the output would overwrite it */

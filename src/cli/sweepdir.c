@@ -28,14 +28,7 @@ int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
 {
     const char *path = ft_sweep_base_scene(sw);
     char why[300] = "";
-    struct stat st;
-    int fd = -1;
-    if (path[0] != '\0' && stat(path, &st) != 0)
-        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
-    else if (path[0] != '\0' && S_ISDIR(st.st_mode))
-        snprintf(why, sizeof why, "is a directory, not a file");
-    else if (path[0] != '\0' && (fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC)) < 0)
-        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
+    int fd = path[0] != '\0' ? cli_open_regular(path, 0, NULL, why, sizeof why) : -1;
     if (fd >= 0)
         close(fd);
     if (why[0] != '\0') { /* at the sweep's scene line, as a map at its init */
@@ -411,13 +404,15 @@ int sweepdir_read_manifest(const char *dir, ft_manifest **m)
     *m = NULL;
     char path[PATH_MAX + 16];
     snprintf(path, sizeof path, "%s/manifest", dir);
-    struct stat st;
-    if (lstat(path, &st) != 0 && errno == ENOENT)
+    char why[300];
+    int fd = cli_open_regular(path, O_NOFOLLOW, NULL, why, sizeof why); /* never a link */
+    if (fd < 0 && errno == ENOENT)
         return 0;
-    if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) { /* a FIFO would hang the reader */
-        cli_say("%s: error: not a regular file", path);
+    if (fd < 0) {
+        cli_say("%s: error: %s", path, why);
         return EXIT_INPUT;
     }
+    close(fd);
     return cli_parse_file(path, (size_t)1 << 30, NULL, parse_manifest, m);
 }
 
@@ -587,14 +582,9 @@ static int file_sum(const char *path, bool follow, ft_manifest_file *f)
 {
     /* a sweep folder's files are regular files: never a link followed, a
      * FIFO opened without blocking and refused */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK | (follow ? 0 : O_NOFOLLOW));
+    int fd = cli_open_regular(path, follow ? 0 : O_NOFOLLOW, NULL, NULL, 0);
     if (fd < 0)
-        return errno == ELOOP ? -2 : -1;
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return -2;
-    }
+        return errno == EISDIR || errno == EINVAL ? -2 : -1;
     f->size = 0;
     f->sum = FT_CHECKSUM_INIT;
     char buf[65536];

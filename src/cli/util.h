@@ -45,10 +45,31 @@ int cli_path_check(const char *path, const char *what);
 
 /* --------------------------------------------------------------- input */
 
+/* The one opener of every file the program reads (spec/FORMATS.md section
+ * 6, "Inputs"): a file the user names, one a folder holds, one an index or
+ * a scene names.  Only a regular file is opened: what stat (lstat with
+ * O_NOFOLLOW in flags) finds is checked before the open, so that a device
+ * is never opened, and the descriptor again (fstat), opened with
+ * O_NONBLOCK so that a FIFO put in its place meanwhile is not waited for;
+ * the descriptor returned blocks.  flags: added to O_RDONLY | O_NOCTTY |
+ * O_CLOEXEC (O_NOFOLLOW: a link is refused).  Returns the descriptor, with
+ * *st (may be NULL) its status; or -1 with errno (EISDIR for a folder,
+ * EINVAL for another file that is not regular, else the open's) and why
+ * (size bytes; may be NULL) the reason as the messages give it: "cannot
+ * read: WHY", "is a directory, not a file", "is a FIFO, not a regular
+ * file" (a character device, a block device, a socket, a symbolic
+ * link). */
+struct stat;
+int cli_open_regular(const char *path, int flags, struct stat *st, char *why, size_t size);
+
 /* Reads a whole file of at most cap bytes (NUL-terminated, malloc'ed; free
- * it).  ref (may be NULL) is where the path came from, for messages.  A
- * folder, and the file standard output writes to (`1<>FILE`), are
- * refused.  Returns 0, or an exit status after a message. */
+ * it).  ref (may be NULL) is where the path came from, for messages.  It
+ * is opened by cli_open_regular: what is not a regular file is refused,
+ * "PATH: error: WHY" (at ref: "REF: error: the map PATH: WHY"), but for a
+ * path that names an open descriptor (/dev/stdin, /dev/fd/N,
+ * /proc/self/fd/N: standard input or a pipe asked for by name), read as
+ * it stands.  The file standard output writes to (`1<>FILE`) is refused
+ * too.  Returns 0, or an exit status after a message. */
 int cli_read_file(const char *path, size_t cap, const ft_diag *ref, char **out, size_t *len);
 /* Reads the file at path as a stream: feed(ctx, bytes, n) for each piece,
  * in order, until the end or until feed returns non-zero (an exit status,

@@ -140,6 +140,13 @@ run_case() {
     if [ -n "$c_generate" ]; then
         eval "generate $c_generate" || return
     fi
+    for fifo in $c_mkfifo; do
+        # a FIFO cannot live in git: made here, removed after the case
+        (cd "$work" && mkfifo "$fifo") || {
+            malformed "case $c_id: mkfifo $fifo failed"
+            return
+        }
+    done
     if [ -n "$c_chmod" ]; then
         # shellcheck disable=SC2086 # MODE FILE
         (cd "$work" && chmod $c_chmod) || {
@@ -194,6 +201,9 @@ run_case() {
         (cd "$work" && chmod u+rw ${c_chmod#* })
     fi
     [ -n "$generated" ] && rm -f "$work/$generated"
+    for fifo in $c_mkfifo; do
+        rm -f "$work/$fifo"
+    done
     # what a failed case left behind must not disturb the next one
     [ -n "$problems" ] && fresh_copy
     return 0
@@ -201,7 +211,7 @@ run_case() {
 
 reset_case() {
     c_id="" c_title="" c_cmd="" c_status="" c_err="" c_err_set=""
-    c_generate="" c_chmod="" c_requires=""
+    c_generate="" c_chmod="" c_requires="" c_mkfifo=""
 }
 reset_case
 in_case=no
@@ -258,6 +268,7 @@ while IFS= read -r line || [ -n "$line" ]; do
     generate) c_generate=$value ;;
     chmod) c_chmod=$value ;;
     requires) c_requires="$c_requires $value" ;;
+    mkfifo) c_mkfifo="$c_mkfifo $value" ;;
     *) malformed "unknown field '$field'" ;;
     esac
 done <"$SRC/CATALOGUE"

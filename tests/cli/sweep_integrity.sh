@@ -442,12 +442,12 @@ for f in manifest index.csv "runs/$R0.csv"; do
     rm -rf FF && cp -R aref FF && rm "FF/$f" && mkfifo "FF/$f"
     case $f in
     runs/*) want="frictris: FF: error: run $R0: its trace is not a regular file" ;;
-    *) want="frictris: FF/$f: error: not a regular file" ;;
+    *) want="frictris: FF/$f: error: is a FIFO, not a regular file" ;;
     esac
     refused "fit --sweep refuses a FIFO as $f (it hung)" 2 "$want" timeout 10 "$F" fit --sweep FF --out FFfit
 done
 rm -rf FF && cp -R aref FF && rm FF/manifest && mkfifo FF/manifest
-refused "merge refuses a FIFO manifest" 2 "frictris: FF/manifest: error: not a regular file" timeout 10 "$F" merge a.sweep FFm FF
+refused "merge refuses a FIFO manifest" 2 "frictris: FF/manifest: error: is a FIFO, not a regular file" timeout 10 "$F" merge a.sweep FFm FF
 rm -rf FF && cp -R aref FF && rm "FF/runs/$R0.csv" && mkfifo "FF/runs/$R0.csv"
 refused "a resume refuses a FIFO as a run's trace (it would hang)" 2 \
     "frictris: FF/runs/$R0.csv: error: not a regular file: remove it to run the run again" \
