@@ -597,19 +597,25 @@ static int shrink(conform *cf, const char *name, ft_conform_scene *best, conform
 }
 
 /* The report of a shrunk divergence: the scene first seen, the smallest
- * found (its file as written), and the comparison of that one. */
-static char *divergence_report(const ft_conform_scene *first, const conform_case *c,
-                               const char *dir, size_t runs)
+ * found (its file's text as evaluate_scene wrote it, made again here from
+ * conform's own copy: the command under test may have changed or removed
+ * every file it could reach), and the comparison of that one. */
+static char *divergence_report(const ft_conform_scene *first, const ft_conform_scene *best,
+                               const conform_case *c, size_t runs)
 {
-    char *text = NULL, about[400], path[2 * PATH_MAX], *scene = NULL;
+    char *text = NULL, about[400], *scene = NULL;
     size_t len = 0, slen = 0;
     FILE *f = open_memstream(&text, &len);
     if (f == NULL)
         return NULL;
     ft_conform_scene_describe(first, about, sizeof about);
     fprintf(f, "  the scene first seen: %s\n", about);
-    snprintf(path, sizeof path, "%s.ref/scene", dir); /* as written, not as the command left it */
-    (void)conform_read(path, 1 << 20, &scene, &slen);
+    FILE *sf = open_memstream(&scene, &slen);
+    if (sf != NULL) {
+        ft_conform_scene_describe(best, about, sizeof about);
+        (void)ft_conform_scene_write(best, "init.map", about, sf);
+        fclose(sf);
+    }
     fprintf(f, "  shrunk in %zu runs to this scene:\n", runs);
     for (char *line = scene; line != NULL && *line;) {
         char *nl = strchr(line, '\n');
@@ -654,7 +660,7 @@ static int random_stage(conform *cf)
             s.map = NULL;
             if (st == 0)
                 st = shrink(cf, name, &best, &c, dir, sizeof dir, &runs);
-            char *report = st == 0 ? divergence_report(&first, &c, dir, runs) : NULL;
+            char *report = st == 0 ? divergence_report(&first, &best, &c, runs) : NULL;
             free(c.report);
             c.report = report;
             ft_conform_scene_clear(&first);

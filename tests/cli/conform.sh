@@ -209,5 +209,20 @@ for sig in INT TERM; do
 done
 if [ -z "$(ls scratch)" ]; then ok "no scratch folder left by the failing runs"; else fail "scratch left: $(ls scratch)"; fi
 
+# --- a hostile command: it removes the folder above its own (where
+# frictris's outputs and the scene as written lie); the report's shrunk
+# scene comes from conform's memory, not from a file the command reached
+"$F" conform --no-vectors --random 1 \
+    --run 'p=$(cd .. && pwd); rm -rf "$p"; exit 1; : {scene} {trace} {map}' >gone.out 2>gone.err
+st=$?
+if [ $st -eq 1 ] && sed -n '/shrunk in [0-9]* runs to this scene:/{n;p;}' gone.out | grep -q '^    # L=2 H=1' &&
+    grep -q '^    width = 2$' gone.out && grep -q '^    init = ground$' gone.out; then
+    ok "a command that removes its parent folder: the report still has the shrunk scene"
+else
+    fail "a command that removes its parent folder: status $st, report:"
+    sed 's/^/    /' gone.out | head -20
+fi
+if [ -z "$(ls scratch)" ]; then ok "... and no scratch folder is left"; else fail "scratch left: $(ls scratch)"; fi
+
 [ $fails -eq 0 ] || { echo "$fails checks failed"; exit 1; }
 echo "all checks passed"
