@@ -510,6 +510,8 @@ static int prepare(const sweep_args *sa, sweep_state *ss)
                                  NULL);
     if (st == 0)
         st = sweepdir_check_runs_folder(ss->dir);
+    if (st == 0) /* never a user's folder (its index.csv was replaced) */
+        st = sweepdir_check_ours(ss->sw, ss->dir);
     if (st == 0)
         st = sweepdir_canon(ss->sw, &ss->base, &ss->texts[0], &ss->texts[1]);
     bool made = false;

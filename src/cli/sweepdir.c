@@ -392,6 +392,75 @@ int sweepdir_check_runs_folder(const char *dir)
     return EXIT_INPUT;
 }
 
+/* Whether name is a file that a sweep writes before its first manifest
+ * (but index.csv, which is compared): the lock, the runs folder and the
+ * temporaries of the index and the manifest. */
+static bool early_sweep_file(const char *name)
+{
+    return strcmp(name, "lock") == 0 || strcmp(name, "runs") == 0 ||
+           strncmp(name, "index.csv.tmp.", 14) == 0 || strncmp(name, "manifest.tmp.", 13) == 0;
+}
+
+/* Whether dir/index.csv is the index of sw (its size and checksum): 0 yes,
+ * 1 no (or not a regular file), else an exit status after the message. */
+static int index_differs(const ft_sweep *sw, const char *dir)
+{
+    char path[PATH_MAX + 16], *want = NULL;
+    size_t want_len = 0;
+    snprintf(path, sizeof path, "%s/index.csv", dir);
+    int st = cli_text_of(write_index, sw, &want, &want_len);
+    if (st != 0)
+        return st;
+    ft_manifest_file now;
+    st = sweepdir_file_sum(path, &now) != 0 || now.size != want_len ||
+         now.sum != ft_checksum(FT_CHECKSUM_INIT, want, want_len);
+    free(want);
+    return st;
+}
+
+int sweepdir_check_ours(const ft_sweep *sw, const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL)
+        return 0; /* absent, or not a folder: the folder's own checks say so */
+    char foreign[NAME_MAX + 1] = "";
+    bool manifest = false, index = false;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        const char *n = e->d_name;
+        if (strcmp(n, ".") == 0 || strcmp(n, "..") == 0 || early_sweep_file(n))
+            continue;
+        manifest |= strcmp(n, "manifest") == 0;
+        index |= strcmp(n, "index.csv") == 0;
+        if (strcmp(n, "manifest") != 0 && strcmp(n, "index.csv") != 0 &&
+            (foreign[0] == '\0' || strcmp(n, foreign) < 0))
+            snprintf(foreign, sizeof foreign, "%s", n); /* the first by name */
+    }
+    closedir(d);
+    if (manifest)
+        return 0;
+    char runs[PATH_MAX + 8];
+    snprintf(runs, sizeof runs, "%s/runs", dir);
+    int differs = foreign[0] == '\0' && index ? index_differs(sw, dir) : 0;
+    if (differs > 1)
+        return differs;
+    const char *why = foreign[0] != '\0' ? NULL
+                      : differs          ? "its index.csv is not this sweep's index"
+                      : !index && sweepdir_is_empty(runs) == 0
+                          ? "its runs folder holds files, with no index.csv"
+                          : "";
+    if (why != NULL && why[0] == '\0')
+        return 0; /* ours: what a sweep writes before its first manifest */
+    if (why == NULL)
+        cli_say("%s: error: not empty and not a sweep folder: it has no manifest, and %s is not a "
+                "sweep's file; give another --out",
+                dir, foreign);
+    else
+        cli_say("%s: error: not empty and not a sweep folder: it has no manifest, and %s; give "
+                "another --out",
+                dir, why);
+    return EXIT_INPUT;
+}
+
 static ft_error parse_manifest(const char *text, size_t len, const char *file, const char *base_dir,
                                void *out, ft_diag *diag)
 {

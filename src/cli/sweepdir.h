@@ -83,6 +83,16 @@ int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *ba
  * is refused, "OUT/runs: error: a symbolic link: a sweep folder's runs
  * must be a real folder", EXIT_INPUT; 0 if not. */
 int sweepdir_check_runs_folder(const char *dir);
+/* sweep writes only into a folder of its own (FORMATS.md section 8, "The
+ * folder"): OUT absent or empty; or holding a manifest (checked against
+ * the sweep afterwards); or, without one, holding nothing but what a sweep
+ * writes before its first manifest: `lock`, `runs` (empty unless there is
+ * an index), temporaries of `index.csv` and `manifest`, and an `index.csv`
+ * that is byte for byte the index of sw.  Anything else is refused before
+ * anything is written ("OUT: error: not empty and not a sweep folder: it
+ * has no manifest, and NAME is not a sweep's file; give another --out"),
+ * EXIT_INPUT; 0 if it is one. */
+int sweepdir_check_ours(const ft_sweep *sw, const char *dir);
 
 /* --------------------------------------------------------- manifests */
 

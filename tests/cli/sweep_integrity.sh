@@ -497,7 +497,7 @@ refused "sweep --status -j 3 is refused" 2 \
 # hard-linked lock file (3), empty quoted paths (4: tests/bad-inputs), a
 # refusal that creates nothing (5), inputs in a dead attempt's folder (6),
 # OUT/. and OUT// (7), values, not spellings, compared (8)
-mkdir "$tmp/w/p3" && cd "$tmp/w/p3" || exit 1
+mkdir "$tmp/w/p14" && cd "$tmp/w/p14" || exit 1
 cp ../p2/a.sweep ../p2/m6.map . && cp -R ../p2/s1 ../p2/s2 ../p2/aref ../p2/fref .
 printf 'q = 0.5\n' >base.scene
 
@@ -602,6 +602,45 @@ ln -s s1 s1link
 refused "merge of one folder given twice, through a link: said as such" 2 \
     "frictris: s1link: error: the same sweep folder as s1: give each once" \
     "$F" merge a.sweep MS s1 s2 s1link
+cd "$tmp/w" || exit 1
+
+# --- 14. sweep --out never takes a user's folder for its own (issue 22): a
+# folder without a manifest holding an index.csv was overwritten
+mkdir "$tmp/w/ours" && cd "$tmp/w/ours" || exit 1
+printf 'width = 6\nseeds = 2\ntaps = 5\n' >a.sweep
+mkdir user && printf 'my,own,table\n1,2,3\n' >user/index.csv
+refused "a folder with a user's index.csv and no manifest is refused, untouched" 2 \
+    "frictris: user: error: not empty and not a sweep folder: it has no manifest, and its index.csv is not this sweep's index; give another --out" \
+    "$F" sweep a.sweep --out user -j 1
+mkdir notes && echo mine >notes/b.txt && echo mine >notes/a.txt
+refused "a folder of other files is refused, naming the first" 2 \
+    "frictris: notes: error: not empty and not a sweep folder: it has no manifest, and a.txt is not a sweep's file; give another --out" \
+    "$F" sweep a.sweep --out notes -j 1
+mkdir runsonly runsonly/runs && echo mine >runsonly/runs/x
+refused "a folder whose runs hold files, with no index" 2 \
+    "frictris: runsonly: error: not empty and not a sweep folder: it has no manifest, and its runs folder holds files, with no index.csv; give another --out" \
+    "$F" sweep a.sweep --out runsonly -j 1
+refused "--status refuses it too" 2 \
+    "frictris: user: error: not empty and not a sweep folder: it has no manifest, and its index.csv is not this sweep's index; give another --out" \
+    "$F" sweep a.sweep --out user --status
+"$F" sweep a.sweep --out ref -j 1 2>/dev/null || fail "ours: the reference sweep"
+# a first attempt killed before its manifest: the lock, an empty runs
+# folder, its index (or its temporary): ours, finished as a fresh sweep
+for left in "lock runs" "lock runs index.csv" "runs index.csv.tmp.1@00000000.abcdef"; do
+    rm -rf early && mkdir early
+    for x in $left; do
+        case $x in
+        runs) mkdir early/runs ;;
+        index.csv) cp ref/index.csv early/ ;;
+        *) : >"early/$x" ;;
+        esac
+    done
+    if "$F" sweep a.sweep --out early -j 1 2>/dev/null && diff -r -x lock -x 'index.csv.tmp.*' ref early >/dev/null; then
+        ok "a folder of an attempt killed before its manifest ($left) is ours: finished"
+    else
+        fail "a folder holding $left: not finished like ref"
+    fi
+done
 cd "$tmp/w" || exit 1
 
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
