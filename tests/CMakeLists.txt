@@ -147,6 +147,9 @@ frictris_script_test(cli/sweep-integrity cli 300 ${T}/cli/sweep_integrity.sh)
 # A FIFO, a device or a folder where a vectors folder holds a file: verify
 # and conform refuse it at once (issue 22: they hung).
 frictris_script_test(cli/nonregular cli 120 ${T}/cli/nonregular.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
+# vectors' temporary folder: a killed run's removed by the next, a full disk
+# reported at the vector's file with its reason (issue 22).
+frictris_script_test(cli/vectors-temp cli 120 ${T}/cli/vectors_temp.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
 frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
 frictris_script_test(cli/fit cli 300 ${T}/cli/fit.sh)
 frictris_script_test(cli/plan cli 60 ${T}/cli/plan.sh)

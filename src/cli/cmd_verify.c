@@ -8,6 +8,7 @@
  * the folder that holds the running executable.  No source path is built
  * into the program. */
 #include "cmd.h"
+#include "sweepdir.h"
 #include "util.h"
 
 #include <dirent.h>
@@ -81,21 +82,26 @@ int cmd_vectors(int argc, char **argv)
         status = cli_mkdirs(dir); /* a dangling link: the link rule (FORMATS.md 6) */
     if (status != 0)
         return status;
-    char tmp[PATH_MAX];
-    size_t n = strlen(dir);
-    while (n > 1 && dir[n - 1] == '/') /* DIR/ : beside DIR */
-        n--;
-    bool too_long = cli_temp_name(dir, n, tmp, sizeof tmp) != 0;
-    if (too_long || mkdtemp(tmp) == NULL) {
-        cli_say("%s: error: cannot create the directory: %s", dir,
-                too_long ? "path too long" : strerror(errno));
-        return too_long ? EXIT_INPUT : cli_exit_status(ft_error_of_errno(errno));
-    }
+    char base[PATH_MAX], tmp[PATH_MAX + 32];
+    snprintf(base, sizeof base, "%s", dir);
+    for (size_t n = strlen(base); n > 1 && base[n - 1] == '/';) /* DIR/ : beside DIR */
+        base[--n] = '\0';
+    /* the folders of merge and fit: marked, removed when a failure ends the
+     * command, and those that a killed vectors left removed here */
+    if ((status = sweepdir_temp_folder(base, NULL, 0, tmp, sizeof tmp)) != 0)
+        return status;
     ft_diag diag;
     ft_error err = ft_vectors_generate(tmp, &diag);
+    size_t tlen = strlen(tmp);
+    if (err != FT_OK && strncmp(diag.file, tmp, tlen) == 0 && diag.file[tlen] == '/') {
+        char file[sizeof diag.file]; /* the file the vector is for, not its temporary */
+        snprintf(file, sizeof file, "%s%s", base, diag.file + tlen);
+        snprintf(diag.file, sizeof diag.file, "%s", file);
+    }
     if (err != FT_OK) {
         status = cli_report(&diag);
     } else {
+        sweepdir_unmark_folder(tmp); /* the marker is no vector */
         if (stat(dir, &st) != 0 && mkdir(dir, 0777) != 0) {
             cli_say("%s: error: cannot create the directory: %s", dir, strerror(errno));
             status = cli_exit_status(ft_error_of_errno(errno));
@@ -103,7 +109,7 @@ int cmd_vectors(int argc, char **argv)
         if (status == 0 && (status = install_tree(tmp, dir, true)) == 0)
             status = install_tree(tmp, dir, false);
     }
-    cli_remove_tree(tmp);
+    sweepdir_remove_folder(tmp);
     return status;
 }
 

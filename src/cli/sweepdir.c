@@ -990,12 +990,17 @@ static void remove_old(const char *old)
     sweepdir_remove_folder(old);
 }
 
-int sweepdir_install_folder(const char *tmp, const char *out)
+void sweepdir_unmark_folder(const char *tmp)
 {
     char marker[PATH_MAX];
     if (snprintf(marker, sizeof marker, "%s/%s", tmp, TEMP_MARKER) < (int)sizeof marker)
-        (void)unlink(marker);  /* not part of the result */
-    if (rename(tmp, out) == 0) /* out absent, or an empty folder */
+        (void)unlink(marker);
+}
+
+int sweepdir_install_folder(const char *tmp, const char *out)
+{
+    sweepdir_unmark_folder(tmp); /* not part of the result */
+    if (rename(tmp, out) == 0)   /* out absent, or an empty folder */
         return 0;
     if (errno != ENOTEMPTY && errno != EEXIST) {
         cli_say("%s: error: cannot rename the finished folder into place: %s", out,

@@ -158,6 +158,9 @@ int sweepdir_temp_folder(const char *out, const char *const *inputs, size_t n_in
  * replaced whole, atomically where the system can), then removes what
  * out held.  0 or an exit status after the message. */
 int sweepdir_install_folder(const char *tmp, const char *out);
+/* Removes the marker from the temporary folder tmp, whose files are about
+ * to be moved elsewhere (vectors: into DIR one by one). */
+void sweepdir_unmark_folder(const char *tmp);
 /* Removes the folder path and what it holds (four levels), never
  * following a link (a link is removed itself). */
 void sweepdir_remove_folder(const char *path);

@@ -66,12 +66,21 @@ static ft_error open_out(const char *dir, const char *name, out_file *o, ft_diag
     return FT_OK;
 }
 
+/* Closes o: FT_OK, or FT_ERR_IO with "DIR/NAME: write failed: WHY" (the
+ * first failed write's errno, or the close's). */
 static ft_error close_out(out_file *o, const char *dir, const char *name, ft_diag *diag)
 {
     bool bad = o->bad || ferror(o->f);
-    bad |= fclose(o->f) != 0;
+    int e = bad ? errno : 0;
+    if (fclose(o->f) != 0) {
+        e = e != 0 ? e : errno;
+        bad = true;
+    }
     if (bad) {
-        ft_diag_set(diag, FT_ERR_IO, dir, 0, 0, "writing %s failed", name);
+        char path[FT_PATH_MAX];
+        if (path_in(path, dir, name, diag) != FT_OK)
+            return FT_ERR_IO;
+        ft_diag_set(diag, FT_ERR_IO, path, 0, 0, "write failed: %s", strerror(e != 0 ? e : EIO));
         return FT_ERR_IO;
     }
     return FT_OK;
