@@ -732,10 +732,13 @@ static int parse_seeds(const char *v, fit_args *fa)
 {
     const char *colon = strchr(v, ':');
     uint64_t a = 0, b = 0;
-    bool ok = colon != NULL && cli_parse_uint(v, (size_t)(colon - v), 0, 100000, &a) &&
-              cli_parse_uint(colon + 1, strlen(colon + 1), 1, 100000, &b);
+    enum { SEEDS_MAX = 100000 }; /* as a sweep's seeds (FORMATS.md section 8) */
+    bool ok = colon != NULL && cli_parse_uint(v, (size_t)(colon - v), 0, SEEDS_MAX, &a) &&
+              cli_parse_uint(colon + 1, strlen(colon + 1), 1, SEEDS_MAX, &b);
     if (!ok)
-        return cli_usage_error("--seeds %s: expected FIRST:COUNT, e.g. 0:4 (replicates 0 to 3)", v);
+        return cli_usage_error("--seeds %s: expected FIRST:COUNT, FIRST in [0, %d] and COUNT in "
+                               "[1, %d], e.g. 0:4 (replicates 0 to 3)",
+                               v, SEEDS_MAX, SEEDS_MAX);
     fa->first = (size_t)a;
     fa->count = (size_t)b;
     return 0;

@@ -23,6 +23,8 @@
 /* The bias rule: a chosen T's measured |bias| (and every longer T's) at
  * most this fraction of the target (spec/ANALYSIS.md, "Planning"). */
 #define PLAN_BIAS_FRAC 0.5
+/* The largest standard error --target takes (a target is > 0). */
+#define PLAN_TARGET_MAX 1e6
 
 typedef struct plan_args {
     const char *quantity; /* "rho_inf" or "wc_star" */
@@ -50,10 +52,13 @@ static int parse_target(const char *v, plan_args *pa)
     else if (colon != NULL && n == 7 && strncmp(v, "wc_star", 7) == 0)
         pa->quantity = "wc_star";
     if (pa->quantity == NULL ||
-        !cli_parse_real(colon + 1, strlen(colon + 1), 0.0, 1e6, &pa->target) || !(pa->target > 0.0))
-        return cli_usage_error("--target %s: expected rho_inf:E or wc_star:E, E > 0 the standard "
-                               "error wanted (e.g. rho_inf:0.005)",
-                               v);
+        !cli_parse_real(colon + 1, strlen(colon + 1), 0.0, PLAN_TARGET_MAX, &pa->target) ||
+        !(pa->target > 0.0)) {
+        char hi[24];
+        return cli_usage_error("--target %s: expected rho_inf:E or wc_star:E, E in (0, %s] the "
+                               "standard error wanted (e.g. rho_inf:0.005)",
+                               v, cli_bound_text((uint64_t)PLAN_TARGET_MAX, hi, sizeof hi));
+    }
     return 0;
 }
 
@@ -242,10 +247,10 @@ static int parse_option(int argc, char **argv, int *i, plan_args *pa)
         return cli_usage_error("option '%s' given twice", opt);
     if (target)
         return parse_target(v, pa);
-    if (width && !cli_parse_uint(v, strlen(v), 1, 1000000, &pa->width))
-        return cli_usage_error("--width %s: expected a box width in [1, 10^6]", v);
-    if (taps && !cli_parse_uint(v, strlen(v), 1, FT_MAX_TAPS, &pa->taps))
-        return cli_usage_error("--taps %s: expected a number of taps in [1, 10^12]", v);
+    if (width) /* the model's range of widths (MODEL.md R1) */
+        return cli_option_uint("--width", v, FT_MIN_WIDTH, FT_MAX_WIDTH, "a box width", &pa->width);
+    if (taps)
+        return cli_option_uint("--taps", v, 1, FT_MAX_TAPS, "a number of taps", &pa->taps);
     if (!target && !width && !taps)
         pa->wc = v;
     return 0;

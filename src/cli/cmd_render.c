@@ -148,8 +148,10 @@ int cmd_render(int argc, char **argv)
         while (smaller.cell >= FT_RENDER_CELL_MIN &&
                ft_render_size(cfg, &smaller, &sw, &sh) != FT_OK);
         char advice[96];
-        if (smaller.cell >= FT_RENDER_CELL_MIN)
+        if (smaller.cell > FT_RENDER_CELL_MIN)
             snprintf(advice, sizeof advice, "choose --cell %d or smaller", smaller.cell);
+        else if (smaller.cell == FT_RENDER_CELL_MIN) /* none smaller is taken */
+            snprintf(advice, sizeof advice, "choose --cell %d, the smallest", smaller.cell);
         else
             snprintf(advice, sizeof advice, "the map is too large to draw whole, even at --cell %d",
                      FT_RENDER_CELL_MIN);

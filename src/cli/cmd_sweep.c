@@ -42,12 +42,15 @@ static int parse_jobs(const char *v, bool spaced, long *jobs)
     return 0;
 }
 
+/* The most shards a sweep is cut into (--shard I/N), stated as checked. */
+#define SHARD_MAX 100000
+
 static int parse_shard(const char *s, size_t *index, size_t *count)
 {
     const char *slash = strchr(s, '/');
     uint64_t a = 0, c = 0;
-    if (slash == NULL || !cli_parse_uint(s, (size_t)(slash - s), 1, 100000, &a) ||
-        !cli_parse_uint(slash + 1, strlen(slash + 1), 1, 100000, &c) || a > c)
+    if (slash == NULL || !cli_parse_uint(s, (size_t)(slash - s), 1, SHARD_MAX, &a) ||
+        !cli_parse_uint(slash + 1, strlen(slash + 1), 1, SHARD_MAX, &c) || a > c)
         return -1;
     *index = a - 1;
     *count = c;
@@ -125,7 +128,8 @@ static int parse_args(int argc, char **argv, sweep_args *sa)
     sa->shard_i = 0;
     sa->shard_n = 1;
     if (sa->shard != NULL && parse_shard(sa->shard, &sa->shard_i, &sa->shard_n) != 0)
-        return cli_usage_error("--shard %s: expected I/N with 1 <= I <= N", sa->shard);
+        return cli_usage_error("--shard %s: expected I/N with 1 <= I <= N <= %d", sa->shard,
+                               SHARD_MAX);
     if (sa->jobs < 1)
         sa->jobs = 1;
     return 0;

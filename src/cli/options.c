@@ -69,6 +69,31 @@ bool cli_parse_real(const char *text, size_t len, double lo, double hi, double *
     return true;
 }
 
+const char *cli_bound_text(uint64_t v, char *buf, size_t size)
+{
+    int k = 0;
+    uint64_t p = 1;
+    while (p < v && p <= UINT64_MAX / 10) {
+        p *= 10;
+        k++;
+    }
+    if (p == v && k >= 6)
+        snprintf(buf, size, "10^%d", k);
+    else
+        snprintf(buf, size, "%llu", (unsigned long long)v);
+    return buf;
+}
+
+int cli_option_uint(const char *opt, const char *v, uint64_t lo, uint64_t hi, const char *what,
+                    uint64_t *out)
+{
+    if (cli_parse_uint(v, v != NULL ? strlen(v) : 0, lo, hi, out))
+        return 0;
+    char a[24], b[24];
+    return cli_usage_error("%s %s: expected %s in [%s, %s]", opt, v != NULL ? v : "", what,
+                           cli_bound_text(lo, a, sizeof a), cli_bound_text(hi, b, sizeof b));
+}
+
 /* "option '--trace'", for messages. */
 static const char *option_label(const char *name)
 {

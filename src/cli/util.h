@@ -204,6 +204,16 @@ bool cli_parse_uint(const char *text, size_t len, uint64_t lo, uint64_t hi, uint
  * (ft_number_real: no sign, "inf" or "nan"), in [lo, hi]; false: the caller
  * reports its usage. */
 bool cli_parse_real(const char *text, size_t len, double lo, double hi, double *out);
+/* A bound of an option's range as its messages state it: decimal, or 10^K
+ * for a power of ten from 10^6 on (buf of at least 24 bytes). */
+const char *cli_bound_text(uint64_t v, char *buf, size_t size);
+/* An integer option's value v read by cli_parse_uint in [lo, hi] into
+ * *out; else the usage error "OPT V: expected WHAT in [LO, HI]" whose
+ * bounds are the ones checked, lo and hi themselves (cli_bound_text), so
+ * that the range an option states is the range it takes.  0 or
+ * EXIT_INPUT. */
+int cli_option_uint(const char *opt, const char *v, uint64_t lo, uint64_t hi, const char *what,
+                    uint64_t *out);
 /* argv[first..]: at most one positional argument and the options named in
  * allowed (space-separated: set trace final-map final-loads draws map
  * loads vectors progress).  An option other than --set given twice is

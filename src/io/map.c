@@ -155,8 +155,9 @@ ft_error ft_map_parse(const char *text, size_t len, const char *file, ft_config 
         }
         err = ft_text_check_line(ln.start, ln.len, file, ln.number, MAP_NO_LINE_LIMIT, diag);
         if (err == FT_OK)
-            err = h == 0 ? header_number(&ln, "width", 2, FT_MAX_WIDTH, file, diag, &L)
-                         : header_number(&ln, "height", 1, FT_MAX_HEIGHT, file, diag, &H);
+            err = h == 0
+                      ? header_number(&ln, "width", FT_MIN_WIDTH, FT_MAX_WIDTH, file, diag, &L)
+                      : header_number(&ln, "height", FT_MIN_HEIGHT, FT_MAX_HEIGHT, file, diag, &H);
         if (err != FT_OK)
             return err;
     }

@@ -197,7 +197,7 @@ static ft_error p_width(ft_scene *sc, const char *key, const char *v, const char
 {
     (void)b;
     uint64_t n;
-    ft_error err = parse_uint(key, v, 2, FT_MAX_WIDTH, w, &n);
+    ft_error err = parse_uint(key, v, FT_MIN_WIDTH, FT_MAX_WIDTH, w, &n);
     if (err == FT_OK)
         sc->params.width = (int32_t)n;
     return err;
@@ -208,7 +208,7 @@ static ft_error p_height(ft_scene *sc, const char *key, const char *v, const cha
 {
     (void)b;
     uint64_t n;
-    ft_error err = parse_uint(key, v, 1, FT_MAX_HEIGHT, w, &n);
+    ft_error err = parse_uint(key, v, FT_MIN_HEIGHT, FT_MAX_HEIGHT, w, &n);
     if (err == FT_OK)
         sc->params.height = (int32_t)n;
     return err;

@@ -12,7 +12,7 @@
 ft_error ft_config_check_box(int64_t width, int64_t height, size_t *sites)
 {
     /* R1: L >= 2 so that the walls never coincide, H >= 1. */
-    if (width < 2 || height < 1)
+    if (width < FT_MIN_WIDTH || height < FT_MIN_HEIGHT)
         return FT_ERR_RANGE;
     if (width > FT_MAX_WIDTH || height > FT_MAX_HEIGHT)
         return FT_ERR_SIZE;

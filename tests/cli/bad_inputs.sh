@@ -91,8 +91,10 @@ generate() {
         malformed "case $c_id: generate needs FILE PREFIX CHAR COUNT SUFFIX"
         return 1
     fi
-    { printf '%b' "$2" && head -c "$4" /dev/zero | tr '\0' "$3" && printf '%b' "$5"; } \
-        >"$work/$1" || {
+    # CHAR may be a longer unit (with printf %b escapes), repeated COUNT times
+    { printf '%b' "$2" && if [ ${#3} -eq 1 ]; then head -c "$4" /dev/zero | tr '\0' "$3"; else
+        awk -v u="$3" -v n="$4" 'BEGIN { for (i = 0; i < n; i++) printf "%s", u }'
+    fi && printf '%b' "$5"; } >"$work/$1" || {
         malformed "case $c_id: cannot generate $1"
         return 1
     }

@@ -25,8 +25,11 @@ extern "C" {
 
 /* ------------------------------------------------------ lattice (R1-R5) */
 
-/* Caps on the box (R1): no accepted box can ask for more memory than these
+/* The box's range (R1): L >= 2 so that the walls never coincide, H >= 1;
+ * and caps, so that no accepted box can ask for more memory than these
  * allow (about 40 bytes per site). */
+#define FT_MIN_WIDTH 2
+#define FT_MIN_HEIGHT 1
 #define FT_MAX_WIDTH 1048576
 #define FT_MAX_HEIGHT 1048576
 #define FT_MAX_SITES 16777216u
