@@ -170,6 +170,12 @@ frictris_script_test(cli/bad-inputs cli 300 ${T}/cli/bad_inputs.sh ${T}/bad-inpu
 frictris_script_test(cli/render cli 300 ${T}/cli/render_program.sh ${T}/data)
 frictris_script_test(cli/sweep cli 600 ${T}/cli/sweep.sh)
 frictris_script_test(cli/sweep-integrity cli 300 ${T}/cli/sweep_integrity.sh)
+# A FIFO, a device or a folder where a vectors folder holds a file: verify
+# and conform refuse it at once (issue 22: they hung).
+frictris_script_test(cli/nonregular cli 120 ${T}/cli/nonregular.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
+# vectors' temporary folder: a killed run's removed by the next, a full disk
+# reported at the vector's file with its reason (issue 22).
+frictris_script_test(cli/vectors-temp cli 120 ${T}/cli/vectors_temp.sh ${PROJECT_SOURCE_DIR}/spec/vectors)
 frictris_script_test(cli/hostile cli 300 ${T}/cli/hostile.sh)
 # Processes and signals (issue 22): children end with the program, the
 # signal policy, errno classes, one message per failure, conform's fork

@@ -16,6 +16,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -382,10 +383,14 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
                                     "fit it when its sweep has ended");
         }
         snprintf(path, sizeof path, "%s/index.csv", dir);
-        if (st == 0 && lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
-            cli_say("%s: error: not a regular file", path); /* a FIFO would hang the reader */
+        char why[300];
+        int fd = st == 0 ? cli_open_regular(path, O_NOFOLLOW, NULL, why, sizeof why) : -1;
+        if (st == 0 && fd < 0 && errno != ENOENT) { /* ENOENT: as cli_parse_file says it */
+            cli_say("%s: error: %s", path, why);
             st = EXIT_INPUT;
         }
+        if (fd >= 0)
+            close(fd);
         if (st == 0)
             st = cli_parse_file(path, INDEX_MAX_BYTES, NULL, parse_index, &idx[d]);
         struct stat other;
@@ -728,10 +733,13 @@ static int parse_seeds(const char *v, fit_args *fa)
 {
     const char *colon = strchr(v, ':');
     uint64_t a = 0, b = 0;
-    bool ok = colon != NULL && cli_parse_uint(v, (size_t)(colon - v), 0, 100000, &a) &&
-              cli_parse_uint(colon + 1, strlen(colon + 1), 1, 100000, &b);
+    enum { SEEDS_MAX = 100000 }; /* as a sweep's seeds (FORMATS.md section 8) */
+    bool ok = colon != NULL && cli_parse_uint(v, (size_t)(colon - v), 0, SEEDS_MAX, &a) &&
+              cli_parse_uint(colon + 1, strlen(colon + 1), 1, SEEDS_MAX, &b);
     if (!ok)
-        return cli_usage_error("--seeds %s: expected FIRST:COUNT, e.g. 0:4 (replicates 0 to 3)", v);
+        return cli_usage_error("--seeds %s: expected FIRST:COUNT, FIRST in [0, %d] and COUNT in "
+                               "[1, %d], e.g. 0:4 (replicates 0 to 3)",
+                               v, SEEDS_MAX, SEEDS_MAX);
     fa->first = (size_t)a;
     fa->count = (size_t)b;
     return 0;

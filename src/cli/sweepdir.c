@@ -28,14 +28,7 @@ int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
 {
     const char *path = ft_sweep_base_scene(sw);
     char why[300] = "";
-    struct stat st;
-    int fd = -1;
-    if (path[0] != '\0' && stat(path, &st) != 0)
-        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
-    else if (path[0] != '\0' && S_ISDIR(st.st_mode))
-        snprintf(why, sizeof why, "is a directory, not a file");
-    else if (path[0] != '\0' && (fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC)) < 0)
-        snprintf(why, sizeof why, "cannot read: %s", strerror(errno));
+    int fd = path[0] != '\0' ? cli_open_regular(path, 0, NULL, why, sizeof why) : -1;
     if (fd >= 0)
         close(fd);
     if (why[0] != '\0') { /* at the sweep's scene line, as a map at its init */
@@ -399,6 +392,75 @@ int sweepdir_check_runs_folder(const char *dir)
     return EXIT_INPUT;
 }
 
+/* Whether name is a file that a sweep writes before its first manifest
+ * (but index.csv, which is compared): the lock, the runs folder and the
+ * temporaries of the index and the manifest. */
+static bool early_sweep_file(const char *name)
+{
+    return strcmp(name, "lock") == 0 || strcmp(name, "runs") == 0 ||
+           strncmp(name, "index.csv.tmp.", 14) == 0 || strncmp(name, "manifest.tmp.", 13) == 0;
+}
+
+/* Whether dir/index.csv is the index of sw (its size and checksum): 0 yes,
+ * 1 no (or not a regular file), else an exit status after the message. */
+static int index_differs(const ft_sweep *sw, const char *dir)
+{
+    char path[PATH_MAX + 16], *want = NULL;
+    size_t want_len = 0;
+    snprintf(path, sizeof path, "%s/index.csv", dir);
+    int st = cli_text_of(write_index, sw, &want, &want_len);
+    if (st != 0)
+        return st;
+    ft_manifest_file now;
+    st = sweepdir_file_sum(path, &now) != 0 || now.size != want_len ||
+         now.sum != ft_checksum(FT_CHECKSUM_INIT, want, want_len);
+    free(want);
+    return st;
+}
+
+int sweepdir_check_ours(const ft_sweep *sw, const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL)
+        return 0; /* absent, or not a folder: the folder's own checks say so */
+    char foreign[NAME_MAX + 1] = "";
+    bool manifest = false, index = false;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        const char *n = e->d_name;
+        if (strcmp(n, ".") == 0 || strcmp(n, "..") == 0 || early_sweep_file(n))
+            continue;
+        manifest |= strcmp(n, "manifest") == 0;
+        index |= strcmp(n, "index.csv") == 0;
+        if (strcmp(n, "manifest") != 0 && strcmp(n, "index.csv") != 0 &&
+            (foreign[0] == '\0' || strcmp(n, foreign) < 0))
+            snprintf(foreign, sizeof foreign, "%s", n); /* the first by name */
+    }
+    closedir(d);
+    if (manifest)
+        return 0;
+    char runs[PATH_MAX + 8];
+    snprintf(runs, sizeof runs, "%s/runs", dir);
+    int differs = foreign[0] == '\0' && index ? index_differs(sw, dir) : 0;
+    if (differs > 1)
+        return differs;
+    const char *why = foreign[0] != '\0' ? NULL
+                      : differs          ? "its index.csv is not this sweep's index"
+                      : !index && sweepdir_is_empty(runs) == 0
+                          ? "its runs folder holds files, with no index.csv"
+                          : "";
+    if (why != NULL && why[0] == '\0')
+        return 0; /* ours: what a sweep writes before its first manifest */
+    if (why == NULL)
+        cli_say("%s: error: not empty and not a sweep folder: it has no manifest, and %s is not a "
+                "sweep's file; give another --out",
+                dir, foreign);
+    else
+        cli_say("%s: error: not empty and not a sweep folder: it has no manifest, and %s; give "
+                "another --out",
+                dir, why);
+    return EXIT_INPUT;
+}
+
 static ft_error parse_manifest(const char *text, size_t len, const char *file, const char *base_dir,
                                void *out, ft_diag *diag)
 {
@@ -411,13 +473,15 @@ int sweepdir_read_manifest(const char *dir, ft_manifest **m)
     *m = NULL;
     char path[PATH_MAX + 16];
     snprintf(path, sizeof path, "%s/manifest", dir);
-    struct stat st;
-    if (lstat(path, &st) != 0 && errno == ENOENT)
+    char why[300];
+    int fd = cli_open_regular(path, O_NOFOLLOW, NULL, why, sizeof why); /* never a link */
+    if (fd < 0 && errno == ENOENT)
         return 0;
-    if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) { /* a FIFO would hang the reader */
-        cli_say("%s: error: not a regular file", path);
+    if (fd < 0) {
+        cli_say("%s: error: %s", path, why);
         return EXIT_INPUT;
     }
+    close(fd);
     return cli_parse_file(path, (size_t)1 << 30, NULL, parse_manifest, m);
 }
 
@@ -587,14 +651,9 @@ static int file_sum(const char *path, bool follow, ft_manifest_file *f)
 {
     /* a sweep folder's files are regular files: never a link followed, a
      * FIFO opened without blocking and refused */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK | (follow ? 0 : O_NOFOLLOW));
+    int fd = cli_open_regular(path, follow ? 0 : O_NOFOLLOW, NULL, NULL, 0);
     if (fd < 0)
-        return errno == ELOOP ? -2 : -1;
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return -2;
-    }
+        return errno == EISDIR || errno == EINVAL ? -2 : -1;
     f->size = 0;
     f->sum = FT_CHECKSUM_INIT;
     char buf[65536];
@@ -938,12 +997,17 @@ static void remove_old(const char *old)
     sweepdir_remove_folder(old);
 }
 
-static int install_folder(const char *tmp, const char *out)
+void sweepdir_unmark_folder(const char *tmp)
 {
     char marker[PATH_MAX];
     if (snprintf(marker, sizeof marker, "%s/%s", tmp, TEMP_MARKER) < (int)sizeof marker)
-        (void)unlink(marker);  /* not part of the result */
-    if (rename(tmp, out) == 0) /* out absent, or an empty folder */
+        (void)unlink(marker);
+}
+
+static int install_folder(const char *tmp, const char *out)
+{
+    sweepdir_unmark_folder(tmp); /* not part of the result */
+    if (rename(tmp, out) == 0)   /* out absent, or an empty folder */
         return 0;
     if (errno != ENOTEMPTY && errno != EEXIST) {
         cli_say("%s: error: cannot rename the finished folder into place: %s", out,

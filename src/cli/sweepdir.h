@@ -79,6 +79,16 @@ int sweepdir_check_runs(const ft_sweep *sw, const char *file, const ft_scene *ba
  * is refused, "OUT/runs: error: a symbolic link: a sweep folder's runs
  * must be a real folder", EXIT_INPUT; 0 if not. */
 int sweepdir_check_runs_folder(const char *dir);
+/* sweep writes only into a folder of its own (FORMATS.md section 8, "The
+ * folder"): OUT absent or empty; or holding a manifest (checked against
+ * the sweep afterwards); or, without one, holding nothing but what a sweep
+ * writes before its first manifest: `lock`, `runs` (empty unless there is
+ * an index), temporaries of `index.csv` and `manifest`, and an `index.csv`
+ * that is byte for byte the index of sw.  Anything else is refused before
+ * anything is written ("OUT: error: not empty and not a sweep folder: it
+ * has no manifest, and NAME is not a sweep's file; give another --out"),
+ * EXIT_INPUT; 0 if it is one. */
+int sweepdir_check_ours(const ft_sweep *sw, const char *dir);
 
 /* --------------------------------------------------------- manifests */
 
@@ -144,6 +154,9 @@ int sweepdir_temp_folder(const char *out, const char *const *inputs, size_t n_in
  * replaced whole, atomically where the system can), then removes what
  * out held.  0 or an exit status after the message. */
 int sweepdir_install_folder(const char *tmp, const char *out);
+/* Removes the marker from the temporary folder tmp, whose files are about
+ * to be moved elsewhere (vectors: into DIR one by one). */
+void sweepdir_unmark_folder(const char *tmp);
 /* Removes the folder path and what it holds (four levels), never
  * following a link (a link is removed itself). */
 void sweepdir_remove_folder(const char *path);
