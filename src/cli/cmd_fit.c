@@ -386,8 +386,8 @@ static int read_indexes(const fit_args *fa, ft_sweep_index **idx, sweepdir_lock 
         char why[300];
         int fd = st == 0 ? cli_open_regular(path, O_NOFOLLOW, NULL, why, sizeof why) : -1;
         if (st == 0 && fd < 0 && errno != ENOENT) { /* ENOENT: as cli_parse_file says it */
+            st = cli_errno_status(errno);           /* EMFILE: the machine's, 1 */
             cli_say("%s: error: %s", path, why);
-            st = EXIT_INPUT;
         }
         if (fd >= 0)
             close(fd);

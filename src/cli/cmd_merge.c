@@ -32,10 +32,11 @@ static int copy_file(const char *from, const char *to, const ft_manifest_file *w
     int fd = cli_open_regular(from, O_NOFOLLOW, NULL, why, sizeof why);
     FILE *in = fd >= 0 ? fdopen(fd, "rb") : NULL;
     if (in == NULL) {
+        int saved = errno;
         if (fd >= 0)
             close(fd);
-        cli_say("%s: error: %s", from, fd >= 0 ? strerror(errno) : why);
-        return EXIT_INPUT;
+        cli_say("%s: error: %s", from, fd >= 0 ? strerror(saved) : why);
+        return cli_errno_status(saved); /* EMFILE, ENOMEM: the machine's, 1 */
     }
     FILE *out = fopen(to, "wb");
     if (out == NULL) {

@@ -29,6 +29,7 @@ int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
     const char *path = ft_sweep_base_scene(sw);
     char why[300] = "";
     int fd = path[0] != '\0' ? cli_open_regular(path, 0, NULL, why, sizeof why) : -1;
+    int saved = errno;
     if (fd >= 0)
         close(fd);
     if (why[0] != '\0') { /* at the sweep's scene line, as a map at its init */
@@ -37,7 +38,10 @@ int sweepdir_load_base(const ft_sweep *sw, const char *file, ft_scene *base,
         size_t line, col;
         ft_sweep_path_place(sw, 0, &line, &col);
         ft_diag d;
-        ft_diag_set(&d, FT_ERR_RANGE, file, line, col, "the scene %.300s: %s", path, why);
+        /* a bad path is the sweep's (2); EMFILE, EIO the machine's (1) */
+        ft_error e = cli_errno_status(saved) == EXIT_RUNTIME ? ft_error_of_errno(saved)
+                                                             : FT_ERR_RANGE;
+        ft_diag_set(&d, e, file, line, col, "the scene %.300s: %s", path, why);
         return cli_report(&d);
     }
     return cli_load_scene(path[0] ? path : NULL, base, origin);
@@ -478,8 +482,9 @@ int sweepdir_read_manifest(const char *dir, ft_manifest **m)
     if (fd < 0 && errno == ENOENT)
         return 0;
     if (fd < 0) {
+        int st = cli_errno_status(errno); /* EMFILE: the machine's, 1 */
         cli_say("%s: error: %s", path, why);
-        return EXIT_INPUT;
+        return st;
     }
     close(fd);
     return cli_parse_file(path, (size_t)1 << 30, NULL, parse_manifest, m);
