@@ -78,18 +78,27 @@ int cli_checkpoint_scene(const ft_checkpoint *c, const char *path, const ft_scen
     return st;
 }
 
-/* The checksum of the first n bytes of the file fd, their last line
- * (without its LF, cut to its first size - 1 bytes) into last and its
- * number into *number; -1 when the file has fewer (errno 0) or cannot be
- * read. */
-static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size, uint64_t *number)
+/* The first n bytes of a trace as prefix_sum reads them: their checksum,
+ * their first and last lines (without their LF, each cut to the first
+ * FT_TRACE_LINE_MAX bytes), how many lines they hold (the last one counted
+ * though it lacks its LF) and whether they end with an LF. */
+typedef struct trace_prefix {
+    uint64_t sum, lines;
+    char first[FT_TRACE_LINE_MAX + 1], last[FT_TRACE_LINE_MAX + 1];
+    bool ends_lf;
+} trace_prefix;
+
+/* Reads the first n bytes of the file fd into *p: 0, or -1 when the file
+ * has fewer (errno 0) or cannot be read. */
+static int prefix_sum(int fd, uint64_t n, trace_prefix *p)
 {
     static char buf[1 << 16];
-    *sum = FT_CHECKSUM_INIT;
-    *number = 1;
+    p->sum = FT_CHECKSUM_INIT;
+    p->lines = 1;
+    p->ends_lf = false;
+    p->first[0] = p->last[0] = '\0';
     uint64_t done = 0;
     size_t used = 0; /* bytes of the line under way kept in last */
-    last[0] = '\0';
     while (done < n) {
         size_t want = n - done < sizeof buf ? (size_t)(n - done) : sizeof buf;
         ssize_t got = read(fd, buf, want);
@@ -100,30 +109,65 @@ static int prefix_sum(int fd, uint64_t n, uint64_t *sum, char *last, size_t size
                 errno = 0;
             return -1;
         }
-        *sum = ft_checksum(*sum, buf, (size_t)got);
+        p->sum = ft_checksum(p->sum, buf, (size_t)got);
         for (ssize_t k = 0; k < got; k++) { /* the last complete line */
+            if (buf[k] == '\n' && p->lines == 1)
+                memcpy(p->first, p->last, used + 1);
             if (buf[k] == '\n' && done + (uint64_t)k + 1 < n) {
                 used = 0;
-                ++*number;
-            } else if (buf[k] != '\n' && used + 1 < size)
-                last[used++] = buf[k];
-            last[used] = '\0';
+                p->lines++;
+            } else if (buf[k] != '\n' && used + 1 < sizeof p->last)
+                p->last[used++] = buf[k];
+            p->last[used] = '\0';
         }
         done += (uint64_t)got;
+        p->ends_lf = buf[got - 1] == '\n';
+    }
+    return 0;
+}
+
+/* The bytes a checkpoint continues are a trace of taps 0 to T as section 3
+ * writes it (FORMATS.md section 11, rule 10): whole lines, the header of
+ * the scene's record first, T + 2 lines in all.  0, or EXIT_INPUT after
+ * the message. */
+static int trace_shape(const char *path, const ft_checkpoint *from, const trace_prefix *p)
+{
+    char header[FT_TRACE_LINE_MAX];
+    size_t hlen = ft_trace_format_header(from->record, header) - 1;
+    unsigned long long bytes = (unsigned long long)from->trace_bytes;
+    if (!p->ends_lf) {
+        cli_say("%s:%llu:%zu: error: the checkpoint's %llu bytes of the trace end inside a line "
+                "(no LF after it): the checkpoint does not describe its trace",
+                path, (unsigned long long)p->lines, strlen(p->last) + 1, bytes);
+        return EXIT_INPUT;
+    }
+    if (strlen(p->first) != hlen || memcmp(p->first, header, hlen) != 0) {
+        cli_say("%s:1:1: error: the checkpoint's %llu bytes of the trace start with the line "
+                "'%.24s', not the header '%.*s' of its scene's record: the checkpoint does not "
+                "describe its trace",
+                path, bytes, p->first, (int)hlen, header);
+        return EXIT_INPUT;
+    }
+    if (p->lines != from->last.t + 2) {
+        cli_say("%s:%llu:1: error: the checkpoint's %llu bytes of the trace hold %llu lines, not "
+                "the %llu of the header and taps 0 to %llu: the checkpoint does not describe its "
+                "trace",
+                path, (unsigned long long)p->lines, bytes, (unsigned long long)p->lines,
+                (unsigned long long)from->last.t + 2, (unsigned long long)from->last.t);
+        return EXIT_INPUT;
     }
     return 0;
 }
 
 /* A resumed trace: the bytes the checkpoint continues, checked (their
- * checksum, and their last line is the checkpoint's last observation, field
- * by field; FORMATS.md section 11). */
+ * checksum, whole lines, the header first, their last line the
+ * checkpoint's last observation field by field, one line a tap;
+ * FORMATS.md section 11). */
 static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
 {
     struct stat st;
-    uint64_t sum = 0, number = 0;
-    char last[FT_TRACE_LINE_MAX + 1]; /* longer than any line the writer makes */
-    if (fstat(fd, &st) != 0 ||
-        prefix_sum(fd, from->trace_bytes, &sum, last, sizeof last, &number) != 0) {
+    static trace_prefix p;
+    if (fstat(fd, &st) != 0 || prefix_sum(fd, from->trace_bytes, &p) != 0) {
         if (errno != 0) {
             cli_say("%s: error: cannot read: %s", path, strerror(errno));
             return EXIT_INPUT;
@@ -133,22 +177,22 @@ static int trace_continue(int fd, const char *path, const ft_checkpoint *from)
                 path, (unsigned long long)st.st_size, (unsigned long long)from->trace_bytes);
         return EXIT_INPUT;
     }
-    if (sum != from->trace_sum) {
+    if (p.sum != from->trace_sum) {
         cli_say("%s: error: not the trace this checkpoint continues: its first %llu bytes "
                 "have the checksum %016llx, the checkpoint's trace %016llx",
-                path, (unsigned long long)from->trace_bytes, (unsigned long long)sum,
+                path, (unsigned long long)from->trace_bytes, (unsigned long long)p.sum,
                 (unsigned long long)from->trace_sum);
         return EXIT_INPUT;
     }
     ft_diag d; /* the line field by field (an earlier tap's, or edited, is refused) */
-    if (ft_trace_line_check(from->record, &from->last, last, strlen(last), &d) != FT_OK) {
+    if (ft_trace_line_check(from->record, &from->last, p.last, strlen(p.last), &d) != FT_OK) {
         cli_say("%s:%llu:%zu: error: the checkpoint's %llu bytes of the trace end with %s: the "
                 "checkpoint does not describe its trace",
-                path, (unsigned long long)number, d.column, (unsigned long long)from->trace_bytes,
+                path, (unsigned long long)p.lines, d.column, (unsigned long long)from->trace_bytes,
                 d.text);
         return EXIT_INPUT;
     }
-    return 0; /* cut when the run goes on (cli_trace_begin), not before */
+    return trace_shape(path, from, &p); /* cut when the run goes on (cli_trace_begin), not before */
 }
 
 /* The trace of a checkpointed run is a regular file (or absent): not a

@@ -98,3 +98,17 @@ write("ck-long.csv", CSV + b"11,0.89473684210526316,0,0,0.27397260273972601,73\n
 
 # a grain in the air: the map's top row with one grain more
 forge("ck-unstable.ckpt", (b"\n . \\ \\ . / \\ \\ \\ \\\n", b"\n / \\ \\ . / \\ \\ \\ \\\n"))
+
+# the trace's bytes as the checkpoint counts them (second hostile pass of
+# issue 22, rule 10): the last byte, an LF, left out (the resumed run would
+# glue its next line onto tap 10's); the header edited; a line taken out
+no_lf = CSV[:-1]
+forge("ck-trace-no-lf.ckpt", (TRACE, b"trace %d %016x\n" % (len(no_lf), fnv1a(no_lf))))
+header = CSV.replace(b"t,rho,mu,R,phi,N\n", b"t,mu,rho,R,phi,N\n", 1)
+assert header != CSV
+write("ck-header.csv", header)
+forge("ck-trace-header.ckpt", (TRACE, b"trace %d %016x\n" % (len(header), fnv1a(header))))
+lines = CSV.split(b"\n")
+fewer = b"\n".join(lines[:6] + lines[7:])
+write("ck-fewer.csv", fewer)
+forge("ck-trace-fewer.ckpt", (TRACE, b"trace %d %016x\n" % (len(fewer), fnv1a(fewer))))
