@@ -557,6 +557,8 @@ int cli_output_open(cli_output *o, const char *path, const char *option)
         cli_say("%s: error: is a directory, not a file", o->path);
         return EXIT_INPUT;
     }
+    if (exists && S_ISREG(st.st_mode) && (status = cli_output_in_use(o->path, path)) != 0)
+        return status; /* a live run's trace or checkpoint (FORMATS.md 6, "Locks") */
     if (exists && !S_ISREG(st.st_mode))
         o->f = fopen(path, "wb"); /* a device or a pipe: nothing to replace atomically */
     else
@@ -750,8 +752,11 @@ int cli_output_commit(cli_output *o, bool keep)
     if (o->tmp[0] == '\0')
         return 0;
     int status = 0;
+    const char *dest = o->target[0] ? o->target : o->path;
     if (!keep) {
         unlink(o->tmp);
+    } else if ((status = cli_output_in_use(o->path, dest)) != 0) {
+        unlink(o->tmp); /* a run that started since the output was opened */
     } else if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
         cli_say("%s: error: cannot rename the finished output into place: %s", o->path,
                 strerror(errno));

@@ -24,6 +24,36 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
+/* The files this process holds a lock on (device and inode), so that its
+ * own outputs are not refused by its own locks (cli_output_in_use). */
+#define HELD_MAX 16
+static struct {
+    dev_t dev;
+    ino_t ino;
+} held[HELD_MAX];
+
+static void held_set(int fd, bool on)
+{
+    struct stat st;
+    if (fstat(fd, &st) != 0)
+        return;
+    for (size_t k = 0; k < HELD_MAX; k++)
+        if (on ? held[k].dev == 0 && held[k].ino == 0
+               : held[k].dev == st.st_dev && held[k].ino == st.st_ino) {
+            held[k].dev = on ? st.st_dev : 0;
+            held[k].ino = on ? st.st_ino : 0;
+            return;
+        }
+}
+
+static bool held_here(const struct stat *st)
+{
+    for (size_t k = 0; k < HELD_MAX; k++)
+        if (held[k].dev == st->st_dev && held[k].ino == st->st_ino)
+            return true;
+    return false;
+}
+
 /* The pid a lock file holds ("PID\n", or nothing): 0 for none, -1 when the
  * file holds anything else (not a lock file). */
 static long pid_in_file(int fd)
@@ -204,6 +234,7 @@ static int take(cli_lock *l, const char *path, bool create, bool wait, const cli
         if (fstat(fd, &a) == 0 && lstat(path, &b) == 0 && a.st_dev == b.st_dev &&
             a.st_ino == b.st_ino) {
             l->fd = fd;
+            held_set(fd, true);
             /* the pid of an exclusive holder of a lock file; a shared one
              * leaves it */
             if (l->exclusive && !l->in_place && ftruncate(fd, 0) == 0) {
@@ -258,8 +289,46 @@ void cli_lock_release(cli_lock *l)
     bool remove = l->in_place ? l->created : l->exclusive || flock(l->fd, LOCK_EX | LOCK_NB) == 0;
     if (here && remove)
         (void)unlink(l->path);
+    held_set(l->fd, false);
     close(l->fd);
     l->fd = -1;
+}
+
+/* The pid of another process that holds an exclusive lock on the regular
+ * file at path (a lock file's own pid where the system does not say; -1
+ * when neither does), or 0 when none does. */
+static long busy(const char *path, bool in_place)
+{
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0)
+        return 0;
+    struct stat st;
+    long pid = 0;
+    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && !held_here(&st) &&
+        flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        const cli_lock l = {.fd = -1, .in_place = in_place};
+        pid = holder_pid(&l, fd);
+        pid = pid > 0 ? pid : -1;
+    }
+    close(fd);
+    return pid;
+}
+
+int cli_output_in_use(const char *shown, const char *path)
+{
+    static const char hint[] = "wait for its run to end, or stop it first";
+    long pid = busy(path, true);
+    const char *what = "trace";
+    char lock[PATH_MAX + 8];
+    if (pid == 0 && snprintf(lock, sizeof lock, "%s.lock", path) < (int)sizeof lock) {
+        pid = busy(lock, false);
+        what = "checkpoint";
+    }
+    if (pid == 0)
+        return 0;
+    const cli_lock_use use = {shown, what, hint};
+    say_busy(&use, pid);
+    return EXIT_RUNTIME;
 }
 
 /* ------------------------------------------------ sweep folders (sweepdir.h) */

@@ -174,6 +174,13 @@ void cli_lock_keep(cli_lock *l);
  * and not kept is removed (each only while it is still the file at its
  * path); harmless if not held. */
 void cli_lock_release(cli_lock *l);
+/* Whether an output at path (shown as shown) would replace what another
+ * process's run holds: a file it locks in place (its trace), or a file
+ * whose lock file path.lock it holds (its checkpoint).  0, or
+ * EXIT_RUNTIME after "SHOWN: error: the trace (checkpoint) is in use by
+ * another frictris process (pid P); ..."; this process's own locks
+ * refuse nothing. */
+int cli_output_in_use(const char *shown, const char *path);
 
 /* The signal policy of every command (spawn.c, spec/FORMATS.md section 6):
  * the stop signals, SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXCPU, end the

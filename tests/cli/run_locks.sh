@@ -11,7 +11,9 @@
 #      P the holder's pid, nothing on stdout, the trace and the checkpoint
 #      byte-identical (the holder is stopped with SIGSTOP meanwhile), and no
 #      lock file or trace of its own left; the run then ends with the bytes
-#      of an uninterrupted run;
+#      of an uninterrupted run; and so is any other output that would
+#      replace its trace or checkpoint (a run without checkpoints, a
+#      --final-map or --final-loads there);
 #   2. a lock file that a SIGKILLed run left blocks nobody, and goes with
 #      the next run;
 #   3. an existing --trace stays byte-identical when a new checkpointed run
@@ -107,6 +109,15 @@ if want 1; then
     refused checkpoint h.ckpt --resume h.ckpt --checkpoint other.ckpt --trace link.csv
     cp h.ckpt copy.ckpt
     refused trace link.csv --resume copy.ckpt --trace link.csv
+    # any other output (a run without checkpoints, another output option)
+    # that would replace the live run's trace or checkpoint by rename
+    # (second hostile pass of issue 22: the run was lost)
+    # shellcheck disable=SC2086
+    refused trace h.csv $S --trace h.csv
+    # shellcheck disable=SC2086
+    refused trace link.csv $S --trace x.csv --final-map link.csv
+    # shellcheck disable=SC2086
+    refused checkpoint h.ckpt $S --trace x.csv --final-loads h.ckpt
     rm link.csv hard.csv copy.ckpt
     ends_same
     ok "the run that held them ended with the uninterrupted run's bytes"
