@@ -130,19 +130,36 @@ for kind in resume live; do
             # killed before its refusal: it touched nothing; a third is refused
             [ "$loser" = "$victim" ] && [ $sf -eq $((128 + $(kill -l "$sig"))) ] && [ ! -s $loser.out ] ||
                 fail "$loser ended first, not refused: exit $sf ($(cat $loser.err)); SIG$sig to $victim"
-            kill -0 "${!survivor}" 2>/dev/null || fail "the survivor ended before a third could be tried"
-            # shellcheck disable=SC2086
-            "$F" run --resume c.ckpt $OUTS >C.out 2>C.err
-            sc=$?
-            [ $sc -eq 1 ] && refused_by C "${!survivor}" || fail "the third: exit $sc ($(cat C.err))"
-            third=" (SIG$sig before its refusal; a third refused)"
+            if kill -0 "${!survivor}" 2>/dev/null; then
+                # shellcheck disable=SC2086
+                "$F" run --resume c.ckpt $OUTS >C.out 2>C.err
+                sc=$?
+                [ $sc -eq 1 ] && refused_by C "${!survivor}" || fail "the third: exit $sc ($(cat C.err))"
+                third=" (SIG$sig before its refusal; a third refused)"
+            else
+                # both ended at once: the victim held the lock when the
+                # other was refused, then died (wait -n reported it first);
+                # its run is the one finished below
+                wait "${!survivor}" 2>/dev/null
+                so=$?
+                [ $so -eq 1 ] && refused_by $survivor "${!loser}" ||
+                    fail "the survivor ended before a third could be tried: exit $so ($(cat $survivor.err))"
+                third=" (refused as SIG$sig killed $loser, the holder; its run finished)"
+                t=$loser loser=$survivor survivor=$t
+            fi
         fi
-        wait "${!survivor}" 2>/dev/null
-        ss=$?
+        if [ -n "${so+x}" ]; then
+            ss=$sf
+            unset so
+        else
+            wait "${!survivor}" 2>/dev/null
+            ss=$?
+        fi
         case $ss in
         0) ;;
         3) [ "$survivor" = "$victim" ] && [ "$sig" != KILL ] || fail "the survivor stopped (exit 3) unasked" ;;
-        137) [ "$survivor" = "$victim" ] && [ "$sig" = KILL ] || fail "the survivor died unasked" ;;
+        137 | 130 | 143) [ "$survivor" = "$victim" ] && [ $ss -eq $((128 + $(kill -l "$sig"))) ] ||
+            fail "the survivor died unasked (exit $ss)" ;;
         *) fail "the survivor $survivor: exit $ss ($(cat $survivor.err))" ;;
         esac
         [ $ss -eq 0 ] || finish
