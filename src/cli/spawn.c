@@ -252,7 +252,37 @@ void cli_stop_raise(void)
         (void)raise(sig); /* the cleanup handler ends the program by sig */
 }
 
-/* The child (its own group), into dir, its streams redirected, then sh. */
+/* The watcher's stop: the whole group (the command and all it started)
+ * killed at once, the watcher with it.  Async-signal-safe. */
+static void watcher_stop(int sig)
+{
+    (void)sig;
+    (void)kill(0, SIGKILL);
+    _exit(128 + SIGKILL);
+}
+
+/* The watcher's end: the status of sh, as it ended (FORMATS.md section 6,
+ * "Signals": conform sees the command's own status through it). */
+static void watcher_end(int ws)
+{
+    if (WIFSIGNALED(ws)) {
+        int sig = WTERMSIG(ws);
+        signal(sig, SIG_DFL);
+        sigset_t one;
+        sigemptyset(&one);
+        sigaddset(&one, sig);
+        sigprocmask(SIG_UNBLOCK, &one, NULL);
+        (void)raise(sig);
+    }
+    _exit(WIFEXITED(ws) ? WEXITSTATUS(ws) : 126);
+}
+
+/* The child of cli_spawn: the leader of its own group, into dir, its
+ * streams redirected, then sh -c command in a process of its own, which it
+ * watches.  PR_SET_PDEATHSIG (cli_fork) reaches only this process, not
+ * what the command starts: the watcher turns conform's death (even by
+ * SIGKILL) or a stop signal into SIGKILL for the whole group, so that no
+ * process of a command outlives conform. */
 static void child(const char *command, const char *dir, const char *out, const char *err)
 {
     int in = open("/dev/null", O_RDONLY);
@@ -268,9 +298,26 @@ static void child(const char *command, const char *dir, const char *out, const c
     for (int k = 0; k < 3; k++)
         if (fds[k] > STDERR_FILENO)
             close(fds[k]);
-    cli_signals_for_exec();
-    execl("/bin/sh", "sh", "-c", command, (char *)NULL);
-    _exit(127);
+    sigset_t block, old;
+    stop_set(&block);
+    sigprocmask(SIG_BLOCK, &block, &old);
+    for (size_t k = 0; k < N_STOP; k++)
+        cli_install_handler(STOP_SIGNALS[k], watcher_stop, NULL);
+    pid_t sh = fork();
+    if (sh == 0) {
+        cli_signals_for_exec();
+        sigprocmask(SIG_SETMASK, &old, NULL);
+        execl("/bin/sh", "sh", "-c", command, (char *)NULL);
+        _exit(127);
+    }
+    if (sh < 0)
+        _exit(126);
+    sigprocmask(SIG_SETMASK, &old, NULL); /* a stop pending since the fork: delivered here */
+    int ws = 0;
+    while (waitpid(sh, &ws, 0) < 0)
+        if (errno != EINTR)
+            _exit(126);
+    watcher_end(ws);
 }
 
 void cli_spawn(const char *command, const char *dir, const char *out, const char *err,

@@ -293,6 +293,18 @@ kill -TERM $bg_pid
 wait $bg_pid
 left=$(gone) && [ -z "$(ls scratch)" ] && ok "conform, SIGTERM: its command's group ended, the scratch removed" ||
     fail "conform, SIGTERM: left '$left', scratch: $(ls scratch)"
+# SIGKILL: PR_SET_PDEATHSIG reaches only the process conform forked; its
+# watcher kills the command's whole group (the shell's `sleep` too)
+RUN="sleep 37; $F run {scene} --trace {trace} --final-map {map}"
+FRICTRIS_PROCS_MARK=$MARK TMPDIR=$tmp/scratch "$F" conform --run "$RUN" --no-vectors --random 3 \
+    --timeout 60 >bg.out 2>bg.err &
+bg_pid=$!
+sleep 1.5
+kill -KILL $bg_pid
+wait $bg_pid 2>/dev/null
+left=$(gone) && ok "conform, SIGKILL: its command's group ended (sleep included)" ||
+    fail "conform, SIGKILL: left '$left': $(for p in $left; do tr '\0' ' ' </proc/$p/cmdline; echo; done)"
+rm -rf scratch/* # what SIGKILL cannot clean (FORMATS.md section 6)
 # RLIMIT_NPROC does not bind root: the case runs as nobody when it can
 if [ "$(id -u)" != 0 ] || command -v setpriv >/dev/null && command -v prlimit >/dev/null; then
     as=""
