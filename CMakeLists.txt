@@ -6,7 +6,7 @@ project(frictris VERSION 1.4.0 LANGUAGES C
 # FT_FORMATS_VERSION of the generated frictris/version.h, from
 # src/include/frictris/version.h.in).
 set(FRICTRIS_SPEC_VERSION 1.3.0)    # spec/MODEL.md
-set(FRICTRIS_FORMATS_VERSION 1.7.0) # spec/FORMATS.md
+set(FRICTRIS_FORMATS_VERSION 1.8.0) # spec/FORMATS.md
 # The shared libraries' ABI version: bumped when an installed interface
 # changes incompatibly.
 set(FRICTRIS_SOVERSION 3)
