@@ -15,6 +15,7 @@
 #include "spawn.h"
 #include "util.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -252,17 +253,70 @@ void cli_stop_raise(void)
         (void)raise(sig); /* the cleanup handler ends the program by sig */
 }
 
-/* The watcher's stop: the whole group (the command and all it started)
- * killed at once, the watcher with it.  Async-signal-safe. */
+/* The watcher of a conform command (cli_spawn's child): the leader of the
+ * group conform ends, a child subreaper (Linux), with sh in a group of its
+ * own.  Its stop only marks: the sweep runs outside the handler. */
+static volatile sig_atomic_t watcher_stopped;
+
 static void watcher_stop(int sig)
 {
     (void)sig;
-    (void)kill(0, SIGKILL);
-    _exit(128 + SIGKILL);
+    watcher_stopped = 1;
 }
 
-/* The watcher's end: the status of sh, as it ended (FORMATS.md section 6,
- * "Signals": conform sees the command's own status through it). */
+/* SIGKILL to each process whose parent is this one (read from /proc; the
+ * orphans of the command come here, the watcher being their subreaper);
+ * the number of them. */
+static int kill_own_children(void)
+{
+    int n = 0;
+#ifdef __linux__
+    DIR *d = opendir("/proc");
+    struct dirent *de;
+    pid_t self = getpid();
+    while (d != NULL && (de = readdir(d)) != NULL) {
+        if (de->d_name[0] < '1' || de->d_name[0] > '9')
+            continue;
+        char path[64], buf[512];
+        snprintf(path, sizeof path, "/proc/%.20s/stat", de->d_name);
+        int fd = open(path, O_RDONLY | O_CLOEXEC);
+        ssize_t len = fd >= 0 ? read(fd, buf, sizeof buf - 1) : -1;
+        if (fd >= 0)
+            close(fd);
+        if (len <= 0)
+            continue;
+        buf[len] = '\0';
+        const char *paren = strrchr(buf, ')'); /* "PID (COMM) S PPID ..." */
+        char state;
+        long ppid;
+        if (paren != NULL && sscanf(paren + 1, " %c %ld", &state, &ppid) == 2 && ppid == self) {
+            (void)kill((pid_t)atol(de->d_name), SIGKILL);
+            n++;
+        }
+    }
+    if (d != NULL)
+        closedir(d);
+#endif
+    return n;
+}
+
+/* Ends the whole command: sh's group, then every descendant that left it
+ * (setsid, setpgid), as each comes to the watcher; all reaped. */
+static void watcher_sweep(pid_t sh)
+{
+    (void)kill(-sh, SIGKILL);
+    for (int round = 0; round < 2000; round++) {
+        int n = kill_own_children();
+        while (waitpid(-1, NULL, WNOHANG) > 0)
+            ;
+        if (n == 0 && waitpid(-1, NULL, WNOHANG) < 0 && errno == ECHILD)
+            return;
+        sleep_ms(1);
+    }
+}
+
+/* The watcher's end: the status of sh, as it ended (conform sees the
+ * command's own status through it). */
 static void watcher_end(int ws)
 {
     if (WIFSIGNALED(ws)) {
@@ -277,12 +331,45 @@ static void watcher_end(int ws)
     _exit(WIFEXITED(ws) ? WEXITSTATUS(ws) : 126);
 }
 
-/* The child of cli_spawn: the leader of its own group, into dir, its
- * streams redirected, then sh -c command in a process of its own, which it
- * watches.  PR_SET_PDEATHSIG (cli_fork) reaches only this process, not
- * what the command starts: the watcher turns conform's death (even by
- * SIGKILL) or a stop signal into SIGKILL for the whole group, so that no
- * process of a command outlives conform. */
+/* The watcher's life: sh -c command in a group of its own; when sh ends,
+ * or on a stop (conform's death: PR_SET_PDEATHSIG reaches only this
+ * process; or conform's SIGTERM), every process of the command is killed
+ * (FORMATS.md section 6, "Signals"). */
+static void watch(const char *command)
+{
+#ifdef __linux__
+    (void)prctl(PR_SET_CHILD_SUBREAPER, 1);
+#endif
+    sigset_t block, old;
+    stop_set(&block);
+    sigprocmask(SIG_BLOCK, &block, &old);
+    for (size_t k = 0; k < N_STOP; k++)
+        cli_install_handler(STOP_SIGNALS[k], watcher_stop, NULL);
+    pid_t sh = fork();
+    if (sh == 0) {
+        (void)setpgid(0, 0);
+        cli_signals_for_exec();
+        sigprocmask(SIG_SETMASK, &old, NULL);
+        execl("/bin/sh", "sh", "-c", command, (char *)NULL);
+        _exit(127);
+    }
+    if (sh < 0)
+        _exit(126);
+    (void)setpgid(sh, sh);                /* also here: no race with the sweep */
+    sigprocmask(SIG_SETMASK, &old, NULL); /* a stop pending since the fork: delivered here */
+    int ws = 0;
+    while (waitpid(sh, &ws, 0) < 0) {
+        if (errno != EINTR || watcher_stopped) {
+            watcher_sweep(sh);
+            _exit(128 + SIGTERM);
+        }
+    }
+    watcher_sweep(sh); /* what the command left behind */
+    watcher_end(ws);
+}
+
+/* The child of cli_spawn: into dir, its streams redirected, then the
+ * watcher of sh -c command. */
 static void child(const char *command, const char *dir, const char *out, const char *err)
 {
     int in = open("/dev/null", O_RDONLY);
@@ -298,26 +385,21 @@ static void child(const char *command, const char *dir, const char *out, const c
     for (int k = 0; k < 3; k++)
         if (fds[k] > STDERR_FILENO)
             close(fds[k]);
-    sigset_t block, old;
-    stop_set(&block);
-    sigprocmask(SIG_BLOCK, &block, &old);
-    for (size_t k = 0; k < N_STOP; k++)
-        cli_install_handler(STOP_SIGNALS[k], watcher_stop, NULL);
-    pid_t sh = fork();
-    if (sh == 0) {
-        cli_signals_for_exec();
-        sigprocmask(SIG_SETMASK, &old, NULL);
-        execl("/bin/sh", "sh", "-c", command, (char *)NULL);
-        _exit(127);
+    watch(command);
+}
+
+/* Ends the watcher pid and its command: SIGTERM (the watcher kills every
+ * process of the command), SIGKILL to its group after 2 s; reaped. */
+static void end_watcher(pid_t pid, int *ws)
+{
+    (void)kill(-pid, SIGTERM);
+    for (int k = 0; k < 2000; k++) {
+        if (cli_wait(pid, ws, WNOHANG) == pid)
+            return;
+        sleep_ms(1);
     }
-    if (sh < 0)
-        _exit(126);
-    sigprocmask(SIG_SETMASK, &old, NULL); /* a stop pending since the fork: delivered here */
-    int ws = 0;
-    while (waitpid(sh, &ws, 0) < 0)
-        if (errno != EINTR)
-            _exit(126);
-    watcher_end(ws);
+    (void)kill(-pid, SIGKILL);
+    (void)cli_wait(pid, ws, 0);
 }
 
 void cli_spawn(const char *command, const char *dir, const char *out, const char *err,
@@ -345,8 +427,7 @@ void cli_spawn(const char *command, const char *dir, const char *out, const char
             break;
         }
         if (stop_signal != 0 || cli_now() - start >= timeout) {
-            (void)kill(-pid, SIGKILL);
-            (void)cli_wait(pid, &ws, 0);
+            end_watcher(pid, &ws);
             r->timed_out = stop_signal == 0;
             r->stopped = stop_signal != 0;
             break;

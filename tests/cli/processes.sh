@@ -305,6 +305,27 @@ wait $bg_pid 2>/dev/null
 left=$(gone) && ok "conform, SIGKILL: its command's group ended (sleep included)" ||
     fail "conform, SIGKILL: left '$left': $(for p in $left; do tr '\0' ' ' </proc/$p/cmdline; echo; done)"
 rm -rf scratch/* # what SIGKILL cannot clean (FORMATS.md section 6)
+# a command's processes that leave its group (setsid, setpgid) come to the
+# watcher, a child subreaper, and are killed: at its normal end, and when
+# conform is killed or stopped
+RUN="setsid sleep 302 & $F run {scene} --trace {trace} --final-map {map}"
+FRICTRIS_PROCS_MARK=$MARK TMPDIR=$tmp/scratch "$F" conform --run "$RUN" --no-vectors --random 1 \
+    --timeout 60 >bg.out 2>bg.err
+st=$?
+left=$(gone) && [ $st -eq 0 ] && ok "conform, a setsid child: ended with its command" ||
+    fail "conform, a setsid child: status $st, left '$left'"
+for sig in KILL TERM; do
+    RUN="setsid sleep 303 & (setsid sh -c 'sleep 304') & sleep 20; $F run {scene} --trace {trace} --final-map {map}"
+    FRICTRIS_PROCS_MARK=$MARK TMPDIR=$tmp/scratch "$F" conform --run "$RUN" --no-vectors --random 1 \
+        --timeout 60 >bg.out 2>bg.err &
+    bg_pid=$!
+    sleep 1.5
+    kill -$sig $bg_pid
+    wait $bg_pid 2>/dev/null
+    left=$(gone) && ok "conform, SIG$sig: the command's setsid children ended too" ||
+        fail "conform, SIG$sig: setsid children left '$left'"
+    rm -rf scratch/*
+done
 # RLIMIT_NPROC does not bind root: the case runs as nobody when it can
 if [ "$(id -u)" != 0 ] || command -v setpriv >/dev/null && command -v prlimit >/dev/null; then
     as=""
