@@ -94,9 +94,11 @@ int cmd_vectors(int argc, char **argv)
     ft_error err = ft_vectors_generate(tmp, &diag);
     size_t tlen = strlen(tmp);
     if (err != FT_OK && strncmp(diag.file, tmp, tlen) == 0 && diag.file[tlen] == '/') {
-        char file[sizeof diag.file]; /* the file the vector is for, not its temporary */
+        /* the file the vector is for, not its temporary (cut to diag.file's
+         * room, as every name in a diagnostic) */
+        char file[sizeof base + sizeof diag.file];
         snprintf(file, sizeof file, "%s%s", base, diag.file + tlen);
-        snprintf(diag.file, sizeof diag.file, "%s", file);
+        snprintf(diag.file, sizeof diag.file, "%.*s", (int)(sizeof diag.file - 1), file);
     }
     if (err != FT_OK) {
         status = cli_report(&diag);

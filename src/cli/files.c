@@ -12,6 +12,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -583,6 +584,14 @@ static FILE *cli_output_temporary(cli_output *o, const char *path, const struct 
     if (fd < 0)
         return NULL;
     cli_remember_temporary(o->tmp);
+    /* held while written, so that no other frictris process takes the
+     * temporary for an output of its own (cli_output_in_use) */
+    (void)flock(fd, LOCK_EX | LOCK_NB);
+    struct stat tst;
+    if (fstat(fd, &tst) == 0) {
+        o->tmp_dev = (unsigned long long)tst.st_dev;
+        o->tmp_ino = (unsigned long long)tst.st_ino;
+    }
     (void)fchmod(fd, exists ? (st->st_mode & 07777) : (mode_t)cli_new_file_mode());
     FILE *f = fdopen(fd, "wb");
     if (f == NULL) {
@@ -822,6 +831,16 @@ int cli_output_failed(cli_output *o, int err)
     return EXIT_RUNTIME;
 }
 
+/* Whether o's temporary is still the file o wrote (another process may
+ * have renamed a file of its own over it once it was closed). */
+static bool still_ours(const cli_output *o)
+{
+    struct stat st;
+    return lstat(o->tmp, &st) == 0 && S_ISREG(st.st_mode) &&
+           (unsigned long long)st.st_dev == o->tmp_dev &&
+           (unsigned long long)st.st_ino == o->tmp_ino;
+}
+
 /* Second step after cli_output_finish: keep = true renames a temporary into
  * place, false discards it. */
 int cli_output_commit(cli_output *o, bool keep)
@@ -834,6 +853,11 @@ int cli_output_commit(cli_output *o, bool keep)
         unlink(o->tmp);
     } else if ((status = cli_output_in_use(o->path, dest)) != 0) {
         unlink(o->tmp); /* a run that started since the output was opened */
+    } else if (!still_ours(o)) {
+        cli_say("%s: error: its temporary %s was replaced by another process: not renamed "
+                "into place",
+                o->path, o->tmp);
+        status = EXIT_RUNTIME; /* the other's file left where it put it */
     } else if (rename(o->tmp, o->target[0] ? o->target : o->path) != 0) {
         cli_say("%s: error: cannot rename the finished output into place: %s", o->path,
                 strerror(errno));

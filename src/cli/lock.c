@@ -271,7 +271,14 @@ int cli_lock_take(cli_lock *l, const char *path, bool exclusive, bool wait, cons
 int cli_lock_in_place(cli_lock *l, const char *path, bool create, const cli_lock_use *use)
 {
     int st = lock_init(l, path, true, true);
-    return st != 0 ? st : take(l, l->path, create, false, use);
+    if (st != 0)
+        return st;
+    /* a file that another process holds through its FILE.lock (a live
+     * run's checkpoint, or the one a resume reads), by whatever name */
+    char real[PATH_MAX];
+    if (realpath(path, real) != NULL && (st = cli_output_in_use(use->name, real)) != 0)
+        return st;
+    return take(l, l->path, create, false, use);
 }
 
 void cli_lock_keep(cli_lock *l) { l->created = false; }
@@ -304,8 +311,9 @@ static long busy(const char *path, bool in_place)
         return 0;
     struct stat st;
     long pid = 0;
+    /* LOCK_EX: a shared holder (a resume's RESUMED.lock) is seen too */
     if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && !held_here(&st) &&
-        flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
         const cli_lock l = {.fd = -1, .in_place = in_place};
         pid = holder_pid(&l, fd);
         pid = pid > 0 ? pid : -1;

@@ -107,6 +107,8 @@ typedef struct cli_output {
                    command has reported one: one message per failure) */
     bool sync;     /* finish fsyncs the file, commit its folder after the rename */
     bool reported; /* its failure was reported (cli_output_failed): not again */
+    unsigned long long tmp_dev, tmp_ino; /* the temporary's file: commit renames
+                                            only that one (FORMATS.md 6, "Locks") */
 } cli_output;
 
 /* Opens o for path (NULL or "-": stdout; option names the option that gave

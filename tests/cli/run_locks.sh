@@ -118,7 +118,14 @@ if want 1; then
     refused trace link.csv $S --trace x.csv --final-map link.csv
     # shellcheck disable=SC2086
     refused checkpoint h.ckpt $S --trace x.csv --final-loads h.ckpt
-    rm link.csv hard.csv copy.ckpt
+    # a new checkpointed run whose trace is the live checkpoint, by its name
+    # or a link (third hostile pass: written over in place, the run lost)
+    ln -s h.ckpt ck.link
+    # shellcheck disable=SC2086
+    refused checkpoint h.ckpt $S --checkpoint other.ckpt --trace h.ckpt
+    # shellcheck disable=SC2086
+    refused checkpoint ck.link $S --checkpoint other.ckpt --trace ck.link
+    rm link.csv hard.csv copy.ckpt ck.link
     ends_same
     ok "the run that held them ended with the uninterrupted run's bytes"
 
@@ -136,6 +143,53 @@ if want 1; then
     kill -KILL $rain
     wait $rain 2>/dev/null
     ok "a second new run with the checkpoint of a run in its rain is refused"
+fi
+
+# The checkpoint a live resume reads (RESUMED, under a shared
+# RESUMED.lock: its only checkpoint until it writes its own) and the
+# temporaries of a live run's outputs are not another process's outputs
+# (third hostile pass: both were replaced, exit 0).
+if want 1; then
+    # shellcheck disable=SC2086
+    "$F" run $S --trace q.csv --checkpoint q.ckpt --checkpoint-every 50 --final-map q.map 2>/dev/null &
+    q=$!
+    started+=("$q")
+    for _ in $(seq 200); do grep -qs '^tap [1-9]' q.ckpt && break; sleep 0.02; done
+    kill -TERM $q
+    wait $q
+    "$F" run --resume q.ckpt --trace q.csv --checkpoint q2.ckpt --checkpoint-every 100000 \
+        --final-map q.map --final-loads q.loads 2>held.err &
+    held=$!
+    started+=("$held")
+    for _ in $(seq 200); do [ -e q.ckpt.lock ] && ls q.map.tmp.* >/dev/null 2>&1 && break; sleep 0.01; done
+    kill -STOP $held
+    [ -e q.ckpt.lock ] || fail "the resume holds no lock on the checkpoint it reads"
+    cp q.ckpt q.before
+    for out in "--trace /dev/null --final-map q.ckpt" "--checkpoint n5.ckpt --trace q.ckpt"; do
+        # shellcheck disable=SC2086
+        "$F" run $S $out >r.out 2>r.err
+        st=$?
+        [ $st -eq 1 ] && [ "$(cat r.err)" = "frictris: q.ckpt: error: the checkpoint is in use by another frictris process (pid $held); $HINT" ] &&
+            [ ! -s r.out ] && cmp -s q.ckpt q.before && [ ! -e n5.ckpt ] ||
+            fail "$out onto a resume's checkpoint: exit $st ($(cat r.err))"
+        ok "refused: $out, the checkpoint a live resume reads"
+    done
+    tmpmap=$(ls q.map.tmp.* 2>/dev/null | head -1)
+    if [ -n "$tmpmap" ]; then
+        # shellcheck disable=SC2086
+        "$F" run $S --trace /dev/null --final-map "$tmpmap" >r.out 2>r.err
+        st=$?
+        [ $st -eq 1 ] && grep -q "is in use by another frictris process (pid $held)" r.err && [ ! -s r.out ] ||
+            fail "--final-map onto a live run's temporary: exit $st ($(cat r.err))"
+        ok "refused: --final-map onto a live run's temporary"
+    else
+        fail "the resume has no temporary of its final map"
+    fi
+    kill -CONT $held
+    wait $held || fail "the resume: exit $? ($(cat held.err))"
+    for ext in csv map loads; do cmp -s u.$ext q.$ext || fail "the resume's q.$ext differs"; done
+    rm -f q.before r.out r.err
+    ok "the resume that held them ended with the uninterrupted run's bytes"
 fi
 
 # ------------------------------------------------ 2. a lock left by SIGKILL
