@@ -86,7 +86,47 @@ typedef struct trace_prefix {
     uint64_t sum, lines;
     char first[FT_TRACE_LINE_MAX + 1], last[FT_TRACE_LINE_MAX + 1];
     bool ends_lf;
+    size_t commas;       /* the header's: every line has as many */
+    uint64_t bad;        /* the first line that is not a tap's line (0: none) */
+    const char *bad_why; /* what is wrong with it */
 } trace_prefix;
+
+/* Whether line (its length n, or more than FT_TRACE_LINE_MAX bytes) can be
+ * tap t's line of section 3: printable ASCII only, t first, as many fields
+ * as the header.  NULL, or what is wrong. */
+static const char *tap_line_fault(const char *line, size_t n, uint64_t t, size_t commas)
+{
+    if (n > FT_TRACE_LINE_MAX)
+        return "longer than a line of a trace can be";
+    size_t c = 0;
+    for (size_t k = 0; k < n; k++) {
+        if ((unsigned char)line[k] < 0x20 || (unsigned char)line[k] > 0x7e)
+            return "with a byte that is not printable ASCII";
+        c += line[k] == ',';
+    }
+    char want[24];
+    int w = snprintf(want, sizeof want, "%llu", (unsigned long long)t);
+    if (n < (size_t)w || memcmp(line, want, (size_t)w) != 0 || (n > (size_t)w && line[w] != ','))
+        return "whose first field is not its t (one line per tap, from t = 0)";
+    return c != commas ? "with another number of fields than the header" : NULL;
+}
+
+/* The line just ended at an LF (used its length, more when cut): the
+ * header's fields counted, a tap's line checked. */
+static void prefix_line_end(trace_prefix *p, size_t used)
+{
+    size_t kept = used < FT_TRACE_LINE_MAX ? used : FT_TRACE_LINE_MAX; /* in last */
+    if (p->lines == 1) {
+        memcpy(p->first, p->last, kept);
+        p->first[kept] = '\0'; /* a header cut is refused as not the header */
+        p->commas = 0;
+        for (size_t k = 0; k < kept; k++)
+            p->commas += p->last[k] == ',';
+    } else if (p->bad == 0 &&
+               (p->bad_why = tap_line_fault(p->last, used, p->lines - 2, p->commas)) != NULL) {
+        p->bad = p->lines;
+    }
+}
 
 /* Reads the first n bytes of the file fd into *p: 0, or -1 when the file
  * has fewer (errno 0) or cannot be read. */
@@ -97,6 +137,8 @@ static int prefix_sum(int fd, uint64_t n, trace_prefix *p)
     p->lines = 1;
     p->ends_lf = false;
     p->first[0] = p->last[0] = '\0';
+    p->bad = 0;
+    p->bad_why = NULL;
     uint64_t done = 0;
     size_t used = 0; /* bytes of the line under way kept in last */
     while (done < n) {
@@ -111,14 +153,18 @@ static int prefix_sum(int fd, uint64_t n, trace_prefix *p)
         }
         p->sum = ft_checksum(p->sum, buf, (size_t)got);
         for (ssize_t k = 0; k < got; k++) { /* the last complete line */
-            if (buf[k] == '\n' && p->lines == 1)
-                memcpy(p->first, p->last, used + 1);
+            if (buf[k] == '\n')
+                prefix_line_end(p, used);
             if (buf[k] == '\n' && done + (uint64_t)k + 1 < n) {
                 used = 0;
                 p->lines++;
-            } else if (buf[k] != '\n' && used + 1 < sizeof p->last)
+            } else if (buf[k] != '\n' && used + 1 < sizeof p->last) {
                 p->last[used++] = buf[k];
-            p->last[used] = '\0';
+            } else if (buf[k] != '\n') {
+                used = sizeof p->last; /* too long: cut, and refused as such */
+                continue;
+            }
+            p->last[used < sizeof p->last ? used : sizeof p->last - 1] = '\0';
         }
         done += (uint64_t)got;
         p->ends_lf = buf[got - 1] == '\n';
@@ -146,6 +192,13 @@ static int trace_shape(const char *path, const ft_checkpoint *from, const trace_
                 "'%.24s', not the header '%.*s' of its scene's record: the checkpoint does not "
                 "describe its trace",
                 path, bytes, p->first, (int)hlen, header);
+        return EXIT_INPUT;
+    }
+    if (p->bad != 0) {
+        cli_say("%s:%llu:1: error: the checkpoint's %llu bytes of the trace hold a line that is "
+                "not tap %llu's, %s: the checkpoint does not describe its trace",
+                path, (unsigned long long)p->bad, bytes, (unsigned long long)p->bad - 2,
+                p->bad_why);
         return EXIT_INPUT;
     }
     if (p->lines != from->last.t + 2) {

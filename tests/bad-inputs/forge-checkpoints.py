@@ -112,3 +112,19 @@ lines = CSV.split(b"\n")
 fewer = b"\n".join(lines[:6] + lines[7:])
 write("ck-fewer.csv", fewer)
 forge("ck-trace-fewer.ckpt", (TRACE, b"trace %d %016x\n" % (len(fewer), fnv1a(fewer))))
+
+# the lines between the header and the last (third hostile pass of issue
+# 22, rule 10): a NUL hole over tap 3's line (what two writers left), a
+# line of garbage for tap 3's, taps 3 and 4 swapped, a CR inside tap 3's
+# line, a field more on tap 3's line; each with the checkpoint's count and
+# checksum made right
+tap3 = lines[4]
+for name, bad in (("nul", b"\0" * len(tap3)), ("garbage", b"garbage"),
+                  ("cr", tap3[:2] + b"\r" + tap3[3:]), ("field", tap3 + b",1")):
+    data = b"\n".join(lines[:4] + [bad] + lines[5:])
+    write("ck-mid-%s.csv" % name, data)
+    forge("ck-trace-mid-%s.ckpt" % name, (TRACE, b"trace %d %016x\n" % (len(data), fnv1a(data))))
+swapped = b"\n".join(lines[:4] + [lines[5], lines[4]] + lines[6:])
+write("ck-mid-swapped.csv", swapped)
+forge("ck-trace-mid-swapped.ckpt",
+      (TRACE, b"trace %d %016x\n" % (len(swapped), fnv1a(swapped))))
