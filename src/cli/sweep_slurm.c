@@ -10,7 +10,9 @@
 #include "sweepdir.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -172,6 +174,33 @@ static void write_submit(FILE *f, const slurm_paths *sp, long tasks, int n_opts,
 typedef void (*script_writer)(FILE *f, const slurm_paths *sp, long tasks, int n_opts,
                               char *const *opts);
 
+/* Whether the file name in dir, if there, is one a sweep --slurm wrote
+ * (its second line starts "# frictris sweep --slurm:"), so that a user's
+ * file of that name is never replaced (FORMATS.md section 8, "SLURM").
+ * 0, or EXIT_INPUT after the message. */
+static int script_is_ours(const char *dir, const char *name)
+{
+    char path[PATH_MAX + 64], head[128];
+    if (snprintf(path, sizeof path, "%s/%s", dir, name) >= (int)sizeof path)
+        return 0; /* too long: cli_output_open_in says so */
+    struct stat st;
+    if (lstat(path, &st) != 0)
+        return 0; /* absent: written anew */
+    static const char mark[] = "\n# frictris sweep --slurm:";
+    int fd = S_ISREG(st.st_mode) ? cli_open_regular(path, O_NOFOLLOW, NULL, NULL, 0) : -1;
+    ssize_t n = fd >= 0 ? read(fd, head, sizeof head - 1) : -1;
+    if (fd >= 0)
+        close(fd);
+    head[n > 0 ? n : 0] = '\0';
+    char *nl = strchr(head, '\n');
+    if (nl != NULL && strncmp(nl, mark, sizeof mark - 1) == 0)
+        return 0;
+    cli_say("%s: error: not a script of frictris sweep --slurm: it is not replaced; move it, or "
+            "give another --out",
+            path);
+    return EXIT_INPUT;
+}
+
 static int write_script(const slurm_paths *sp, const char *name, script_writer w, long tasks,
                         int n_opts, char *const *opts)
 {
@@ -218,6 +247,9 @@ int sweep_slurm_write(const char *file, const char *out, size_t runs, long tasks
         st = cli_usage_error("--slurm: the folder %s holds a quote, a space, %% or \\, which "
                              "sbatch's --output cannot carry",
                              sp.dir);
+    static const char *const scripts[] = {"array.sbatch", "merge.sbatch", "submit.sh"};
+    for (size_t k = 0; k < 3 && st == 0; k++)
+        st = script_is_ours(dir, scripts[k]); /* named as the user gave it */
     if (st == 0)
         st = cli_mkdirs(sp.dir);
     if (st == 0)
