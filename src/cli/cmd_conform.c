@@ -131,6 +131,12 @@ static int outputs_usable(const conform *cf)
             cli_say("%s: error: --junit: the folder %s does not exist", cf->junit, folder);
             return EXIT_INPUT;
         }
+        /* a live run's trace or checkpoint: refused now, not after the
+         * cases have run (FORMATS.md 6, "Locks") */
+        char real[PATH_MAX];
+        int busy = realpath(cf->junit, real) != NULL ? cli_output_in_use(cf->junit, real) : 0;
+        if (busy != 0)
+            return busy;
     }
     const char *outs[2] = {cf->keep, cf->junit}, *labels[2] = {"--keep", "--junit"};
     for (int k = 0; k < 2; k++)

@@ -125,6 +125,14 @@ if want 1; then
     refused checkpoint h.ckpt $S --checkpoint other.ckpt --trace h.ckpt
     # shellcheck disable=SC2086
     refused checkpoint ck.link $S --checkpoint other.ckpt --trace ck.link
+    # conform's --junit report onto the live trace: refused before any case
+    # runs (third hostile pass: refused only after them)
+    "$F" conform --run "$F run {scene} --trace {trace} --final-map {map}" --random 2 --no-vectors \
+        --junit h.csv >r.out 2>r.err
+    st=$?
+    [ $st -eq 1 ] && [ "$(cat r.err)" = "frictris: h.csv: error: the trace is in use by another frictris process (pid $held); $HINT" ] &&
+        [ ! -s r.out ] || fail "conform --junit onto the live trace: exit $st ($(cat r.err)), stdout $(wc -c <r.out) bytes"
+    ok "refused (the trace): conform --junit h.csv, before any case"
     rm link.csv hard.csv copy.ckpt ck.link
     ends_same
     ok "the run that held them ended with the uninterrupted run's bytes"
