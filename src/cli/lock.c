@@ -326,7 +326,14 @@ int cli_output_in_use(const char *shown, const char *path)
 {
     static const char hint[] = "wait for its run to end, or stop it first";
     long pid = busy(path, true);
-    const char *what = "trace";
+    /* what a process holds in place: a run's trace, an output's temporary
+     * while it is written, or a lock file (its holder's) */
+    const char *base = strrchr(path, '/') != NULL ? strrchr(path, '/') + 1 : path;
+    size_t blen = strlen(base);
+    const char *what = blen > 5 && strcmp(base + blen - 5, ".lock") == 0 ? "lock file"
+                       : strstr(base, ".tmp.") != NULL && strchr(base, '@') != NULL
+                           ? "temporary output" /* NAME.tmp.PID@HOST.XXXXXX */
+                           : "trace";
     char lock[PATH_MAX + 8];
     if (pid == 0 && snprintf(lock, sizeof lock, "%s.lock", path) < (int)sizeof lock) {
         pid = busy(lock, false);

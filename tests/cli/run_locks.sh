@@ -125,6 +125,9 @@ if want 1; then
     refused checkpoint h.ckpt $S --checkpoint other.ckpt --trace h.ckpt
     # shellcheck disable=SC2086
     refused checkpoint ck.link $S --checkpoint other.ckpt --trace ck.link
+    # the live run's lock file itself, named as an output
+    # shellcheck disable=SC2086
+    refused "lock file" h.ckpt.lock $S --trace x.csv --final-map h.ckpt.lock
     # conform's --junit report onto the live trace: refused before any case
     # runs (third hostile pass: refused only after them)
     "$F" conform --run "$F run {scene} --trace {trace} --final-map {map}" --random 2 --no-vectors \
@@ -187,7 +190,7 @@ if want 1; then
         # shellcheck disable=SC2086
         "$F" run $S --trace /dev/null --final-map "$tmpmap" >r.out 2>r.err
         st=$?
-        [ $st -eq 1 ] && grep -q "is in use by another frictris process (pid $held)" r.err && [ ! -s r.out ] ||
+        [ $st -eq 1 ] && [ "$(cat r.err)" = "frictris: $tmpmap: error: the temporary output is in use by another frictris process (pid $held); $HINT" ] && [ ! -s r.out ] ||
             fail "--final-map onto a live run's temporary: exit $st ($(cat r.err))"
         ok "refused: --final-map onto a live run's temporary"
     else
