@@ -60,6 +60,8 @@ static void done(doc *d, const char *name, part *p)
     fclose(p->f);
     fprintf(d->f, "== %s ==\n", name);
     fwrite(p->text, 1, p->len, d->f);
+    free(p->text);
+    p->text = NULL;
 }
 
 /* ---------------------------------------------- the sweep analysis */

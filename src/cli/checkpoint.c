@@ -285,13 +285,24 @@ int cli_run_lock_take(cli_run_lock *rl, const char *ckpt, const char *resumed, c
 {
     static const char hint[] = "wait for its run to end, or stop it first";
     rl->ckpt.fd = rl->from.fd = rl->trace.fd = -1;
-    char path[PATH_MAX + 8];
-    const char *const files[2] = {ckpt,
-                                  resumed != NULL && strcmp(resumed, ckpt) != 0 ? resumed : NULL};
+    char path[PATH_MAX + 8], real[2][PATH_MAX];
+    /* a checkpoint named by a symbolic link is locked beside the file it
+     * reaches (as its output is written there), so that every name of it
+     * takes one lock (FORMATS.md section 6, "Locks") */
+    const char *names[2] = {ckpt, resumed};
+    for (int k = 0; k < 2; k++) {
+        struct stat ls;
+        if (names[k] != NULL && lstat(names[k], &ls) == 0 && S_ISLNK(ls.st_mode) &&
+            realpath(names[k], real[k]) != NULL)
+            names[k] = real[k];
+    }
+    const char *const files[2] = {
+        names[0], names[1] != NULL && strcmp(names[1], names[0]) != 0 ? names[1] : NULL};
+    const char *const shown[2] = {ckpt, resumed};
     cli_lock *const locks[2] = {&rl->ckpt, &rl->from};
     int st = 0;
     for (int k = 0; k < 2 && st == 0 && files[k] != NULL; k++) {
-        const cli_lock_use use = {files[k], "checkpoint", hint};
+        const cli_lock_use use = {shown[k], "checkpoint", hint};
         snprintf(path, sizeof path, "%s.lock", files[k]);
         st = cli_path_check(path, "a checkpoint's lock");
         if (st == 0) /* exclusive for the checkpoint written, shared for one only read */

@@ -71,8 +71,8 @@ static long pid_in_file(int fd)
                                                                                             : -1;
 }
 
-/* The pid of a process holding a flock on the file fd is open on, as the
- * system lists it (/proc/locks), or 0. */
+/* The pid of another process holding a flock on the file fd is open on,
+ * as the system lists it (/proc/locks), or 0. */
 static long pid_of_flock(int fd)
 {
     struct stat st;
@@ -87,7 +87,7 @@ static long pid_of_flock(int fd)
         unsigned long long ino;
         /* "1: FLOCK  ADVISORY  WRITE 1234 fe:00:10953297 0 EOF" */
         if (sscanf(line, "%*d: %15s %*s %*s %ld %x:%x:%llu", kind, &p, &maj, &min, &ino) == 5 &&
-            strcmp(kind, "FLOCK") == 0 && p > 0 && maj == major(st.st_dev) &&
+            strcmp(kind, "FLOCK") == 0 && p > 0 && p != (long)getpid() && maj == major(st.st_dev) &&
             min == minor(st.st_dev) && ino == (unsigned long long)st.st_ino)
             pid = p;
     }
@@ -311,9 +311,14 @@ static long busy(const char *path, bool in_place)
         return 0;
     struct stat st;
     long pid = 0;
-    /* LOCK_EX: a shared holder (a resume's RESUMED.lock) is seen too */
-    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && !held_here(&st) &&
-        flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || held_here(&st)) {
+        pid = 0;
+    } else if (access("/proc/locks", R_OK) == 0) {
+        /* asked, not tried: a probe that took the lock would refuse, for
+         * its moment, a process that takes it (an output of its own) */
+        pid = pid_of_flock(fd);
+    } else if (flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        /* LOCK_EX: a shared holder (a resume's RESUMED.lock) is seen too */
         const cli_lock l = {.fd = -1, .in_place = in_place};
         pid = holder_pid(&l, fd);
         pid = pid > 0 ? pid : -1;

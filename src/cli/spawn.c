@@ -130,8 +130,13 @@ void cli_children_signal(int sig)
 {
     int saved = errno;
     for (sig_atomic_t k = 0; k < n_slots; k++)
-        if (children[k] != 0)
+        if (children[k] != 0) {
             (void)kill(children[k], sig);
+            /* a stopped child (SIGSTOP: a batch system's suspend, a
+             * debugger) acts on a stop signal only once continued */
+            if (sig == SIGTERM)
+                (void)kill(children[k], SIGCONT);
+        }
     errno = saved;
 }
 

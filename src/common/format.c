@@ -529,7 +529,8 @@ static int put_buffer(void *ctx, const char *text, size_t len)
     buffer_sink *b = ctx;
     size_t room = b->size > b->used + 1 ? b->size - b->used - 1 : 0;
     size_t n = len < room ? len : room;
-    memcpy(b->buf + b->used, text, n);
+    if (n > 0) /* buf may be NULL when size is 0 */
+        memcpy(b->buf + b->used, text, n);
     b->used += n;
     return 0;
 }

@@ -165,6 +165,31 @@ fi
 "$F" sweep p.sweep -j 2 2>rerun.err && ok "sweep, after SIGPIPE: the rerun finishes" ||
     fail "sweep, after SIGPIPE: $(cat rerun.err)"
 
+# --- sweep: SIGTERM with one run stopped (SIGSTOP: a batch suspend) -------
+# the run is continued with the SIGTERM passed on, so the sweep ends (it
+# waited for the stopped run forever: fourth hostile pass)
+printf 'width = 20\nheight = 20\ntaps = 200000\nw_c = 6 8 10\nseeds = 1\n' >stop.sweep
+bg "$F" sweep stop.sweep -j 2 --out stop.out
+sleep 1
+run=$(pgrep -P $bg_pid | head -1)
+[ -n "$run" ] && kill -STOP "$run"
+kill -TERM $bg_pid
+k=0
+while kill -0 $bg_pid 2>/dev/null && [ $k -lt 100 ]; do
+    sleep 0.1
+    k=$((k + 1))
+done
+if kill -0 $bg_pid 2>/dev/null; then
+    fail "sweep, SIGTERM with a stopped run: still waiting after 10 s"
+    kill -CONT "$run" 2>/dev/null
+    wait $bg_pid
+else
+    wait $bg_pid
+    st=$?
+    left=$(gone) && [ $st -eq 1 ] && [ -n "$run" ] && ok "sweep, SIGTERM with a stopped run: exit 1, nothing left" ||
+        fail "sweep, SIGTERM with a stopped run: status $st, left '$left', run '$run'"
+fi
+
 # --- a checkpointed run: SIGXCPU (kill, and the soft CPU limit) -----------
 R="--set width=16 --set height=16 --set taps=60000"
 # shellcheck disable=SC2086
@@ -332,7 +357,9 @@ if [ "$(id -u)" != 0 ] || command -v setpriv >/dev/null && command -v prlimit >/
     [ "$(id -u)" = 0 ] && as="setpriv --reuid=nobody --regid=nogroup --clear-groups"
     RUN="$F run {scene} --trace {trace} --final-map {map}"
     # shellcheck disable=SC2086
-    TMPDIR=$tmp/scratch $as prlimit --nproc=1 "$F" conform --run "$RUN" --no-vectors --random 2 >cf.out 2>cf.err
+    # (LeakSanitizer, in the sanitizer builds, needs a thread of its own,
+    # which RLIMIT_NPROC = 1 refuses: its leak check is off for this case)
+    ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 TMPDIR=$tmp/scratch $as prlimit --nproc=1 "$F" conform --run "$RUN" --no-vectors --random 2 >cf.out 2>cf.err
     st=$?
     if [ $st = 1 ] && [ "$(cat cf.err)" = "frictris: error: cannot start a command: Resource temporarily unavailable" ] &&
         ! grep -q FAIL cf.out && [ -z "$(ls scratch)" ]; then

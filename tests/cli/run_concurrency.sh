@@ -127,9 +127,19 @@ for kind in resume live; do
         [ "$first" = "$A" ] && loser=A survivor=B || loser=B survivor=A
         third=""
         if ! { [ $sf -eq 1 ] && refused_by $loser "${!survivor}"; }; then
-            # killed before its refusal: it touched nothing; a third is refused
-            [ "$loser" = "$victim" ] && [ $sf -eq $((128 + $(kill -l "$sig"))) ] && [ ! -s $loser.out ] ||
+            # killed before its refusal (it touched nothing), or stopped by
+            # the signal (exit 3, its checkpoint written) before the other
+            # tried the lock (a slow start, e.g. under ASan): a third is refused
+            { [ $sf -eq $((128 + $(kill -l "$sig"))) ] || { [ $sf -eq 3 ] && [ "$sig" != KILL ]; }; } &&
+                [ "$loser" = "$victim" ] && [ ! -s $loser.out ] ||
                 fail "$loser ended first, not refused: exit $sf ($(cat $loser.err)); SIG$sig to $victim"
+            # the survivor holds the lock before the third is tried (a slow
+            # start, e.g. under ASan, would let the third take it first)
+            for _ in $(seq 500); do
+                [ "$(cat c.ckpt.lock 2>/dev/null)" = "${!survivor}" ] && break
+                kill -0 "${!survivor}" 2>/dev/null || break
+                sleep 0.01
+            done
             if kill -0 "${!survivor}" 2>/dev/null; then
                 # shellcheck disable=SC2086
                 "$F" run --resume c.ckpt $OUTS >C.out 2>C.err

@@ -125,6 +125,10 @@ if want 1; then
     refused checkpoint h.ckpt $S --checkpoint other.ckpt --trace h.ckpt
     # shellcheck disable=SC2086
     refused checkpoint ck.link $S --checkpoint other.ckpt --trace ck.link
+    # the live checkpoint resumed through a link (fourth hostile pass: its
+    # lock was the link's name's, and the resume went on beside the run)
+    refused checkpoint ck.link --resume ck.link --trace new.csv --checkpoint other.ckpt
+    refused checkpoint ck.link --resume ck.link --trace new.csv
     # the live run's lock file itself, named as an output
     # shellcheck disable=SC2086
     refused "lock file" h.ckpt.lock $S --trace x.csv --final-map h.ckpt.lock
