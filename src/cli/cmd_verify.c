@@ -50,6 +50,9 @@ static int install_tree(const char *src, const char *dst, bool check)
             cli_say("%s: error: %s: the vectors need a %s here", to,
                     dir ? "not a folder" : "is a folder", dir ? "folder" : "file");
             st = EXIT_INPUT;
+        } else if (!dir && check && exists && S_ISREG(ts.st_mode) &&
+                   (st = cli_output_in_use(to, to)) != 0) {
+            /* a live run's trace or checkpoint (FORMATS.md 6, "Locks"): said */
         } else if (dir) {
             if (!check && !exists && mkdir(to, 0777) != 0) {
                 cli_say("%s: error: cannot create the folder: %s", to, strerror(errno));

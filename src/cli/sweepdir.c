@@ -1009,10 +1009,43 @@ void sweepdir_unmark_folder(const char *tmp)
         (void)unlink(marker);
 }
 
+/* Whether a regular file under folder (depth at most 4) is held by
+ * another process (a live run's trace, a checkpoint whose FILE.lock is
+ * held): 0, or EXIT_RUNTIME after cli_output_in_use's message.  The
+ * folder that replaces it whole would cut that run off (FORMATS.md
+ * section 6, "Locks"). */
+static int folder_in_use(const char *folder, int depth)
+{
+    DIR *d = depth <= 4 ? opendir(folder) : NULL;
+    struct dirent *de;
+    int st = 0;
+    while (st == 0 && d != NULL && (de = readdir(d)) != NULL) {
+        if (strcmp(de->d_name, ".") == 0 || strcmp(de->d_name, "..") == 0)
+            continue;
+        char path[PATH_MAX];
+        struct stat ls;
+        if (snprintf(path, sizeof path, "%s/%s", folder, de->d_name) >= (int)sizeof path ||
+            lstat(path, &ls) != 0)
+            continue;
+        if (S_ISDIR(ls.st_mode))
+            st = folder_in_use(path, depth + 1);
+        else if (S_ISREG(ls.st_mode))
+            st = cli_output_in_use(path, path);
+    }
+    if (d != NULL)
+        closedir(d);
+    return st;
+}
+
 static int install_folder(const char *tmp, const char *out)
 {
     sweepdir_unmark_folder(tmp); /* not part of the result */
-    if (rename(tmp, out) == 0)   /* out absent, or an empty folder */
+    int busy = folder_in_use(out, 0);
+    if (busy != 0) {
+        sweepdir_remove_folder(tmp);
+        return busy;
+    }
+    if (rename(tmp, out) == 0) /* out absent, or an empty folder */
         return 0;
     if (errno != ENOTEMPTY && errno != EEXIST) {
         cli_say("%s: error: cannot rename the finished folder into place: %s", out,

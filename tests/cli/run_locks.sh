@@ -207,6 +207,26 @@ if want 1; then
     ok "the resume that held them ended with the uninterrupted run's bytes"
 fi
 
+# A command that builds a folder aside and moves it into place (vectors,
+# fit --out) does not replace a live run's trace inside it (fourth hostile
+# pass: the run was cut off, and its resume refused).
+if want 1; then
+    "$F" vectors V >/dev/null 2>&1 || fail "vectors V"
+    rm V/rng.json
+    # shellcheck disable=SC2086
+    start_held v.ckpt V/rng.json $S
+    cp V/rng.json v.before
+    "$F" vectors V >r.out 2>r.err
+    st=$?
+    [ $st -eq 1 ] && [ "$(cat r.err)" = "frictris: V/rng.json: error: the trace is in use by another frictris process (pid $held); $HINT" ] &&
+        [ ! -s r.out ] && cmp -s V/rng.json v.before || fail "vectors over a live run's trace: exit $st ($(cat r.err))"
+    ls -d ./V.tmp* >/dev/null 2>&1 && fail "vectors left its folder: $(ls -d ./V.tmp*)"
+    ok "refused (the trace): vectors V, with a live run's trace in V"
+    kill -CONT $held
+    wait $held || fail "the held run: exit $? ($(cat held.err))"
+    rm -rf V v.before r.out r.err
+fi
+
 # ------------------------------------------------ 2. a lock left by SIGKILL
 if want 2; then
     if [ ! -e rain.ckpt.lock ]; then # section 1 not run: a run killed in its rain
