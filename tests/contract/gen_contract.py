@@ -130,8 +130,11 @@ def main(argv):
                     args.append("FXN_%s_%s" % (f["name"], nm))
                 else:
                     args.append("FX_%s%s" % (base, "_p%d" % stars if stars else ""))
+            # a variadic (printf-like) call gets one argument after its
+            # format, so that no compiler takes a non-literal format with no
+            # arguments for a format-security error (clang's -Wformat-security)
             call = "%s(%s)" % (f["name"], ", ".join(args)) if not f["variadic"] else \
-                "%s(%s)" % (f["name"], ", ".join(args))
+                "%s(%s, 0)" % (f["name"], ", ".join(args))
             cid = "gen_%s__%s" % (f["name"], pname)
             lines.append("static void %s(fx *f)\n{\n    (void)f;" % cid)
             ret = f["ret"]
