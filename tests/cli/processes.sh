@@ -32,6 +32,9 @@ fail() {
     echo "FAIL: $*"
     fails=$((fails + 1))
 }
+# stderr without what a coverage build's libgcov says at exit when
+# ulimit -f or another user (nobody) keeps it from writing its counts
+msg() { grep -v -e '^libgcov profiling error:' -e '^profiling:' "$1"; }
 MARK=frictris-procs-$$
 # the live processes that carry the mark
 survivors() {
@@ -227,7 +230,7 @@ cp big.csv big.before
     (ulimit -f 4 && exec "$F" run $R --trace big.csv)
     echo $? >xfsz.st
 } 2>&1 | cat >xfsz.err
-if [ "$(cat xfsz.st)" = 1 ] && [ "$(cat xfsz.err)" = "frictris: big.csv: error: write failed: File too large" ] &&
+if [ "$(cat xfsz.st)" = 1 ] && [ "$(msg xfsz.err)" = "frictris: big.csv: error: write failed: File too large" ] &&
     cmp -s big.csv big.before && [ -z "$(ls big.csv.tmp.* 2>/dev/null)" ]; then
     ok "ulimit -f: exit 1, 'File too large' for the trace, the old file kept, no temporary"
 else
@@ -244,7 +247,7 @@ rm -f o.csv o.ckpt
     (trap '' XFSZ && ulimit -f 0 && exec "$F" run $R --trace o.csv --checkpoint o.ckpt)
     echo $? >one.st
 } 2>&1 | cat >one.err
-[ "$(cat one.st)" = 1 ] && [ "$(cat one.err)" = "frictris: o.csv: error: write failed: File too large" ] &&
+[ "$(cat one.st)" = 1 ] && [ "$(msg one.err)" = "frictris: o.csv: error: write failed: File too large" ] &&
     ok "a failing trace under checkpoints: one message" || fail "one message: status $(cat one.st): $(cat one.err)"
 
 # --- errno classes: too many open files is the machine's (exit 1) ---------
@@ -361,7 +364,7 @@ if [ "$(id -u)" != 0 ] || command -v setpriv >/dev/null && command -v prlimit >/
     # which RLIMIT_NPROC = 1 refuses: its leak check is off for this case)
     ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 TMPDIR=$tmp/scratch $as prlimit --nproc=1 "$F" conform --run "$RUN" --no-vectors --random 2 >cf.out 2>cf.err
     st=$?
-    if [ $st = 1 ] && [ "$(cat cf.err)" = "frictris: error: cannot start a command: Resource temporarily unavailable" ] &&
+    if [ $st = 1 ] && [ "$(msg cf.err)" = "frictris: error: cannot start a command: Resource temporarily unavailable" ] &&
         ! grep -q FAIL cf.out && [ -z "$(ls scratch)" ]; then
         ok "conform that cannot fork: one runtime error of its own, exit 1"
     else
